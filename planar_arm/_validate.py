@@ -1,0 +1,65 @@
+"""Input checks shared by the public functions: each raises ValueError quoting what it got."""
+
+import numpy as np
+
+
+def _show(x):
+    x = np.asarray(x)
+    return repr(x.item()) if x.ndim == 0 else np.array2string(x, threshold=8, precision=4)
+
+
+def as_finite(x, name):
+    """`x` as a float array; ValueError naming `name` if it is not numeric or not finite."""
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of numbers, got {x!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {_show(a)}")
+    return a
+
+
+def as_vectors(x, name, n):
+    """`x` as a finite float array of shape (..., n)."""
+    a = as_finite(x, name)
+    if a.ndim == 0 or a.shape[-1] != n:
+        raise ValueError(f"{name} must have shape (..., {n}), got {a.shape}")
+    return a
+
+
+def as_matrices(x, name):
+    """`x` as a finite float array of shape (..., m, n)."""
+    a = as_finite(x, name)
+    if a.ndim < 2:
+        raise ValueError(f"{name} must have shape (..., m, n), got {a.shape}")
+    return a
+
+
+def positive(x, name):
+    """A finite float > 0."""
+    a = as_finite(x, name)
+    if a.ndim != 0 or not a > 0:
+        raise ValueError(f"{name} must be a single number > 0, got {_show(a)}")
+    return float(a)
+
+
+def non_negative(x, name):
+    """A finite float >= 0."""
+    a = as_finite(x, name)
+    if a.ndim != 0 or not a >= 0:
+        raise ValueError(f"{name} must be a single number >= 0, got {_show(a)}")
+    return float(a)
+
+
+def count(x, name, minimum=0):
+    """An int >= minimum."""
+    if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or x < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {x!r}")
+    return int(x)
+
+
+def choice(x, name, options):
+    """One of `options`."""
+    if x not in options:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}, got {x!r}")
+    return x

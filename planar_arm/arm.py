@@ -1,0 +1,345 @@
+r"""A planar serial arm as an ordered chain of elementary transforms.
+
+The sheet's arm is the chain :math:`R(\alpha_1)\,T(l_1)\,R(\alpha_2)\,T(l_2)` with
+:math:`l_1 = 10` fixed and :math:`l_2 \in [5, 10]` a prismatic joint. Another planar
+arm is one line::
+
+    Arm(revolute("a1"), link(4), revolute("a2"), link(3), revolute("a3"), link(2))
+
+Every method is batched over leading axes: ``q`` of shape ``(..., n)`` gives results
+of shape ``(..., ...)``, so a grid of 40,000 configurations costs one call.
+Angles are radians throughout; :meth:`Arm.from_degrees` and :meth:`Arm.to_degrees`
+convert at the surface.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import transforms
+from ._validate import as_finite, as_vectors
+
+__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "PS05_ARM"]
+
+
+@dataclass(frozen=True)
+class Element:
+    """One factor of the chain: a revolute joint R(q), a prismatic joint T(q) or a fixed link T(length).
+
+    Attributes
+    ----------
+    kind : {"revolute", "prismatic", "link"}
+    name : str or None
+        The joint's name (``"a1"``); None for a fixed link.
+    length : float
+        The fixed link's length (0 for joints).
+    limits : tuple of float
+        ``(lower, upper)`` for a joint (radians or length units); ``(-inf, inf)`` means none.
+    label : str
+        How prose and sliders write the joint (``"α1"``).
+    """
+
+    kind: str
+    name: str | None = None
+    length: float = 0.0
+    limits: tuple = (-np.inf, np.inf)
+    label: str | None = None
+
+    @property
+    def is_joint(self):
+        return self.kind != "link"
+
+
+def _limits(limits, name):
+    lo, hi = as_finite(np.nan_to_num(np.asarray(limits, float), posinf=1e300, neginf=-1e300),
+                       f"limits of {name}")
+    if not lo < hi:
+        raise ValueError(f"limits of {name} must satisfy lower < upper, got ({lo}, {hi})")
+    return (-np.inf if lo <= -1e300 else float(lo), np.inf if hi >= 1e300 else float(hi))
+
+
+def revolute(name, limits=(-np.inf, np.inf), label=None):
+    """A revolute joint R(q) named `name`; `limits` in radians (default: none)."""
+    return Element("revolute", name, 0.0, _limits(limits, name), label or name)
+
+
+def prismatic(name, limits, label=None):
+    """A prismatic joint T(q) along the current x axis, with length `limits` (lower, upper).
+
+    The lower limit must be >= 0: the joint extends, it does not fold back.
+    """
+    lo, hi = _limits(limits, name)
+    if lo < 0 or not np.isfinite(hi):
+        raise ValueError(f"limits of {name} must be finite and >= 0, got ({lo}, {hi})")
+    return Element("prismatic", name, 0.0, (lo, hi), label or name)
+
+
+def link(length):
+    """A fixed link T(length) along the current x axis."""
+    length = float(as_finite(length, "length"))
+    if length <= 0:
+        raise ValueError(f"length must be > 0, got {length}")
+    return Element("link", None, length)
+
+
+class Arm:
+    """A planar serial chain of revolute joints, prismatic joints and fixed links.
+
+    Parameters
+    ----------
+    *elements : Element
+        The chain from the base outwards, as made by :func:`revolute`,
+        :func:`prismatic` and :func:`link`.
+    name : str, optional
+        A title for plots.
+
+    Attributes
+    ----------
+    elements : tuple of Element
+    joints : tuple of Element
+        The joints, in the order of the entries of ``q``.
+    n : int
+        Number of degrees of freedom (length of ``q``).
+    limits : ndarray, shape (n, 2)
+    revolute_mask : ndarray of bool, shape (n,)
+    reach : float
+        The largest distance from the base the end-effector can have.
+    """
+
+    def __init__(self, *elements, name="planar arm"):
+        if not elements or not all(isinstance(e, Element) for e in elements):
+            raise ValueError("an Arm needs at least one Element (revolute, prismatic or link)")
+        self.elements = tuple(elements)
+        self.joints = tuple(e for e in elements if e.is_joint)
+        if not self.joints:
+            raise ValueError("an Arm needs at least one joint")
+        names = [j.name for j in self.joints]
+        if len(set(names)) != len(names):
+            raise ValueError(f"joint names must be distinct, got {names}")
+        self.name = name
+        self.n = len(self.joints)
+        self.limits = np.array([j.limits for j in self.joints], dtype=float)
+        self.revolute_mask = np.array([j.kind == "revolute" for j in self.joints])
+        self.reach = sum(e.length for e in elements) + sum(
+            j.limits[1] for j in self.joints if j.kind == "prismatic")
+        # Which entry of q drives each element (-1 for fixed links).
+        index = iter(range(self.n))
+        self._q_index = np.array([next(index) if e.is_joint else -1 for e in elements])
+        self._rotates = np.array([e.kind == "revolute" for e in elements])
+        self._fixed_length = np.array([e.length for e in elements])
+        self._revolute_at = np.nonzero([e.kind == "revolute" for e in elements])[0]
+        self._prismatic_at = np.nonzero([e.kind == "prismatic" for e in elements])[0]
+
+    def __repr__(self):
+        parts = []
+        for e in self.elements:
+            if e.kind == "link":
+                parts.append(f"T({e.length:g})")
+            elif e.kind == "revolute":
+                parts.append(f"R({e.name})")
+            else:
+                parts.append(f"T({e.name} in [{e.limits[0]:g}, {e.limits[1]:g}])")
+        return "Arm(" + " ".join(parts) + ")"
+
+    # ---- units at the surface -------------------------------------------------
+    def from_degrees(self, q_deg):
+        """Joint vector(s) in radians from angles in degrees (lengths unchanged).
+
+        Parameters
+        ----------
+        q_deg : array_like, shape (..., n)
+
+        Examples
+        --------
+        >>> PS05_ARM.from_degrees([90, 0, 8]).round(6)
+        array([1.570796, 0.      , 8.      ])
+        """
+        q = as_vectors(q_deg, "q", self.n).copy()
+        q[..., self.revolute_mask] = np.radians(q[..., self.revolute_mask])
+        return q
+
+    def to_degrees(self, q):
+        """Joint vector(s) with the angles in degrees (lengths unchanged); the inverse of from_degrees."""
+        q = as_vectors(q, "q", self.n).copy()
+        q[..., self.revolute_mask] = np.degrees(q[..., self.revolute_mask])
+        return q
+
+    # ---- checks ------------------------------------------------------------------
+    def check(self, q, check_limits=True):
+        """`q` as a float array of shape (..., n); ValueError if it is malformed or outside the limits."""
+        q = as_vectors(q, "q", self.n)
+        if check_limits:
+            slack = 1e-9 * (1 + np.abs(self.limits))
+            low = q < self.limits[:, 0] - slack[:, 0]
+            high = q > self.limits[:, 1] + slack[:, 1]
+            if np.any(low | high):
+                i = int(np.nonzero(np.any((low | high).reshape(-1, self.n), axis=0))[0][0])
+                bad = q[..., i][(low | high)[..., i]].flat[0]
+                lo, hi = self.limits[i]
+                raise ValueError(f"{self.joints[i].name} = {bad:g} is outside its limits [{lo:g}, {hi:g}]")
+        return q
+
+    def clip(self, q):
+        """`q` with every joint clipped into its limits."""
+        return np.clip(q, self.limits[:, 0], self.limits[:, 1])
+
+    def at_limit(self, q, tol=1e-9):
+        """Boolean array (..., n): which joints sit on a limit."""
+        lo, hi = self.limits[:, 0], self.limits[:, 1]
+        return (np.abs(q - lo) <= tol * (1 + np.abs(lo))) | (np.abs(q - hi) <= tol * (1 + np.abs(hi)))
+
+    # ---- the chain -------------------------------------------------------------
+    def _values(self, q):
+        """Each element's value: its joint's q entry, or its fixed length. Shape (..., m)."""
+        return np.where(self._q_index >= 0, q[..., np.maximum(self._q_index, 0)], self._fixed_length)
+
+    def _chain(self, q):
+        """Heading after every element, (..., m), and every frame's origin, (..., m + 1, 2)."""
+        phi, x, y = self._headings_and_points(q)
+        points = np.zeros(q.shape[:-1] + (len(self.elements) + 1, 2))
+        points[..., 1:, 0], points[..., 1:, 1] = x, y
+        return phi, points
+
+    def _headings_and_points(self, q):
+        """φ_i (heading after element i) and the origin (x_i, y_i) after element i, each (..., m)."""
+        v = self._values(q)
+        phi = np.cumsum(v * self._rotates, axis=-1)
+        c, s = np.cos(phi), np.sin(phi)
+        step = v * ~self._rotates
+        return phi, np.cumsum(step * c, axis=-1), np.cumsum(step * s, axis=-1)
+
+    def elementary(self, q, check_limits=True):
+        r"""The chain's factors at `q`, e.g. :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+
+        Returns
+        -------
+        A : ndarray, shape (..., m, 3, 3)
+            ``A[..., i, :, :]`` is element i's homogeneous matrix.
+        """
+        q = self.check(q, check_limits)
+        v = self._values(q)
+        return np.where(self._rotates[:, None, None], transforms.rot(v), transforms.trans(v))
+
+    def frames(self, q, check_limits=True):
+        r"""Every frame in world coordinates: :math:`F_0 = I, F_k = A_1 \cdots A_k`.
+
+        This is the sheet's route, literally: the product of the homogeneous factors.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+
+        Returns
+        -------
+        F : ndarray, shape (..., m + 1, 3, 3)
+            ``F[..., -1, :2, 2]`` is the end-effector position K(q).
+
+        Examples
+        --------
+        >>> PS05_ARM.frames(deg(90, 0, 8))[-1].round(12) + 0.0
+        array([[ 0., -1.,  0.],
+               [ 1.,  0., 18.],
+               [ 0.,  0.,  1.]])
+        """
+        A = self.elementary(q, check_limits)
+        F = np.empty(A.shape[:-3] + (A.shape[-3] + 1, 3, 3))
+        F[..., 0, :, :] = np.eye(3)
+        for i in range(A.shape[-3]):
+            F[..., i + 1, :, :] = F[..., i, :, :] @ A[..., i, :, :]
+        return F
+
+    def points(self, q, check_limits=True):
+        """The origins of all frames F0…Fm (for drawing), shape (..., m + 1, 2)."""
+        return self._chain(self.check(q, check_limits))[1]
+
+    def position(self, q, check_limits=True):
+        r"""Forward kinematics :math:`K(q) = (x_e, y_e)`.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+
+        Returns
+        -------
+        p : ndarray, shape (..., 2)
+
+        Examples
+        --------
+        >>> PS05_ARM.position(deg(90, 0, 8)).round(12) + 0.0
+        array([ 0., 18.])
+        """
+        return self._chain(self.check(q, check_limits))[1][..., -1, :]
+
+    def pose(self, q, check_limits=True):
+        r"""Pose forward kinematics :math:`(x_e, y_e, \theta_e)`, θ the sum of the joint angles.
+
+        Prismatic joints and links do not turn the end-effector. θ is not wrapped.
+
+        Returns
+        -------
+        p : ndarray, shape (..., 3)
+
+        Examples
+        --------
+        >>> PS05_ARM.pose(deg(90, 0, 8)).round(6) + 0.0
+        array([ 0.      , 18.      ,  1.570796])
+        """
+        phi, points = self._chain(self.check(q, check_limits))
+        return np.concatenate([points[..., -1, :], phi[..., -1:]], axis=-1)
+
+    def jacobian(self, q, pose=False, check_limits=True):
+        r"""Jacobian :math:`J = \partial K / \partial q` (2×n), or of the pose (3×n) with ``pose=True``.
+
+        A revolute joint at :math:`p_i` moves the end-effector with velocity
+        :math:`\hat z \times (p_e - p_i) = (-(y_e - y_i),\; x_e - x_i)` and turns it at rate 1;
+        a prismatic joint moves it along its own axis :math:`(\cos\varphi_i, \sin\varphi_i)`
+        and does not turn it.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+        pose : bool
+            Add the row :math:`\partial\theta/\partial q`.
+
+        Returns
+        -------
+        J : ndarray, shape (..., 2, n) or (..., 3, n)
+
+        Examples
+        --------
+        >>> PS05_ARM.jacobian(deg(90, 0, 8)).round(12) + 0.0
+        array([[-18.,  -8.,   0.],
+               [  0.,   0.,   1.]])
+        """
+        return self._position_and_jacobian(self.check(q, check_limits), pose)[1]
+
+    def _position_and_jacobian(self, q, pose):
+        """K(q) (or the pose) and J in one pass, for the solvers; `q` already checked."""
+        phi, x, y = self._headings_and_points(q)
+        ex, ey = x[..., -1], y[..., -1]
+        J = np.zeros(q.shape[:-1] + (3 if pose else 2, self.n))
+        r, p = self._revolute_at, self._prismatic_at
+        # A revolute element does not translate, so the origin after it is its pivot.
+        J[..., 0, self.revolute_mask] = y[..., r] - ey[..., None]
+        J[..., 1, self.revolute_mask] = ex[..., None] - x[..., r]
+        J[..., 0, ~self.revolute_mask] = np.cos(phi[..., p])
+        J[..., 1, ~self.revolute_mask] = np.sin(phi[..., p])
+        if pose:
+            J[..., 2, self.revolute_mask] = 1.0
+            return np.stack([ex, ey, phi[..., -1]], axis=-1), J
+        return np.stack([ex, ey], axis=-1), J
+
+
+def _ps05_arm():
+    return Arm(revolute("a1", label="α1"), link(10.0), revolute("a2", label="α2"),
+               prismatic("l2", (5.0, 10.0), label="l2"), name="PS05 arm")
+
+
+#: The sheet's arm: R(α1) T(10) R(α2) T(l2), l2 ∈ [5, 10].
+PS05_ARM = _ps05_arm()
+
+deg = transforms.deg

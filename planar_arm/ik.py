@@ -1,0 +1,496 @@
+r"""Numerical inverse kinematics: Newton's method and gradient descent, one loop for both.
+
+Both iterate :math:`q_{k+1} = q_k + \alpha\,\Delta q_k` with the error
+:math:`e_k = t - K(q_k)` and
+
+* Newton:            :math:`\Delta q = J(q_k)^{+} e_k` (or :math:`J^{-1} e_k` when J is square),
+* gradient descent:  :math:`\Delta q = J(q_k)^T e_k = -\nabla E(q_k)`, with
+  :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2`.
+
+A target of length 2 is a position (x, y); of length 3 a full pose (x, y, θ), whose
+angle error is wrapped to (−π, π]. The loop owns stopping, joint limits, divergence
+and the history; each method is a one-line step function. Not converging is a result
+(``success=False`` and a status), never an exception.
+
+The loop is vectorised over starts: :func:`solve_batch` runs thousands of starts
+at once (basin-of-attraction maps); :func:`newton` and :func:`gradient_descent`
+are the single-start views with the whole history.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import pinv
+from ._validate import as_finite, as_vectors, choice, count, positive
+from .transforms import wrap_angle
+
+__all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch",
+           "newton_step", "gradient_step", "error", "error_function", "gradient",
+           "wrap_angle", "METHODS", "INVERSES", "LIMITS", "STATUSES"]
+
+METHODS = ("newton", "gradient")
+INVERSES = ("right", "svd", "damped", "inv")
+LIMITS = ("clip", "ignore")
+#: Every status a run can end with.
+STATUSES = ("converged", "diverged", "max_iter", "out_of_reach", "limit", "stalled", "singular")
+
+_DIVERGED = 1e6       # ‖e‖ above (1 + ‖e0‖) times this, or |q| above it, counts as divergence
+_STALL = 1e-12        # an applied step below this (relative to 1 + |q|) means the run stalled
+
+
+def error(target, x):
+    r"""The error :math:`e = t - K(q)`; for a pose the angle part is wrapped to (−π, π].
+
+    Parameters
+    ----------
+    target : array_like, shape (..., m)
+    x : array_like, shape (..., m)
+        K(q): a position (m = 2) or a pose (m = 3).
+    """
+    e = np.asarray(target, float) - np.asarray(x, float)
+    if e.shape[-1] == 3:
+        e = e.copy()
+        e[..., 2] = wrap_angle(e[..., 2])
+    return e
+
+
+def error_function(arm, target, q):
+    r"""The IK objective :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2`.
+
+    Parameters
+    ----------
+    arm : Arm
+    target : array_like, shape (2,) or (3,)
+    q : array_like, shape (..., n)
+
+    Returns
+    -------
+    E : ndarray, shape (...)
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> error_function(PS05_ARM, [5, 10], deg(90, 0, 8)).round(9)
+    np.float64(44.5)
+    """
+    t = _target(arm, target)
+    q = arm.check(q, check_limits=False)
+    x, _ = arm._position_and_jacobian(q, pose=t.size == 3)
+    e = error(t, x)
+    return 0.5 * np.sum(e * e, axis=-1)
+
+
+def gradient(arm, target, q):
+    r"""The gradient :math:`\nabla E(q) = -J(q)^T\,(t - K(q))` (chain rule), shape (..., n).
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> gradient(PS05_ARM, [5, 10], deg(90, 0, 8)).round(9) + 0.0
+    array([90., 40.,  8.])
+    """
+    t = _target(arm, target)
+    q = arm.check(q, check_limits=False)
+    x, J = arm._position_and_jacobian(q, pose=t.size == 3)
+    return -gradient_step(J, error(t, x))
+
+
+def newton_step(J, e, inverse="right", damping=0.1):
+    r"""Newton's step :math:`\Delta q = J^{+} e` (``inverse`` picks the pseudo-inverse).
+
+    Parameters
+    ----------
+    J : ndarray, shape (..., m, n)
+    e : ndarray, shape (..., m)
+    inverse : {"right", "svd", "damped", "inv"}
+    damping : float
+        λ for ``inverse="damped"``.
+
+    Returns
+    -------
+    dq : ndarray, shape (..., n)
+    """
+    if inverse == "right":
+        J_pinv = pinv._right_unchecked(J)
+    elif inverse == "inv":
+        J_pinv = np.linalg.inv(J)
+    elif inverse == "svd":
+        J_pinv = pinv.svd(J).pinv
+    else:
+        J_pinv = pinv._damped_unchecked(J, damping)
+    return (J_pinv @ e[..., None])[..., 0]
+
+
+def gradient_step(J, e):
+    r"""Gradient descent's step :math:`\Delta q = J^T e = -\nabla E(q)`, shape (..., n)."""
+    return (np.swapaxes(J, -1, -2) @ e[..., None])[..., 0]
+
+
+@dataclass(frozen=True)
+class IKResult:
+    r"""The outcome of an IK run, with its whole history. One type for every solver.
+
+    For :func:`solve_batch` the scalar fields are arrays over the starts' shape
+    ``(...)`` and the history fields are None (unless asked for).
+
+    Attributes
+    ----------
+    q : ndarray, shape (n,)
+        The last iterate (radians and lengths).
+    success : bool
+        True when ‖e‖ < tol.
+    status : str
+        One of :data:`STATUSES`: ``"converged"``, ``"diverged"``, ``"max_iter"``,
+        ``"out_of_reach"``, ``"limit"`` (stuck on a joint limit), ``"stalled"``, ``"singular"``.
+    message : str
+        The status as a sentence, with the numbers.
+    nit : int
+        Steps taken; the history has ``nit + 1`` entries.
+    qs : ndarray, shape (nit + 1, n)
+        Every iterate; ``qs[0]`` is the start.
+    positions : ndarray, shape (nit + 1, m)
+        :math:`K(q_k)`: positions (m = 2), or poses (m = 3) for a pose target.
+    errors : ndarray, shape (nit + 1,)
+        :math:`\lVert t - K(q_k) \rVert`.
+    dqs : ndarray, shape (nit + 1, n)
+        The step :math:`\Delta q_k` computed at :math:`q_k`, before α and before any
+        clipping (radians and lengths, as on the sheet); NaN where none was computed
+        (after the last iterate).
+    method, inverse : str
+    alpha, tol : float
+    target : ndarray, shape (m,)
+    """
+
+    q: np.ndarray
+    success: bool
+    status: str
+    message: str
+    nit: int
+    qs: np.ndarray | None
+    positions: np.ndarray | None
+    errors: np.ndarray | None
+    dqs: np.ndarray | None
+    method: str
+    inverse: str | None
+    alpha: float
+    tol: float
+    target: np.ndarray
+    limits: str = "clip"
+    extra: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def error(self):
+        """‖t − K(q)‖ at the last iterate."""
+        return self.errors[-1] if self.errors is not None else self.extra["error"]
+
+    @property
+    def pose(self):
+        """True for a full-pose (x, y, θ) target."""
+        return self.target.shape[-1] == 3
+
+
+def _target(arm, target):
+    t = as_finite(target, "target")
+    if t.shape not in ((2,), (3,)):
+        raise ValueError(f"target must be (x, y) or (x, y, θ), shape (2,) or (3,), got {t.shape}")
+    return t
+
+
+def _options(arm, t, method, alpha, tol, max_iter, inverse, damping, limits):
+    choice(method, "method", METHODS)
+    choice(limits, "limits", LIMITS)
+    alpha = positive(alpha, "alpha")
+    tol = positive(tol, "tol")
+    max_iter = count(max_iter, "max_iter")
+    if method == "newton":
+        m = t.size
+        if inverse is None:
+            inverse = "inv" if m == arm.n else "right"
+        choice(inverse, "inverse", INVERSES)
+        if inverse == "inv" and m != arm.n:
+            raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
+                             f"use 'right', 'svd' or 'damped'")
+        if inverse == "right" and m > arm.n:
+            raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
+        damping = positive(damping, "damping")
+    else:
+        inverse = None
+    return alpha, tol, max_iter, inverse, damping
+
+
+def _singular(J, inverse):
+    """Rows whose Jacobian the chosen inverse cannot invert, shape (B,)."""
+    if inverse == "inv":
+        n = J.shape[-1]
+        return np.abs(np.linalg.det(J)) <= pinv.RANK_TOL * np.linalg.norm(J, axis=(-2, -1)) ** n
+    if inverse == "right":
+        G = J @ np.swapaxes(J, -1, -2)
+        m = G.shape[-1]
+        return np.abs(np.linalg.det(G)) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** m
+    return np.zeros(J.shape[:-2], bool)
+
+
+def _blocked(arm, q, dq):
+    """Joints sitting on a limit whose step points outwards, shape (B, n)."""
+    lo, hi = arm.limits[:, 0], arm.limits[:, 1]
+    return ((q <= lo + 1e-9 * (1 + np.abs(lo))) & (dq < 0)) | ((q >= hi - 1e-9 * (1 + np.abs(hi))) & (dq > 0))
+
+
+def _aim(arm, t):
+    """Where Newton aims: t itself, or for a position beyond the reach the closest point of the reach disc."""
+    r = np.hypot(t[0], t[1])
+    if r <= arm.reach:
+        return t
+    aim = t.copy()
+    aim[:2] *= arm.reach * (1 - 1e-9) / r
+    return aim
+
+
+_CODE = {s: i for i, s in enumerate(STATUSES)}
+
+
+def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, history):
+    """The one loop, over B starts at once; only the runs still going are computed.
+
+    Parameters are checked by the callers; q0 has shape (B, n). Returns the final
+    ``q``, status ``code``, ``nit`` and ``error`` (arrays over B), and the history
+    (arrays (B, K + 1, ...)) when asked.
+    """
+    pose = t.size == 3
+    B, n = q0.shape
+    q = q0.copy()
+    code = np.full(B, -1)
+    nit = np.zeros(B, int)
+    err_all = np.zeros(B)
+    aim = _aim(arm, t) if method == "newton" else t
+    clip = limits == "clip"
+    wrap = arm.revolute_mask & np.all(np.isinf(arm.limits), axis=1)
+    if history:
+        x_all, dq_all = np.zeros((B, t.size)), np.zeros((B, n))
+        hist = {"qs": [], "positions": [], "errors": [], "dqs": []}
+    idx = np.arange(B)
+    with np.errstate(all="ignore"):
+        for k in range(max_iter + 1):
+            qa = q[idx]
+            x, J = arm._position_and_jacobian(qa, pose)
+            e = error(t, x)
+            err = np.sqrt(np.einsum("ij,ij->i", e, e))
+            if k == 0:
+                bound = _DIVERGED * (1 + err)
+            done = np.where(err < tol, _CODE["converged"], -1)
+            done[~(err <= bound[idx]) | ~(np.max(np.abs(qa), -1) <= _DIVERGED)] = _CODE["diverged"]
+            if k == max_iter:
+                done[done < 0] = _CODE["max_iter"]
+            if method == "newton":
+                done[(done < 0) & _singular(J, inverse)] = _CODE["singular"]
+            go = done < 0
+            dq = np.full_like(qa, np.nan)
+            if go.any():
+                every = go.all()
+                qg, Jg = (qa, J) if every else (qa[go], J[go])
+                if method == "newton":
+                    eg = error(aim, x if every else x[go]) if aim is not t else (e if every else e[go])
+                    dqg = newton_step(Jg, eg, inverse, damping)
+                    if clip:
+                        # Active set: joints on a limit that the step pushes outwards are frozen,
+                        # and the step is solved again with the other joints alone.
+                        blocked = _blocked(arm, qg, dqg)
+                        rows = blocked.any(-1)
+                        if rows.any():
+                            free = ~blocked[rows][:, None, :]
+                            dqg[rows] = newton_step(Jg[rows] * free, eg[rows], "svd")
+                else:
+                    dqg = gradient_step(Jg, e if every else e[go])
+                dq[go] = dqg
+            err_all[idx] = err
+            if history:
+                x_all[idx], dq_all[:], dq_all[idx] = x, np.nan, dq
+                for key, v in zip(hist, (q, x_all, err_all, dq_all)):
+                    hist[key].append(v.copy())
+            code[idx[~go]] = done[~go]
+            if not go.any():
+                break
+            q_new = qg + alpha * dqg
+            if clip:
+                q_new = arm.clip(q_new)
+            stalled = np.max(np.abs(q_new - qg) / (1 + np.abs(qg)), -1) < _STALL
+            # Angles without limits are kept in (−π, π] so the printed degrees stay readable.
+            q_new[:, wrap] = wrap_angle(q_new[:, wrap])
+            gi = idx[go]
+            code[gi[stalled]] = _CODE["stalled"]
+            idx = gi[~stalled]
+            q[idx] = q_new[~stalled]
+            nit[idx] += 1
+            if idx.size == 0:
+                break
+    # Name why the runs that ended without converging stopped, where a better reason is known.
+    ended = (code == _CODE["stalled"]) | (code == _CODE["max_iter"])
+    if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
+        code[ended] = _CODE["out_of_reach"]
+    elif clip:
+        code[(code == _CODE["stalled"]) & np.any(arm.at_limit(q), -1)] = _CODE["limit"]
+    final = {"q": q, "code": code, "nit": nit, "error": err_all}
+    if history:
+        hist = {key: np.stack(v, axis=1) for key, v in hist.items()}
+    return final, (hist if history else {key: None for key in ("qs", "positions", "errors", "dqs")})
+
+
+def _message(arm, status, nit, err, tol, q, max_iter, t):
+    if status == "converged":
+        return f"converged in {nit} iterations (‖e‖ = {err:.2g} < tol {tol:g})"
+    if status == "diverged":
+        return (f"diverged after {nit} iterations: the error grew without bound — "
+                "try a smaller step size α")
+    if status == "max_iter":
+        return f"iteration cap reached: {max_iter} iterations, ‖e‖ = {err:.3g} is still above tol {tol:g}"
+    if status == "out_of_reach":
+        r = np.hypot(t[0], t[1])
+        return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
+                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
+    if status == "limit":
+        names = ", ".join(f"{j.name} = {qi:g}" for j, qi, hit in zip(arm.joints, q, arm.at_limit(q)) if hit)
+        return (f"stuck at a joint limit ({names}): the step points outside the limits; "
+                f"‖e‖ = {err:.3g} after {nit} iterations")
+    if status == "singular":
+        return (f"singular Jacobian after {nit} iterations: its inverse does not exist here — "
+                "use inverse='svd' or 'damped'")
+    return f"stalled after {nit} iterations: ‖e‖ = {err:.3g} stopped decreasing (a local minimum of E)"
+
+
+def _defaults(method, alpha, max_iter):
+    """The step size and iteration cap a method uses when none is given."""
+    alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
+    return alpha, (500 if max_iter is None else max_iter)
+
+
+def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
+          inverse=None, damping=0.1, limits="clip"):
+    r"""Solve IK from one start, keeping the whole history.
+
+    Parameters
+    ----------
+    arm : Arm
+    target : array_like, shape (2,) or (3,)
+        (x, y), or (x, y, θ) with θ in radians.
+    q0 : array_like, shape (n,)
+        The start (radians and lengths). Must lie within the limits unless ``limits="ignore"``.
+    method : {"newton", "gradient"}
+    alpha : float, optional
+        Step size α > 0. Default 1 for Newton (the full step), 0.01 for gradient descent (the sheet's).
+    tol : float, default 1e-6
+        Converged when ‖t − K(q)‖ < tol.
+    max_iter : int, optional
+        At most this many steps (history of at most max_iter + 1 entries).
+        Default 500.
+    inverse : {"right", "svd", "damped", "inv"}, optional
+        Newton's inverse; default "inv" for a square Jacobian, else "right".
+    damping : float, default 0.1
+        λ for ``inverse="damped"``.
+    limits : {"clip", "ignore"}
+        "clip" keeps every joint in its limits after each step (l2 in [5, 10]);
+        "ignore" lets plain Newton go where it wants.
+
+    Returns
+    -------
+    IKResult
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> r = solve(PS05_ARM, [5, 10], deg(90, 0, 8), limits="ignore")
+    >>> r.success, round(float(r.q[2]), 2)
+    (True, 1.18)
+    """
+    t = _target(arm, target)
+    alpha, max_iter = _defaults(method, alpha, max_iter)
+    alpha, tol, max_iter, inverse, damping = _options(arm, t, method, alpha, tol, max_iter,
+                                                      inverse, damping, limits)
+    q0 = arm.check(as_vectors(q0, "q0", arm.n), check_limits=limits == "clip")
+    if q0.ndim != 1:
+        raise ValueError(f"q0 must have shape ({arm.n},) — use solve_batch for many starts, got {q0.shape}")
+    final, hist = _loop(arm, t, q0[None], method, alpha, tol, max_iter, inverse, damping, limits, True)
+    status = STATUSES[final["code"][0]]
+    nit = int(final["nit"][0])
+    h = {key: v[0, : nit + 1] for key, v in hist.items()}
+    q = final["q"][0]
+    return IKResult(q=q, success=status == "converged", status=status,
+                    message=_message(arm, status, nit, h["errors"][-1], tol, q, max_iter, t),
+                    nit=nit, method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
+                    limits=limits, **h)
+
+
+def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, damping=0.1,
+           limits="clip"):
+    r"""Newton's method: :math:`q_{k+1} = q_k + \alpha\,J(q_k)^{+}\,[t - K(q_k)]`.
+
+    See :func:`solve` for the parameters.
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> r = newton(PS05_ARM, [5, 10], deg(90, 0, 8))
+    >>> r.status, np.round(PS05_ARM.position(r.q), 6) + 0.0
+    ('converged', array([ 5., 10.]))
+    """
+    return solve(arm, target, q0, "newton", alpha, tol, max_iter, inverse, damping, limits)
+
+
+def gradient_descent(arm, target, q0, alpha=0.01, tol=1e-6, max_iter=500, limits="clip"):
+    r"""Gradient descent on E: :math:`q_{k+1} = q_k + \alpha\,J(q_k)^T\,[t - K(q_k)]`.
+
+    See :func:`solve` for the parameters.
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> r = gradient_descent(PS05_ARM, [5, 10], deg(90, 0, 8))
+    >>> r.success
+    True
+    """
+    return solve(arm, target, q0, "gradient", alpha, tol, max_iter, None, 0.1, limits)
+
+
+def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_iter=None,
+                inverse=None, damping=0.1, limits="clip", history=False):
+    r"""Solve IK from many starts at once, vectorised (for basin-of-attraction maps).
+
+    Parameters
+    ----------
+    q0s : array_like, shape (..., n)
+        The starts.
+    history : bool, default False
+        Keep the per-iterate arrays (shape (..., K + 1, ·), runs that stopped early
+        repeat their last value). Off by default: 40,000 starts × 100 iterations is large.
+    Others
+        As for :func:`solve`.
+
+    Returns
+    -------
+    IKResult
+        ``q`` (..., n), ``success`` (...), ``status`` (...) of str, ``nit`` (...),
+        ``extra["error"]`` (...) the final ‖e‖, ``message`` a summary of the counts.
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM
+    >>> starts = PS05_ARM.from_degrees([[90, 0, 8], [0, 90, 5], [-120, 45, 10]])
+    >>> solve_batch(PS05_ARM, [5, 10], starts).success
+    array([ True,  True,  True])
+    """
+    t = _target(arm, target)
+    alpha, max_iter = _defaults(method, alpha, max_iter)
+    alpha, tol, max_iter, inverse, damping = _options(arm, t, method, alpha, tol, max_iter,
+                                                      inverse, damping, limits)
+    q0s = arm.check(as_vectors(q0s, "q0s", arm.n), check_limits=limits == "clip")
+    shape = q0s.shape[:-1]
+    final, hist = _loop(arm, t, q0s.reshape(-1, arm.n), method, alpha, tol, max_iter, inverse,
+                        damping, limits, history)
+    status = np.array(STATUSES)[final["code"]].reshape(shape)
+    counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
+    h = {key: (None if v is None else v.reshape(shape + v.shape[1:])) for key, v in hist.items()}
+    return IKResult(q=final["q"].reshape(shape + (arm.n,)), success=status == "converged",
+                    status=status, message=", ".join(f"{v} {k}" for k, v in counts.items()),
+                    nit=final["nit"].reshape(shape), method=method, inverse=inverse, alpha=alpha,
+                    tol=tol, target=t, limits=limits, extra={"error": final["error"].reshape(shape)},
+                    **h)

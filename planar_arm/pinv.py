@@ -1,0 +1,236 @@
+r"""Pseudo-inverses of a Jacobian, and when each one applies.
+
+For :math:`A` of shape m×n (here :math:`J = DK`, 2×3):
+
+=========  =====================================  ==========================================
+method     formula                                applies when
+=========  =====================================  ==========================================
+left       :math:`(A^TA)^{-1}A^T`                 rank n (independent columns; needs m ≥ n);
+                                                  then :math:`A^+A = I_n`
+right      :math:`A^T(AA^T)^{-1}`                 rank m (independent rows; needs m ≤ n);
+                                                  then :math:`AA^+ = I_m`
+svd        :math:`V\,W^+U^T`                      always (small singular values cut off)
+damped     :math:`A^T(AA^T + \lambda^2 I)^{-1}`   always for λ > 0; biased, but bounded
+                                                  near singularities
+inverse    :math:`A^{-1}`                         square and non-singular
+=========  =====================================  ==========================================
+
+All functions take stacks of matrices, shape (..., m, n).
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ._validate import as_matrices, non_negative, positive
+
+__all__ = ["left", "right", "svd", "damped", "inverse", "SVD", "RANK_TOL"]
+
+#: Relative size below which a singular value counts as zero (rank tests and the SVD cut-off).
+RANK_TOL = 1e-10
+
+
+def _rank_deficient(A, k):
+    """True where the stacked matrices have fewer than k singular values above the tolerance."""
+    s = np.linalg.svd(A, compute_uv=False)
+    return s[..., k - 1] <= RANK_TOL * np.maximum(s[..., 0], np.finfo(float).tiny)
+
+
+def left(A):
+    r"""Left pseudo-inverse :math:`A^+ = (A^TA)^{-1}A^T`, so that :math:`A^+A = I`.
+
+    Applies when the columns of A are linearly independent (rank n, so m ≥ n).
+
+    Parameters
+    ----------
+    A : array_like, shape (..., m, n)
+
+    Returns
+    -------
+    A_pinv : ndarray, shape (..., n, m)
+
+    Raises
+    ------
+    ValueError
+        If m < n or the columns are dependent; the message says which method applies.
+
+    Examples
+    --------
+    >>> left([[1.0], [1.0]])
+    array([[0.5, 0.5]])
+    """
+    A = as_matrices(A, "A")
+    m, n = A.shape[-2:]
+    if m < n:
+        raise ValueError(f"left pseudo-inverse needs m >= n (a tall matrix), A is {m}×{n}: "
+                         "its columns cannot be independent — use the right pseudo-inverse")
+    if np.any(_rank_deficient(A, n)):
+        raise ValueError(f"left pseudo-inverse needs linearly independent columns, "
+                         f"but A ({m}×{n}) has rank < {n}: AᵀA is singular — use svd or damped")
+    At = np.swapaxes(A, -1, -2)
+    return np.linalg.solve(At @ A, At)
+
+
+def right(A):
+    r"""Right pseudo-inverse :math:`A^+ = A^T(AA^T)^{-1}`, so that :math:`AA^+ = I`.
+
+    Applies when the rows of A are linearly independent (rank m, so m ≤ n): the
+    case of the sheet's 2×3 Jacobian, whose columns 2–3 have the minor −l2 ≠ 0.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., m, n)
+
+    Returns
+    -------
+    A_pinv : ndarray, shape (..., n, m)
+
+    Raises
+    ------
+    ValueError
+        If m > n or the rows are dependent; the message says which method applies.
+
+    Examples
+    --------
+    >>> right([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]).round(6) + 0.0
+    array([[-0.046392,  0.      ],
+           [-0.020619,  0.      ],
+           [ 0.      ,  1.      ]])
+    """
+    A = as_matrices(A, "A")
+    m, n = A.shape[-2:]
+    if m > n:
+        raise ValueError(f"right pseudo-inverse needs m <= n (a wide matrix), A is {m}×{n}: "
+                         "its rows cannot be independent — use the left pseudo-inverse")
+    if np.any(_rank_deficient(A, m)):
+        raise ValueError(f"right pseudo-inverse needs linearly independent rows, "
+                         f"but A ({m}×{n}) has rank < {m}: AAᵀ is singular — use svd or damped")
+    return _right_unchecked(A)
+
+
+def _right_unchecked(A):
+    """Aᵀ(AAᵀ)⁻¹ without the rank test (the solvers test the Gram determinant themselves)."""
+    At = np.swapaxes(A, -1, -2)
+    return np.swapaxes(np.linalg.solve(A @ At, A), -1, -2)
+
+
+class SVD(NamedTuple):
+    r"""The SVD route :math:`A^+ = V W^+ U^T` with its factors.
+
+    Attributes
+    ----------
+    pinv : ndarray, shape (..., n, m)
+        :math:`A^+`.
+    U : ndarray, shape (..., m, m)
+    S : ndarray, shape (..., min(m, n))
+        The singular values, largest first (the diagonal of W).
+    Vt : ndarray, shape (..., n, n)
+        :math:`V^T`; its last n − rank rows span the null space of A.
+    rank : ndarray of int, shape (...)
+        Singular values kept (above ``cutoff`` · σ_max).
+    """
+
+    pinv: np.ndarray
+    U: np.ndarray
+    S: np.ndarray
+    Vt: np.ndarray
+    rank: np.ndarray
+
+    @property
+    def W(self):
+        """The m×n matrix with S on its diagonal, as the sheet writes it."""
+        m, n = self.U.shape[-1], self.Vt.shape[-1]
+        W = np.zeros(self.S.shape[:-1] + (m, n))
+        k = self.S.shape[-1]
+        W[..., np.arange(k), np.arange(k)] = self.S
+        return W
+
+
+def svd(A, cutoff=RANK_TOL):
+    r"""Pseudo-inverse by singular value decomposition, :math:`A = U W V^T \Rightarrow A^+ = V W^+ U^T`.
+
+    :math:`W^+` is W transposed with every singular value σ > cutoff·σ_max replaced by
+    1/σ and the rest by 0. Applies to every matrix, singular or not.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., m, n)
+    cutoff : float, default 1e-10
+        Relative threshold below which singular values count as zero.
+
+    Returns
+    -------
+    SVD
+        ``pinv`` and the factors ``U``, ``S``, ``Vt`` (full, square U and V).
+
+    Examples
+    --------
+    >>> r = svd([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]])
+    >>> r.S.round(3)
+    array([19.698,  1.   ])
+    >>> r.pinv.round(5) + 0.0
+    array([[-0.04639,  0.     ],
+           [-0.02062,  0.     ],
+           [ 0.     ,  1.     ]])
+    """
+    A = as_matrices(A, "A")
+    cutoff = non_negative(cutoff, "cutoff")
+    U, S, Vt = np.linalg.svd(A, full_matrices=True)
+    keep = S > cutoff * S[..., :1]
+    S_inv = np.divide(1.0, S, out=np.zeros_like(S), where=keep)
+    k = S.shape[-1]
+    pinv = np.swapaxes(Vt[..., :k, :], -1, -2) @ (S_inv[..., :, None] * np.swapaxes(U[..., :, :k], -1, -2))
+    return SVD(pinv, U, S, Vt, keep.sum(axis=-1))
+
+
+def damped(A, damping=0.1):
+    r"""Damped least squares :math:`A^T(AA^T + \lambda^2 I)^{-1}` (Levenberg–Marquardt step).
+
+    Defined for every A when λ > 0. It trades a little accuracy for bounded steps
+    near singular configurations: each singular value σ is inverted as
+    :math:`\sigma / (\sigma^2 + \lambda^2)` instead of :math:`1/\sigma`.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., m, n)
+    damping : float, default 0.1
+        λ > 0.
+
+    Returns
+    -------
+    A_pinv : ndarray, shape (..., n, m)
+
+    Examples
+    --------
+    >>> damped([[2.0, 0.0]], damping=1.0)
+    array([[0.4],
+           [0. ]])
+    """
+    A = as_matrices(A, "A")
+    lam = positive(damping, "damping")
+    return _damped_unchecked(A, lam)
+
+
+def _damped_unchecked(A, lam):
+    At = np.swapaxes(A, -1, -2)
+    m = A.shape[-2]
+    return np.swapaxes(np.linalg.solve(A @ At + lam**2 * np.eye(m), A), -1, -2)
+
+
+def inverse(A):
+    r"""The plain inverse :math:`A^{-1}` of a square, non-singular matrix (the full-pose Jacobian).
+
+    Examples
+    --------
+    >>> inverse([[2.0, 0.0], [0.0, 4.0]])
+    array([[0.5 , 0.  ],
+           [0.  , 0.25]])
+    """
+    A = as_matrices(A, "A")
+    m, n = A.shape[-2:]
+    if m != n:
+        raise ValueError(f"inverse needs a square matrix, A is {m}×{n}: use "
+                         + ("right" if m < n else "left") + " (or svd)")
+    if np.any(_rank_deficient(A, n)):
+        raise ValueError(f"inverse: A ({m}×{n}) is singular — use svd or damped")
+    return np.linalg.inv(A)
