@@ -97,8 +97,8 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
     --------
     >>> fam = position_family([5, 10], l2=[8.0])
     >>> np.degrees(fam.q[:, 0, :2]).round(3)
-    array([[ 25.212,  71.281],
-           [ 98.095, -71.281]])
+    array([[  19.491,  104.108],
+           [ 107.379, -104.108]])
     """
     t = as_vectors(target, "target", 2)
     if t.ndim != 1:
@@ -139,9 +139,15 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
 
     Examples
     --------
-    >>> np.degrees(pose_solutions([5, 10, np.radians(45)])[:, :2]).round(3)
-    array([[  95.791,  -50.791],
-           [  -5.791,   50.791]])
+    The pose of q = (30°, 60°, 8) has one solution within l2 ∈ [5, 10] (the other root
+    of the quadratic, l2 ≈ 18, is too long), and (5, 10) at θ = 45° has none:
+
+    >>> from planar_arm import PS05_ARM, deg
+    >>> q = pose_solutions(PS05_ARM.pose(deg(30, 60, 8)))
+    >>> np.degrees(q[:, :2]).round(6) + 0.0, q[:, 2].round(6)
+    (array([[30., 60.]]), array([8.]))
+    >>> pose_solutions([5, 10, np.radians(45)]).shape
+    (0, 3)
     """
     t = as_vectors(target, "target", 3)
     if t.ndim != 1:
