@@ -6,7 +6,7 @@ VENV   ?= .venv
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 
-.PHONY: lab test test-unit test-notebooks bench clean
+.PHONY: lab test test-unit notebooks bench clean
 
 $(STAMP): requirements.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -24,6 +24,10 @@ test: $(STAMP)
 
 test-unit: $(STAMP)
 	$(BIN)/python -m pytest tests planar_arm --doctest-modules
+
+# Re-execute the notebooks and store them stripped except the checked cells' text.
+notebooks: $(STAMP)
+	$(BIN)/python tools/refresh_notebooks.py
 
 bench: $(STAMP)
 	$(BIN)/python bench/ik_speed.py

@@ -176,7 +176,7 @@ def svd(A, cutoff=RANK_TOL):
     A = as_matrices(A, "A")
     cutoff = non_negative(cutoff, "cutoff")
     U, S, Vt = np.linalg.svd(A, full_matrices=True)
-    keep = S > cutoff * S[..., :1]
+    keep = S > np.maximum(cutoff * S[..., :1], np.finfo(float).tiny)
     S_inv = np.divide(1.0, S, out=np.zeros_like(S), where=keep)
     k = S.shape[-1]
     pinv = np.swapaxes(Vt[..., :k, :], -1, -2) @ (S_inv[..., :, None] * np.swapaxes(U[..., :, :k], -1, -2))

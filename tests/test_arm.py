@@ -1,0 +1,141 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from planar_arm import PS05_ARM, Arm, closed_form, deg, link, prismatic, revolute
+from planar_arm.transforms import rot, trans
+
+from conftest import random_q
+
+ARM = PS05_ARM
+
+
+def central_differences(f, q, h=1e-6):
+    cols = []
+    for i in range(q.shape[-1]):
+        dq = np.zeros_like(q)
+        dq[..., i] = h
+        cols.append((f(q + dq) - f(q - dq)) / (2 * h))
+    return np.stack(cols, axis=-1)
+
+
+def test_sheet_start_points_straight_up():
+    assert_allclose(ARM.position(deg(90, 0, 8)), [0, 18], atol=1e-12)
+    assert_allclose(ARM.pose(deg(90, 0, 8)), [0, 18, np.pi / 2], atol=1e-12)
+
+
+def test_position_equals_the_transform_product_and_the_closed_form(rng):
+    q = random_q(rng, 200)
+    a1, a2, l2 = q.T
+    product = rot(a1) @ trans(10.0) @ rot(a2) @ trans(l2) @ np.array([0, 0, 1.0])
+    assert_allclose(ARM.position(q), product[:, :2], atol=1e-12)
+    assert_allclose(ARM.position(q), closed_form.position(q), atol=1e-12)
+    assert_allclose(ARM.frames(q)[:, -1, :2, 2], closed_form.position(q), atol=1e-12)
+
+
+def test_frames_are_the_cumulative_product_of_the_elementary_transforms(rng):
+    q = random_q(rng, 5)
+    A, F = ARM.elementary(q), ARM.frames(q)
+    assert A.shape == (5, 4, 3, 3) and F.shape == (5, 5, 3, 3)
+    assert_allclose(F[:, 0], np.broadcast_to(np.eye(3), (5, 3, 3)))
+    for k in range(4):
+        assert_allclose(F[:, k + 1], F[:, k] @ A[:, k], atol=1e-12)
+    assert_allclose(ARM.points(q), F[:, :, :2, 2], atol=1e-12)
+    # The end frame turns by α1 + α2: prismatic joints and links do not rotate.
+    theta = np.arctan2(F[:, -1, 1, 0], F[:, -1, 0, 0])
+    assert_allclose(np.cos(theta - q[:, 0] - q[:, 1]), 1.0)
+
+
+def test_jacobian_matches_central_differences_and_the_sheet(rng):
+    q = random_q(rng, 100)
+    assert_allclose(ARM.jacobian(q), central_differences(ARM.position, q), atol=1e-6)
+    assert_allclose(ARM.jacobian(q, pose=True), central_differences(ARM.pose, q), atol=1e-6)
+    assert_allclose(ARM.jacobian(q), closed_form.jacobian(q), atol=1e-12)
+
+
+def test_jacobian_at_the_sheet_start():
+    assert_allclose(ARM.jacobian(deg(90, 0, 8)), [[-18, -8, 0], [0, 0, 1]], atol=1e-12)
+    assert_allclose(ARM.jacobian(deg(90, 0, 8), pose=True), [[-18, -8, 0], [0, 0, 1], [1, 1, 0]],
+                    atol=1e-12)
+
+
+def test_position_jacobian_always_has_rank_two(rng):
+    q = random_q(rng, 500)
+    J = ARM.jacobian(q)
+    # the minor of columns 2–3 is −l2
+    assert_allclose(np.linalg.det(J[:, :, 1:]), -q[:, 2], atol=1e-9)
+
+
+def test_pose_jacobian_determinant_is_ten_cos_a2(rng):
+    q = random_q(rng, 200)
+    assert_allclose(np.linalg.det(ARM.jacobian(q, pose=True)), 10 * np.cos(q[:, 1]), atol=1e-9)
+    assert_allclose(closed_form.pose_jacobian_det(q), 10 * np.cos(q[:, 1]))
+
+
+def test_batched_over_any_leading_shape(rng):
+    q = random_q(rng, 24).reshape(2, 3, 4, 3)
+    assert ARM.position(q).shape == (2, 3, 4, 2)
+    assert ARM.jacobian(q, pose=True).shape == (2, 3, 4, 3, 3)
+    assert ARM.frames(q).shape == (2, 3, 4, 5, 3, 3)
+    assert_allclose(ARM.position(q).reshape(-1, 2), ARM.position(q.reshape(-1, 3)))
+
+
+def test_a_grid_of_40000_configurations_is_one_call():
+    a = np.linspace(-np.pi, np.pi, 200)
+    g = np.stack([*np.meshgrid(a, a, indexing="ij"), np.full((200, 200), 8.0)], axis=-1)
+    p = ARM.position(g)
+    assert p.shape == (200, 200, 2)
+    assert np.all(np.linalg.norm(p, axis=-1) <= 18 + 1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-10, 10), st.floats(-10, 10), st.floats(5, 10))
+def test_reach_is_bounded_by_the_annulus(a1, a2, l2):
+    r = np.linalg.norm(ARM.position([a1, a2, l2]))
+    assert abs(10 - l2) - 1e-9 <= r <= 10 + l2 + 1e-9
+
+
+def test_degrees_round_trip():
+    q = ARM.from_degrees([[90, 0, 8], [-45, 30, 5]])
+    assert_allclose(ARM.to_degrees(q), [[90, 0, 8], [-45, 30, 5]])
+
+
+def test_another_arm_in_one_line(rng):
+    arm = Arm(revolute("a1"), link(4), revolute("a2"), link(3), revolute("a3"), link(2))
+    assert arm.n == 3 and arm.reach == 9
+    q = rng.uniform(-3, 3, (50, 3))
+    assert_allclose(arm.jacobian(q), central_differences(arm.position, q), atol=1e-6)
+    assert_allclose(arm.position([0, 0, 0]), [9, 0])
+    assert "T(4)" in repr(arm)
+
+
+@pytest.mark.parametrize("q, message", [
+    ([1.0, 2.0], r"q must have shape \(\.\.\., 3\), got \(2,\)"),
+    ([0.0, 0.0, 12.0], r"l2 = 12 is outside its limits \[5, 10\]"),
+    ([0.0, 0.0, 4.0], r"l2 = 4 is outside its limits \[5, 10\]"),
+    ([np.nan, 0.0, 8.0], r"q must be finite"),
+    ("abc", r"q must be a number"),
+])
+def test_bad_q_gives_a_clear_error(q, message):
+    for f in (ARM.position, ARM.pose, ARM.jacobian, ARM.frames):
+        with pytest.raises(ValueError, match=message):
+            f(q)
+
+
+def test_limits_can_be_ignored_for_drawing_plain_newton():
+    assert_allclose(ARM.position([np.pi / 2, 0, 1.18], check_limits=False), [0, 11.18], atol=1e-12)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: prismatic("l", (10, 5)), "lower < upper"),
+    (lambda: prismatic("l", (-1, 5)), ">= 0"),
+    (lambda: link(-2), "length must be > 0"),
+    (lambda: Arm(revolute("a"), revolute("a")), "distinct"),
+    (lambda: Arm(link(3)), "at least one joint"),
+    (lambda: Arm(), "at least one Element"),
+])
+def test_bad_arms_are_refused(make, message):
+    with pytest.raises(ValueError, match=message):
+        make()

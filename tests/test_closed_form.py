@@ -1,0 +1,58 @@
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from planar_arm import PS05_ARM, closed_form, deg
+
+from conftest import random_q
+
+
+@pytest.mark.parametrize("target", [(5.0, 10.0), (3.0, 0.0), (-12.0, 7.0), (0.5, -0.2)])
+def test_every_member_of_the_family_reaches_the_target(target):
+    fam = closed_form.position_family(target)
+    ok = ~np.isnan(fam.q[..., 2])
+    assert ok.any()
+    assert_allclose(PS05_ARM.position(fam.q[ok]), np.broadcast_to(target, (ok.sum(), 2)), atol=1e-9)
+    assert np.all(fam.q[0][ok[0], 1] >= 0) and np.all(fam.q[1][ok[1], 1] <= 0)
+
+
+def test_which_lengths_reach_a_near_target():
+    # r = 3 needs |10 − l2| ≤ 3, i.e. l2 ≥ 7
+    fam = closed_form.position_family([3.0, 0.0], l2=[5.0, 6.9, 7.1, 10.0])
+    assert_allclose(np.isnan(fam.q[0, :, 0]), [True, True, False, False])
+
+
+def test_the_sheet_target_is_reached_by_every_length():
+    fam = closed_form.position_family([5.0, 10.0])
+    assert not np.isnan(fam.q).any()           # |10 − l2| ≤ 5 < ‖t‖ = 11.18 < 10 + l2
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_pose_solutions_are_the_roots_of_the_quadratic(seed):
+    rng = np.random.default_rng(seed)
+    q = random_q(rng, 1)[0]
+    target = PS05_ARM.pose(q)
+    sols = closed_form.pose_solutions(target)
+    assert 1 <= len(sols) <= 2
+    assert np.min(np.abs(sols[:, 2] - q[2])) < 1e-9
+    for s in sols:
+        p = PS05_ARM.pose(s)
+        assert_allclose(p[:2], target[:2], atol=1e-9)
+        assert_allclose(np.cos(p[2] - target[2]), 1.0)
+
+
+def test_unreachable_pose_has_no_solution():
+    assert closed_form.pose_solutions([5.0, 10.0, np.radians(45)]).shape == (0, 3)
+    assert closed_form.pose_solutions([30.0, 0.0, 0.0]).shape == (0, 3)
+
+
+def test_closed_form_jacobian_at_the_start():
+    assert_allclose(closed_form.jacobian(deg(90, 0, 8)), [[-18, -8, 0], [0, 0, 1]], atol=1e-12)
+
+
+@pytest.mark.parametrize("f, bad", [(closed_form.position_family, [1.0, 2.0, 3.0]),
+                                    (closed_form.pose_solutions, [1.0, 2.0]),
+                                    (closed_form.position_family, [np.nan, 1.0])])
+def test_bad_targets(f, bad):
+    with pytest.raises(ValueError, match="target"):
+        f(bad)

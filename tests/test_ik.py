@@ -1,0 +1,183 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from planar_arm import PS05_ARM, deg, ik, sheet
+
+from conftest import random_q
+
+ARM = PS05_ARM
+Q0 = deg(90, 0, 8)
+T = np.array([5.0, 10.0])
+
+
+def test_newton_reaches_the_sheet_target_within_the_limits():
+    r = ik.newton(ARM, T, Q0)
+    assert r.success and r.status == "converged"
+    assert_allclose(ARM.position(r.q), T, atol=1e-6)
+    assert 5 <= r.q[2] <= 10
+    assert np.all((r.qs[:, 2] >= 5) & (r.qs[:, 2] <= 10))
+    assert r.error < 1e-6 and r.message.startswith(f"converged in {r.nit} iterations")
+
+
+def test_plain_newton_ignoring_limits_converges_to_l2_1_18():
+    r = ik.newton(ARM, T, Q0, limits="ignore")
+    assert r.success
+    assert round(float(r.q[2]), 2) == 1.18          # a valid arm needs l2 ≥ 5
+    assert_allclose(ARM.to_degrees(r.q)[:2], [63.896393, -4.363704], atol=1e-6)
+    assert_allclose(ARM.position(r.q, check_limits=False), T, atol=1e-6)
+
+
+def test_history_holds_every_iterate():
+    r = ik.newton(ARM, T, Q0, alpha=0.1)
+    n = r.nit
+    assert r.qs.shape == (n + 1, 3) and r.positions.shape == (n + 1, 2)
+    assert r.errors.shape == (n + 1,) and r.dqs.shape == (n + 1, 3)
+    assert_allclose(r.qs[0], Q0)
+    assert_allclose(r.positions, ARM.position(r.qs), atol=1e-12)
+    assert_allclose(r.errors, np.linalg.norm(T - r.positions, axis=1), atol=1e-12)
+    assert np.all(np.isnan(r.dqs[-1])) and np.all(np.isfinite(r.dqs[:-1]))
+    # the first step is the sheet's Δq, computed correctly
+    assert_allclose(r.dqs[0], [-90 / 388, -40 / 388, -8], atol=1e-12)
+    assert_allclose(r.dqs[0], [-0.231959, -0.103093, -8], atol=5e-7)
+    assert_allclose(ARM.to_degrees(r.qs[1]), [88.67097, -0.590678, 7.2], atol=1e-5)
+    # α = 0.1 shrinks the error by about 1 − α per step
+    rate = r.errors[-1] / r.errors[-2]
+    assert 0.85 < rate < 0.95
+
+
+def test_gradient_descent_first_step_matches_the_sheet():
+    r = ik.gradient_descent(ARM, T, Q0, alpha=sheet.ALPHA_GRADIENT)
+    assert_allclose(r.dqs[0], [-90, -40, -8], atol=1e-12)
+    assert_allclose(ARM.to_degrees(r.qs[1]) % [360, 360, np.inf], [38.4338, 337.08169, 7.92], atol=1e-4)
+    assert r.success
+    assert_allclose(ARM.position(r.q), T, atol=1e-6)
+
+
+def test_gradient_is_minus_j_transpose_e_and_matches_finite_differences(rng):
+    q = random_q(rng, 50)
+    for target in (T, np.array([5.0, 10.0, 0.7])):
+        h = 1e-6
+        fd = np.stack([(ik.error_function(ARM, target, q + h * np.eye(3)[i])
+                        - ik.error_function(ARM, target, q - h * np.eye(3)[i])) / (2 * h)
+                       for i in range(3)], axis=-1)
+        assert_allclose(ik.gradient(ARM, target, q), fd, atol=1e-5)
+    assert_allclose(ik.gradient(ARM, T, Q0), [90, 40, 8], atol=1e-12)
+    assert_allclose(ik.error_function(ARM, T, Q0), 44.5)
+
+
+def test_too_large_a_step_size_does_not_converge():
+    r = ik.gradient_descent(ARM, T, Q0, alpha=0.05)
+    assert not r.success and r.status in ("max_iter", "diverged")
+
+
+def test_divergence_is_a_result_without_warnings():
+    r = ik.gradient_descent(ARM, T, Q0, alpha=5.0, limits="ignore")
+    assert not r.success and r.status == "diverged"
+    assert "diverged" in r.message and "smaller step size" in r.message
+    assert r.nit < 500
+
+
+def test_unreachable_target_ends_at_the_closest_point():
+    r = ik.newton(ARM, [25.0, 0.0], Q0)
+    assert not r.success and r.status == "out_of_reach"
+    assert "out of reach" in r.message
+    assert_allclose(ARM.position(r.q), [20, 0], atol=1e-6)
+    assert_allclose(r.error, 5.0, atol=1e-6)
+
+
+def test_iteration_cap_is_honoured():
+    r = ik.newton(ARM, T, Q0, alpha=0.1, max_iter=3)
+    assert not r.success and r.status == "max_iter" and r.nit == 3 and len(r.qs) == 4
+
+
+def test_full_pose_newton_matches_the_closed_form():
+    target = ARM.pose(deg(30, 60, 8))
+    r = ik.newton(ARM, target, deg(80, 10, 6))
+    assert r.success and r.inverse == "inv"
+    assert_allclose(ARM.pose(r.q)[:2], target[:2], atol=1e-6)
+    assert_allclose(np.cos(ARM.pose(r.q)[2] - target[2]), 1, atol=1e-12)
+    from planar_arm import closed_form
+    sols = closed_form.pose_solutions(target)
+    assert np.min(np.abs(sols[:, 2] - r.q[2])) < 1e-6
+
+
+def test_pose_angle_error_is_wrapped():
+    e = ik.error([0, 0, np.radians(179)], [0, 0, np.radians(-179)])
+    assert_allclose(e[2], np.radians(-2))
+
+
+def test_singular_pose_jacobian_is_a_result():
+    target = ARM.pose(deg(30, 60, 8))
+    r = ik.newton(ARM, target, deg(0, 90, 8))
+    assert not r.success and r.status == "singular" and "svd" in r.message
+    r = ik.newton(ARM, target, deg(0, 90, 8), inverse="damped", damping=0.5)
+    assert r.status != "singular"
+
+
+def test_unreachable_pose_reports_the_limit():
+    r = ik.newton(ARM, [5.0, 10.0, np.radians(45)], Q0)
+    assert not r.success and r.status in ("limit", "stalled", "max_iter")
+
+
+@pytest.mark.parametrize("inverse", ["right", "svd", "damped"])
+def test_every_inverse_converges_on_the_sheet(inverse):
+    r = ik.newton(ARM, T, Q0, inverse=inverse, damping=0.01)
+    assert r.success
+    assert_allclose(ARM.position(r.q), T, atol=1e-6)
+
+
+def test_batched_solver_equals_single_solves(rng):
+    starts = random_q(rng, 40)
+    for method in ("newton", "gradient"):
+        b = ik.solve_batch(ARM, T, starts, method=method)
+        for i in range(0, 40, 7):
+            s = ik.solve(ARM, T, starts[i], method=method)
+            assert b.status[i] == s.status and b.nit[i] == s.nit
+            assert_allclose(b.q[i], s.q, atol=1e-9)
+        ok = b.success
+        assert_allclose(ARM.position(b.q[ok]), np.broadcast_to(T, (ok.sum(), 2)), atol=1e-6)
+
+
+def test_batched_history_keeps_the_shape_of_the_starts(rng):
+    starts = random_q(rng, 6).reshape(2, 3, 3)
+    b = ik.solve_batch(ARM, T, starts, history=True, max_iter=20)
+    assert b.q.shape == (2, 3, 3) and b.status.shape == (2, 3)
+    assert b.qs.shape[:2] == (2, 3) and b.qs.shape[-1] == 3
+    assert_allclose(b.qs[..., 0, :], starts)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(0.5, 19.5), st.floats(-np.pi, np.pi))
+def test_newton_solutions_satisfy_forward_kinematics_and_the_limits(r, phi):
+    target = [r * np.cos(phi), r * np.sin(phi)]
+    res = ik.newton(ARM, target, Q0)
+    assert 5 - 1e-9 <= res.q[2] <= 10 + 1e-9
+    if res.success:
+        assert_allclose(ARM.position(res.q), target, atol=1e-6)
+    else:
+        assert res.status in ik.STATUSES and res.message
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"alpha": 0.0}, "alpha must be a single number > 0"),
+    ({"alpha": -1.0}, "alpha must be a single number > 0"),
+    ({"alpha": np.nan}, "alpha must be finite"),
+    ({"tol": 0.0}, "tol must"),
+    ({"max_iter": -1}, "max_iter must be an integer"),
+    ({"max_iter": 2.5}, "max_iter must be an integer"),
+    ({"method": "bfgs"}, "method must be one of"),
+    ({"limits": "wrap"}, "limits must be one of"),
+    ({"inverse": "inv"}, r"inverse='inv' needs a square Jacobian, but J is 2×3"),
+    ({"inverse": "qr"}, "inverse must be one of"),
+    ({"target": [5.0]}, r"target must be \(x, y\) or \(x, y, θ\)"),
+    ({"target": [5.0, np.nan]}, "target must be finite"),
+    ({"q0": [np.pi / 2, 0, 12]}, r"l2 = 12 is outside its limits \[5, 10\]"),
+    ({"q0": [1.0, 2.0]}, r"q0 must have shape \(\.\.\., 3\)"),
+])
+def test_bad_input_names_the_argument(kwargs, message):
+    args = {"arm": ARM, "target": T, "q0": Q0, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        ik.solve(**args)
