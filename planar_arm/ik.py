@@ -17,7 +17,7 @@ at once (basin-of-attraction maps); :func:`newton` and :func:`gradient_descent`
 are the single-start views with the whole history.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -147,6 +147,8 @@ class IKResult:
         The status as a sentence, with the numbers.
     nit : int
         Steps taken; the history has ``nit + 1`` entries.
+    error : float
+        :math:`\lVert t - K(q) \rVert` at the last iterate.
     qs : ndarray, shape (nit + 1, n)
         Every iterate; ``qs[0]`` is the start.
     positions : ndarray, shape (nit + 1, m)
@@ -154,9 +156,10 @@ class IKResult:
     errors : ndarray, shape (nit + 1,)
         :math:`\lVert t - K(q_k) \rVert`.
     dqs : ndarray, shape (nit + 1, n)
-        The step :math:`\Delta q_k` computed at :math:`q_k`, before α and before any
-        clipping (radians and lengths, as on the sheet); NaN where none was computed
-        (after the last iterate).
+        The step :math:`\Delta q_k` computed at :math:`q_k`, before α (radians and
+        lengths, as on the sheet); NaN where none was computed (the last iterate). With
+        ``limits="clip"``, a joint sitting on its limit that the step would push further
+        out is frozen and the step solved again without it.
     method, inverse : str
     alpha, tol : float
     target : ndarray, shape (m,)
@@ -167,6 +170,7 @@ class IKResult:
     status: str
     message: str
     nit: int
+    error: float
     qs: np.ndarray | None
     positions: np.ndarray | None
     errors: np.ndarray | None
@@ -177,12 +181,6 @@ class IKResult:
     tol: float
     target: np.ndarray
     limits: str = "clip"
-    extra: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def error(self):
-        """‖t − K(q)‖ at the last iterate."""
-        return self.errors[-1] if self.errors is not None else self.extra["error"]
 
     @property
     def pose(self):
@@ -416,7 +414,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     q = final["q"][0]
     return IKResult(q=q, success=status == "converged", status=status,
                     message=_message(arm, status, nit, h["errors"][-1], tol, q, max_iter, t),
-                    nit=nit, method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
+                    nit=nit, error=float(final["error"][0]), method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
                     limits=limits, **h)
 
 
@@ -468,8 +466,8 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     Returns
     -------
     IKResult
-        ``q`` (..., n), ``success`` (...), ``status`` (...) of str, ``nit`` (...),
-        ``extra["error"]`` (...) the final ‖e‖, ``message`` a summary of the counts.
+        ``q`` (..., n), ``success``, ``status`` (str), ``nit`` and ``error`` (the final ‖e‖),
+        each of shape (...); ``message`` counts the statuses.
 
     Examples
     --------
@@ -492,5 +490,4 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     return IKResult(q=final["q"].reshape(shape + (arm.n,)), success=status == "converged",
                     status=status, message=", ".join(f"{v} {k}" for k, v in counts.items()),
                     nit=final["nit"].reshape(shape), method=method, inverse=inverse, alpha=alpha,
-                    tol=tol, target=t, limits=limits, extra={"error": final["error"].reshape(shape)},
-                    **h)
+                    tol=tol, target=t, limits=limits, error=final["error"].reshape(shape), **h)
