@@ -186,7 +186,9 @@ class Arm:
     def at_limit(self, q, tol=1e-9):
         """Boolean array (..., n): which joints sit on a limit."""
         lo, hi = self.limits[:, 0], self.limits[:, 1]
-        return (np.abs(q - lo) <= tol * (1 + np.abs(lo))) | (np.abs(q - hi) <= tol * (1 + np.abs(hi)))
+        with np.errstate(invalid="ignore"):
+            return (np.isfinite(lo) & (np.abs(q - lo) <= tol * (1 + np.abs(lo)))) | (
+                np.isfinite(hi) & (np.abs(q - hi) <= tol * (1 + np.abs(hi))))
 
     # ---- the chain -------------------------------------------------------------
     def _values(self, q):

@@ -334,6 +334,13 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
     return final, (hist if history else {key: None for key in ("qs", "positions", "errors", "dqs")})
 
 
+def _at_limits(arm, q):
+    """'l2 = 5' for every joint sitting on a limit, joined by commas."""
+    shown = arm.to_degrees(q)
+    return ", ".join(f"{j.name} = {v:g}" + ("°" if j.kind == "revolute" else "")
+                     for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
+
+
 def _message(arm, status, nit, err, tol, q, max_iter, t):
     if status == "converged":
         return f"converged in {nit} iterations (‖e‖ = {err:.2g} < tol {tol:g})"
@@ -341,14 +348,15 @@ def _message(arm, status, nit, err, tol, q, max_iter, t):
         return (f"diverged after {nit} iterations: the error grew without bound — "
                 "try a smaller step size α")
     if status == "max_iter":
-        return f"iteration cap reached: {max_iter} iterations, ‖e‖ = {err:.3g} is still above tol {tol:g}"
+        stuck = _at_limits(arm, q)
+        return (f"iteration cap reached: {max_iter} iterations, ‖e‖ = {err:.3g} is still above tol {tol:g}"
+                + (f" ({stuck} sits on its limit)" if stuck else ""))
     if status == "out_of_reach":
         r = np.hypot(t[0], t[1])
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
                 f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
     if status == "limit":
-        names = ", ".join(f"{j.name} = {qi:g}" for j, qi, hit in zip(arm.joints, q, arm.at_limit(q)) if hit)
-        return (f"stuck at a joint limit ({names}): the step points outside the limits; "
+        return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
                 f"‖e‖ = {err:.3g} after {nit} iterations")
     if status == "singular":
         return (f"singular Jacobian after {nit} iterations: its inverse does not exist here — "

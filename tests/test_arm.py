@@ -139,3 +139,8 @@ def test_limits_can_be_ignored_for_drawing_plain_newton():
 def test_bad_arms_are_refused(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+def test_at_limit_only_for_finite_limits():
+    assert ARM.at_limit(np.array([0.0, 0.0, 5.0])).tolist() == [False, False, True]
+    assert ARM.at_limit(np.array([1e9, -1e9, 7.0])).tolist() == [False, False, False]
