@@ -222,6 +222,10 @@ def _singular(J, inverse):
     if inverse == "inv":
         n = J.shape[-1]
         return np.abs(np.linalg.det(J)) <= pinv.RANK_TOL * np.linalg.norm(J, axis=(-2, -1)) ** n
+    if inverse == "right" and J.shape[-2] == 2:
+        g00, g01, g11 = (np.sum(u * v, axis=-1) for u, v in ((J[..., 0, :], J[..., 0, :]),
+                                                             (J[..., 0, :], J[..., 1, :]), (J[..., 1, :], J[..., 1, :])))
+        return np.abs(g00 * g11 - g01 * g01) <= pinv.RANK_TOL**2 * (g00 + g11) ** 2
     if inverse == "right":
         G = J @ np.swapaxes(J, -1, -2)
         m = G.shape[-1]

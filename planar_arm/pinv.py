@@ -110,6 +110,12 @@ def right(A):
 
 def _right_unchecked(A):
     """Aᵀ(AAᵀ)⁻¹ without the rank test (the solvers test the Gram determinant themselves)."""
+    if A.shape[-2] == 2:
+        # A 2×2 Gram matrix inverted by its adjugate: elementwise, no LAPACK call per matrix.
+        a0, a1 = A[..., 0, :], A[..., 1, :]
+        g00, g01, g11 = (np.sum(u * v, axis=-1, keepdims=True) for u, v in ((a0, a0), (a0, a1), (a1, a1)))
+        det = g00 * g11 - g01 * g01
+        return np.stack([(g11 * a0 - g01 * a1) / det, (g00 * a1 - g01 * a0) / det], axis=-1)
     At = np.swapaxes(A, -1, -2)
     return np.swapaxes(np.linalg.solve(A @ At, A), -1, -2)
 
