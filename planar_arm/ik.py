@@ -17,7 +17,7 @@ at once (basin-of-attraction maps); :func:`newton` and :func:`gradient_descent`
 are the single-start views with the whole history.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -181,6 +181,43 @@ class IKResult:
     tol: float
     target: np.ndarray
     limits: str = "clip"
+    arm: object = field(default=None, repr=False, compare=False)
+
+    def table(self, rows=None, decimals=3):
+        """The history as a text table: k, q_k (angles in degrees), K(q_k) and ‖e_k‖.
+
+        Parameters
+        ----------
+        rows : iterable of int, optional
+            Which iterates; default all (0 … nit).
+        decimals : int, default 3
+
+        Examples
+        --------
+        >>> from planar_arm import PS05_ARM, deg
+        >>> print(newton(PS05_ARM, [5, 10], deg(90, 0, 8), alpha=0.1).table(rows=[0, 1]))
+           k |    α1 (°)    α2 (°)        l2 |         x         y |       ‖e‖
+           0 |    90.000     0.000     8.000 |     0.000    18.000 |  9.433981
+           1 |    88.671    -0.591     7.200 |     0.473    17.193 |  8.499157
+        """
+        if self.qs is None:
+            raise ValueError("table needs a run with history (solve, newton, gradient_descent)")
+        q_names = [j.label + (" (°)" if j.kind == "revolute" else "") for j in self.arm.joints]
+        x_names = ["x", "y", "θ (°)"][: self.target.size]
+        width = decimals + 6
+        head = f"{'k':>4} | " + " ".join(f"{c:>{width}}" for c in q_names) + " | " + \
+            " ".join(f"{c:>{width}}" for c in x_names) + f" | {'‖e‖':>{width}}"
+        lines = [head]
+        x = self.positions.copy()
+        if self.pose:
+            x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
+        q = self.arm.to_degrees(self.qs)
+        for k in range(self.nit + 1) if rows is None else rows:
+            cells = [f"{v:{width}.{decimals}f}" for v in np.round(q[k], decimals) + 0.0]
+            xs = [f"{v:{width}.{decimals}f}" for v in np.round(x[k], decimals) + 0.0]
+            lines.append(f"{k:>4} | " + " ".join(cells) + " | " + " ".join(xs)
+                         + f" | {self.errors[k]:{width}.{decimals + 3}f}")
+        return "\n".join(lines)
 
     @property
     def pose(self):
@@ -249,6 +286,12 @@ def _aim(arm, t):
     return aim
 
 
+def _distance(arm, target, q, pose):
+    """‖t − K(q)‖ for a stack of q."""
+    e = error(target, arm._position_and_jacobian(q, pose)[0])
+    return np.sqrt(np.einsum("ij,ij->i", e, e))
+
+
 _CODE = {s: i for i, s in enumerate(STATUSES)}
 
 
@@ -295,13 +338,18 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
                     eg = error(aim, x if every else x[go]) if aim is not t else (e if every else e[go])
                     dqg = newton_step(Jg, eg, inverse, damping)
                     if clip:
-                        # Active set: joints on a limit that the step pushes outwards are frozen,
-                        # and the step is solved again with the other joints alone.
+                        # Two ways to respect a limit that the step pushes a joint past: clip the
+                        # step, or freeze the joint and solve the step again without it. Where a
+                        # joint is blocked, take whichever lands nearer the aim.
                         blocked = _blocked(arm, qg, dqg)
-                        rows = blocked.any(-1)
-                        if rows.any():
+                        rows = np.nonzero(blocked.any(-1))[0]
+                        if rows.size:
                             free = ~blocked[rows][:, None, :]
-                            dqg[rows] = newton_step(Jg[rows] * free, eg[rows], "svd")
+                            resolved = newton_step(Jg[rows] * free, eg[rows], "svd")
+                            aim_error = [_distance(arm, aim, arm.clip(qg[rows] + alpha * d), pose)
+                                         for d in (dqg[rows], resolved)]
+                            better = aim_error[1] < aim_error[0]
+                            dqg[rows[better]] = resolved[better]
                 else:
                     dqg = gradient_step(Jg, e if every else e[go])
                 dq[go] = dqg
@@ -426,7 +474,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     q = final["q"][0]
     return IKResult(q=q, success=status == "converged", status=status,
                     message=_message(arm, status, nit, h["errors"][-1], tol, q, max_iter, t),
-                    nit=nit, error=float(final["error"][0]), method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
+                    nit=nit, error=float(final["error"][0]), arm=arm, method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
                     limits=limits, **h)
 
 
@@ -502,4 +550,4 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     return IKResult(q=final["q"].reshape(shape + (arm.n,)), success=status == "converged",
                     status=status, message=", ".join(f"{v} {k}" for k, v in counts.items()),
                     nit=final["nit"].reshape(shape), method=method, inverse=inverse, alpha=alpha,
-                    tol=tol, target=t, limits=limits, error=final["error"].reshape(shape), **h)
+                    tol=tol, target=t, limits=limits, error=final["error"].reshape(shape), arm=arm, **h)

@@ -136,13 +136,13 @@ def test_basin_map_labels_failures():
 
 
 def test_sheet_start_in_the_basin_map_matches_the_sheets_run():
-    # (90°, 0°) is a grid point of the 200 × 200 map; Newton from it lands on branch α2 ≥ 0.
+    # (90°, 0°) is a grid point of the 200 × 200 map; Newton from it lands on branch α2 < 0.
     n = 200
     m = convergence.basin_map(ARM, T, n=n)
     j, i = int(np.argmin(np.abs(m.a1 - 90))), int(np.argmin(np.abs(m.a2)))
     assert (m.a1[j], m.a2[i]) == (90.0, 0.0)
     r = ik.newton(ARM, T, Q0)
-    assert m.label[i, j] == int(r.q[1] < 0) == 0
+    assert m.label[i, j] == int(r.q[1] < 0) == 1
     # Most starts converge; both branches attract a large share.
     assert m.fraction("branch α2 ≥ 0") > 0.4 and m.fraction("branch α2 < 0") > 0.4
     assert m.fraction("iteration cap") < 0.01
@@ -247,7 +247,8 @@ def test_sweep_plot_has_log_axes_and_the_bounds(gradient_sweep):
 
 def test_newton_with_full_steps_converges_quadratically():
     r = ik.newton(ARM, T, Q0, alpha=1.0, tol=1e-10)
-    o = convergence.convergence_order(r)
+    # From the sheet's start the quadratic phase is two steps (0.17 → 1.2e-3 → 1.6e-7).
+    o = convergence.convergence_order(r, hi=1.0)
     assert 1.8 < o.order < 2.4, o
 
 
@@ -300,9 +301,9 @@ def test_convergence_order_needs_two_pairs_in_the_window():
 
 def test_order_plot_reports_each_measured_order():
     runs = [ik.newton(ARM, T, Q0, tol=1e-10), ik.gradient_descent(ARM, T, Q0, tol=1e-10)]
-    fig, ax, lines = convergence.plot_order(runs)
+    fig, ax, lines = convergence.plot_order(runs, hi=1.0)
     assert len(lines) == 2
-    assert "order 2.1" in lines[0].get_label() and "order 1.00" in lines[1].get_label()
+    assert "order 1.84" in lines[0].get_label() and "order 1.00" in lines[1].get_label()
     slopes = [line.get_label() for line in ax.get_lines()[:2]]
     assert slopes == ["slope 1 (linear)", "slope 2 (quadratic)"]
 

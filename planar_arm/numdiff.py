@@ -1,0 +1,35 @@
+"""Central differences: the independent route every analytic derivative here is checked against."""
+
+import numpy as np
+
+from ._validate import as_finite, positive
+
+__all__ = ["central_differences"]
+
+
+def central_differences(f, x, h=1e-6):
+    r"""Derivative of `f` at `x` by central differences, :math:`(f(x + h u_i) - f(x - h u_i)) / 2h`.
+
+    Parameters
+    ----------
+    f : callable
+        Maps arrays of shape (..., n) to shape (..., m) (a Jacobian results) or to (...)
+        (a gradient results), batched over the leading axes.
+    x : array_like, shape (..., n)
+    h : float, default 1e-6
+
+    Returns
+    -------
+    D : ndarray, shape (..., m, n) or (..., n)
+        Column i is the derivative along :math:`x_i`. The error is O(h²).
+
+    Examples
+    --------
+    >>> central_differences(lambda x: x[..., 0] ** 2 * x[..., 1], [3.0, 2.0]).round(6)
+    array([12.,  9.])
+    """
+    x = as_finite(x, "x")
+    h = positive(h, "h")
+    steps = h * np.eye(x.shape[-1])
+    cols = [(np.asarray(f(x + u)) - np.asarray(f(x - u))) / (2 * h) for u in steps]
+    return np.stack(cols, axis=-1)
