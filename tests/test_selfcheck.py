@@ -1,0 +1,282 @@
+"""The students' self-checks: right answers pass, typical slips are named, bad input is explained."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from planar_arm import PS05_ARM, ik, pinv, sheet
+from planar_arm.selfcheck import (CheckResult, check_gradient, check_gradient_step, check_jacobian,
+                                  check_newton_step, check_pinv, check_pose_jacobian, check_position)
+
+Q0 = (90, 0, 8)
+CONFIGS = [(90, 0, 8), (30, 45, 7), (-120, 150, 5), (10, -80, 10)]
+
+
+def q(q_deg):
+    return PS05_ARM.from_degrees(q_deg)
+
+
+def newton_q1(alpha=0.1):
+    q0 = sheet.q0()
+    J = PS05_ARM.jacobian(q0)
+    return PS05_ARM.to_degrees(q0 + alpha * pinv.right(J) @ (np.array(sheet.TARGET) - PS05_ARM.position(q0)))
+
+
+def gradient_q1(alpha=0.01):
+    q0 = sheet.q0()
+    return PS05_ARM.to_degrees(q0 - alpha * ik.gradient(PS05_ARM, sheet.TARGET, q0))
+
+
+def assert_names(result, *words):
+    text = str(result)
+    assert not result.ok, text
+    for w in words:
+        assert w in text, f"{w!r} not in:\n{text}"
+
+
+# ---- right answers pass ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("q_deg", CONFIGS)
+def test_right_answers_pass_at_many_configurations(q_deg):
+    x = q(q_deg)
+    assert check_position(PS05_ARM.position(x), q_deg).ok
+    assert check_jacobian(PS05_ARM.jacobian(x), q_deg).ok
+    assert check_pose_jacobian(PS05_ARM.jacobian(x, pose=True), q_deg).ok
+    assert check_pinv(pinv.right(PS05_ARM.jacobian(x)), q_deg).ok
+    assert check_gradient(ik.gradient(PS05_ARM, sheet.TARGET, x), q_deg).ok
+
+
+def test_the_sheets_right_numbers_pass():
+    assert check_position([0, 18]).ok
+    assert check_jacobian([[-18, -8, 0], [0, 0, 1]]).ok
+    assert check_pose_jacobian([[-18, -8, 0], [0, 0, 1], [1, 1, 0]]).ok
+    assert check_pinv([[-0.04639, 0], [-0.02062, 0], [0, 1]]).ok     # the SVD route's digits (rounded)
+    assert check_gradient([90, 40, 8]).ok
+    assert check_gradient_step([38.43, 337.08, 7.92]).ok
+
+
+def test_newton_step_accepts_angles_modulo_360_and_rounding():
+    assert check_newton_step(newton_q1()).ok
+    assert check_newton_step([88.671, -0.591, 7.2]).ok
+    assert check_newton_step([88.671, 359.409, 7.2]).ok
+    assert check_newton_step([88.671 + 360, 359.409 - 720, 7.2]).ok
+    assert check_newton_step(newton_q1(0.5), alpha=0.5).ok
+    assert not check_newton_step(newton_q1(0.5)).ok            # the default α is the sheet's 0.1
+
+
+def test_gradient_step_accepts_other_alphas():
+    assert check_gradient_step(gradient_q1(0.001), alpha=0.001).ok
+    assert check_gradient_step(gradient_q1()).ok
+
+
+def test_a_step_that_leaves_the_limits_may_be_given_clipped_or_not():
+    raw = newton_q1(1.0)                                        # l2 = 8 − 8 = 0, outside [5, 10]
+    assert raw[2] == pytest.approx(0.0)
+    clipped = raw.copy()
+    clipped[2] = 5.0
+    assert check_newton_step(raw, alpha=1.0).ok
+    r = check_newton_step(clipped, alpha=1.0)
+    assert r.ok and "clipped" in str(r)
+
+
+def test_column_vectors_and_sympy_matrices_are_read():
+    assert check_position([[0], [18]]).ok
+    assert check_gradient(np.array([[90, 40, 8]])).ok
+    assert check_jacobian(sp.Matrix([[-18, -8, 0], [0, 0, 1]])).ok
+
+
+def test_precision_is_judged_as_written():
+    assert check_pinv([[-0.0464, 0], [-0.0206, 0], [0, 1]]).ok          # 4 decimals, correctly rounded
+    r = check_pinv([[-0.05, 0], [-0.02, 0], [0, 1]])                     # too coarse
+    assert_names(r, "at least 4 decimals")
+    assert r.slips == ("precision",)
+    r = check_pinv([[-0.04637, 0], [-0.02062, 0], [0, 1]])               # 5 decimals, the fifth off
+    assert_names(r, "[α1, e_x]", "-0.0463918")
+
+
+def test_rounded_intermediates_are_named_kindly():
+    J = PS05_ARM.jacobian(np.array([1.5708, 0.0, 8.0]))                  # π/2 rounded
+    r = check_jacobian(J)
+    assert_names(r, "nearly right", "1.5708")
+    assert "rounding" in r.slips
+
+
+# ---- typical slips are diagnosed ------------------------------------------------------------------
+
+def test_position_slips():
+    deg_as_rad = PS05_ARM.position(np.array([90.0, 0.0, 8.0]))
+    assert_names(check_position(deg_as_rad), "degrees", "radians", "np.radians")
+    a1, a2, l2 = q((30, 45, 8))
+    local = [l2 * np.cos(a2) + 10 * np.cos(a1), l2 * np.sin(a2) + 10 * np.sin(a1)]
+    assert_names(check_position(local, (30, 45, 8)), "α1 + α2")
+    assert_names(check_position([18, 0]), "swapped", "reverse order")       # at q0 both readings fit
+    assert_names(check_position(PS05_ARM.position(q((30, 45, 8)))[::-1], (30, 45, 8)), "swapped")
+    assert_names(check_position([0, 18, 1]), "homogeneous")
+    assert_names(check_position(PS05_ARM.pose(q((30, 45, 8))), (30, 45, 8)), "pose")
+    assert check_position([0, 18, 1]).slips == ("homogeneous", "shape")
+
+
+def test_position_names_the_entry_that_is_off():
+    r = check_position([0, 17])
+    assert_names(r, "y_e", "17", "18", "l2·sin(α1+α2) + 10·sin α1")
+    assert "x_e" not in str(r)
+
+
+@pytest.mark.parametrize("q_deg", [(90, 0, 8), (30, 45, 7)])
+def test_jacobian_slips(q_deg):
+    x = q(q_deg)
+    J = PS05_ARM.jacobian(x)
+    assert_names(check_jacobian(J.T, q_deg), "transpose", "one row per output")
+    assert_names(check_jacobian(-J, q_deg), "sign")
+    assert_names(check_jacobian(PS05_ARM.jacobian(np.asarray(q_deg, float), check_limits=False), q_deg),
+                 "degrees", "radians")
+    assert_names(check_jacobian(J * [np.pi / 180, np.pi / 180, 1], q_deg), "per degree")
+    assert_names(check_jacobian(PS05_ARM.jacobian(x, pose=True), q_deg), "pose Jacobian")
+    assert check_jacobian(J.T, q_deg).slips[0] == "transpose"
+    assert check_jacobian(-J, q_deg).slips == ("sign",)
+
+
+def test_jacobian_single_sign_and_missing_term():
+    r = check_jacobian([[-18, 8, 0], [0, 0, 1]])
+    assert_names(r, "∂x/∂α2", "sign is flipped", "−l2·sin(α1+α2)")
+    J = PS05_ARM.jacobian(q((30, 45, 7)))
+    no_l1 = J.copy()
+    no_l1[:, 0] = J[:, 1]
+    assert_names(check_jacobian(no_l1, (30, 45, 7)), "10·sin α1", "fixed link")
+
+
+def test_pinv_slips():
+    J = PS05_ARM.jacobian(sheet.q0())
+    P = pinv.right(J)
+    r = check_pinv(J.T @ J)
+    assert_names(r, "JᵀJ", "singular", "JJᵀ")
+    assert r.slips[0] == "JtJ"
+    assert_names(check_pinv(J @ J.T), "JJᵀ", "Gram")
+    assert_names(check_pinv(np.linalg.inv(J @ J.T)), "(JJᵀ)⁻¹", "Jᵀ from the left")
+    assert_names(check_pinv(P.T), "(J⁺)ᵀ", "3×2")
+    assert_names(check_pinv(J.T), "Jᵀ", "not the pseudo-inverse")
+    assert_names(check_pinv(J), "J itself")
+    assert_names(check_pinv(-P), "sign")
+    assert_names(check_pinv(P @ J), "projector")
+
+
+def test_pinv_sheet_slip_is_recognised():
+    r = check_pinv(sheet.PRINTED["J_pinv_right"].value)
+    assert_names(r, "worked solution", "−18/388 = −0.046392")
+    assert r.slips == ("sheet",)
+
+
+def test_pinv_from_a_singular_inverse_is_explained():
+    J = PS05_ARM.jacobian(q((30, 45, 7)))
+    garbage = np.linalg.inv(J.T @ J) @ J.T           # JᵀJ is singular: the "inverse" is round-off noise
+    r = check_pinv(garbage, (30, 45, 7))
+    assert_names(r, "J·(your J⁺)", "identity")
+    assert_names(check_pinv(1e9 * pinv.right(PS05_ARM.jacobian(sheet.q0()))), "huge", "singular", "JJᵀ")
+
+
+def test_newton_slips():
+    r = check_newton_step(sheet.PRINTED["newton_q1"].value)
+    assert_names(r, "worked solution", "359.409", "7.2")
+    assert r.slips == ("sheet",)
+    assert_names(check_newton_step([88.671, 359.409, 8.8]), "wrong sign", "7.2")
+    q0_deg = np.array(sheet.Q0_DEG)
+    q0 = sheet.q0()
+    J = PS05_ARM.jacobian(q0)
+    dq = pinv.right(J) @ (np.array(sheet.TARGET) - PS05_ARM.position(q0))
+    r = check_newton_step(q0_deg + 0.1 * dq)
+    assert_names(r, "radians", "degrees", "180/π")
+    assert r.slips == ("radians_into_degrees",)
+    assert_names(check_newton_step(PS05_ARM.to_degrees(q0 - 0.1 * dq)), "t − K(q)")
+    assert_names(check_newton_step(PS05_ARM.to_degrees(q0 + 0.1 * J.T @ (np.array(sheet.TARGET)
+                                                                         - PS05_ARM.position(q0)))),
+                 "gradient-descent")
+
+
+def test_gradient_slips():
+    g = ik.gradient(PS05_ARM, sheet.TARGET, sheet.q0())
+    r = check_gradient(-g)
+    assert_names(r, "−∇E", "sign", "uphill")
+    assert r.slips == ("sign",)
+    assert_names(check_gradient(2 * g), "½")
+    assert_names(check_gradient([5, -8]), "error", "one entry per joint")
+    assert_names(check_gradient(44.5), "E(q) itself")
+    x = np.array([30.0, 45.0, 7.0])
+    assert_names(check_gradient(ik.gradient(PS05_ARM, sheet.TARGET, x), tuple(x)), "degrees", "radians")
+
+
+def test_gradient_step_slips():
+    q0_deg = np.array(sheet.Q0_DEG)
+    g = -ik.gradient(PS05_ARM, sheet.TARGET, sheet.q0())
+    r = check_gradient_step(q0_deg + 0.01 * g)
+    assert_names(r, "radians", "degrees")
+    assert r.slips == ("radians_into_degrees",)
+    assert_names(check_gradient_step(PS05_ARM.to_degrees(sheet.q0() - 0.01 * g)), "uphill")
+    assert_names(check_gradient_step(PS05_ARM.to_degrees(sheet.q0() + g)), "full step")
+
+
+def test_pose_jacobian_slips_and_determinant():
+    Jp = PS05_ARM.jacobian(sheet.q0(), pose=True)
+    wrong = Jp.copy()
+    wrong[2, 2] = 1
+    assert_names(check_pose_jacobian(wrong), "prismatic", "∂θ/∂l2 = 0")
+    assert_names(check_pose_jacobian(Jp[:2]), "position Jacobian", "(1, 1, 0)")
+    assert "det = 10·cos α2 = 10" in str(check_pose_jacobian(Jp))
+    singular = check_pose_jacobian(PS05_ARM.jacobian(q((10, 90, 6)), pose=True), (10, 90, 6))
+    assert singular.ok and "singular" in str(singular)
+    x = q((30, 45, 7))
+    assert_names(check_pose_jacobian(PS05_ARM.jacobian(x, pose=True).T, (30, 45, 7)), "transpose")
+
+
+# ---- malformed answers give a message, not an exception ----------------------------------------
+
+CHECKS = [check_position, check_jacobian, check_pinv, check_gradient, check_pose_jacobian]
+STEPS = [check_newton_step, check_gradient_step]
+
+
+@pytest.mark.parametrize("check", CHECKS + STEPS, ids=lambda f: f.__name__)
+@pytest.mark.parametrize("answer, words", [
+    (None, ["no answer"]),
+    ("eighteen", ["could not read"]),
+    ([[1, 2], [3]], ["different lengths"]),
+    (np.full(7, np.nan), ["NaN"]),
+    ([1.0, 2.0, 3.0, 4.0, 5.0], ["shape"]),
+    (sp.Matrix([[sp.Symbol("x"), 1]]), ["symbols"]),
+    ({"x": 1}, ["could not read"]),
+])
+def test_malformed_answers_are_explained(check, answer, words):
+    r = check(answer)
+    assert isinstance(r, CheckResult)
+    assert_names(r, *words)
+
+
+@pytest.mark.parametrize("check", CHECKS, ids=lambda f: f.__name__)
+def test_nan_in_the_right_shape_names_the_entry(check):
+    good = check(None).expected.copy()
+    good.flat[0] = np.inf
+    r = check(good)
+    assert_names(r, "inf")
+    assert r.slips == ("nan",)
+
+
+def test_a_wrong_shape_with_the_right_numbers_says_so():
+    assert_names(check_jacobian([-18, -8, 0, 0, 0, 1]), "shape (6,)", "numbers are right")
+    assert_names(check_jacobian(np.zeros((4, 4))), "shape (4, 4)", "2×3")
+
+
+def test_bad_configurations_raise_clearly():
+    with pytest.raises(ValueError, match="l2 = 12 is outside its limits"):
+        check_jacobian([[0, 0, 0], [0, 0, 0]], (0, 0, 12))
+    with pytest.raises(ValueError, match="shape"):
+        check_position([0, 18], (90, 0))
+
+
+# ---- the result reads well ------------------------------------------------------------------------
+
+def test_result_text_and_html():
+    right, wrong = check_jacobian([[-18, -8, 0], [0, 0, 1]]), check_jacobian([[-18, 8, 0], [0, 0, 1]])
+    assert str(right).startswith("✔ Right: J(q) at q = (90°, 0°, 8)")
+    assert str(wrong).startswith("✘ Not yet")
+    assert repr(wrong) == str(wrong)
+    html = wrong._repr_html_()
+    assert "Not yet" in html and "<li>" in html and "∂x/∂α2" in html
+    assert "<script" not in check_position("<script>").message or "&lt;script" in check_position("<script>")._repr_html_()
