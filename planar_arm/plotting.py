@@ -1,0 +1,792 @@
+r"""Drawings of the arm, the solver's iterates and the Jacobian that update in place.
+
+Every drawing is a small class that creates its matplotlib artists once, on any Axes,
+and changes them with ``set_data`` / ``set_offsets`` in ``update``; nothing here
+rebuilds a figure. The widgets (:mod:`planar_arm.widgets`) and the static exports
+(:func:`animation`, :func:`save_gif`) are built from the same pieces:
+
+* :class:`ArmArtist` — links, joints, the prismatic joint with its travel, the
+  end-effector and its orientation, optionally the frames F0…Fm;
+* :class:`WorkspaceArtist`, :class:`TargetArtist` — the disc of radius ``arm.reach``, the target t;
+* :class:`IterateArtist` — ghosts of the earlier iterates and the end-effector path;
+* :class:`ErrorCurve` — :math:`\lVert t - K(q_k) \rVert` per iteration on a log axis;
+* :class:`VelocityArtist` — the columns of J as velocity arrows and the manipulability ellipse;
+* :class:`IKFigure` — all of the above for one or more IK runs, shown at iteration k.
+
+**Projector mode**: :func:`set_projector` (or ``projector=True`` on any constructor)
+makes fonts, lines, markers and figures large enough to read in a lecture hall.
+
+Examples
+--------
+>>> from planar_arm import PS05_ARM, deg
+>>> fig = new_figure((4, 4))
+>>> ax = fig.add_subplot()
+>>> arm_axes(ax, PS05_ARM)
+>>> artist = ArmArtist(ax, PS05_ARM, deg(90, 0, 8))
+>>> artist.end_point.round(9) + 0.0
+array([ 0., 18.])
+"""
+
+import io
+from dataclasses import dataclass
+
+import matplotlib
+import numpy as np
+from matplotlib import artist as martist
+from matplotlib import ticker
+from matplotlib.collections import LineCollection
+from matplotlib.colors import to_rgba_array
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle
+
+from . import pinv
+from ._validate import as_finite, count, positive
+
+__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
+           "StaticBackground", "finish", "arm_axes", "ArmArtist", "WorkspaceArtist", "TargetArtist",
+           "IterateArtist", "ErrorCurve", "VelocityArtist", "IKFigure", "frame_indices", "animation",
+           "save_gif"]
+
+
+# ---- style and projector mode ---------------------------------------------------------
+@dataclass(frozen=True)
+class Style:
+    """Sizes for one viewing situation.
+
+    Attributes
+    ----------
+    font : float
+        Font size in points (ticks are 0.85 of it).
+    line : float
+        Line width of the arm's links in points; other lines are fractions of it.
+    marker : float
+        Marker size of joints and targets in points.
+    scale : float
+        Factor on every figure size.
+    widget_font : str
+        CSS font size of the widget controls.
+    widget_width : str
+        CSS width of a slider.
+    """
+
+    font: float
+    line: float
+    marker: float
+    scale: float
+    widget_font: str
+    widget_width: str
+
+
+#: Sizes for a laptop screen.
+PLAIN = Style(font=10, line=3.5, marker=8, scale=1.0, widget_font="13px", widget_width="300px")
+#: Sizes for the back row of a lecture hall.
+PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="22px", widget_width="520px")
+
+_settings = {"projector": False}
+
+
+def set_projector(on=True):
+    """Switch projector mode on (or off) for every figure and widget made afterwards.
+
+    Examples
+    --------
+    >>> set_projector(True); style().font
+    17
+    >>> set_projector(False); style().font
+    10
+    """
+    if not isinstance(on, (bool, np.bool_)):
+        raise ValueError(f"on must be True or False, got {on!r}")
+    _settings["projector"] = bool(on)
+
+
+def style(projector=None):
+    """The :class:`Style` in force: ``projector`` True/False, or None for the module setting."""
+    if projector is None:
+        projector = _settings["projector"]
+    return PROJECTOR if projector else PLAIN
+
+
+# Colours, named for what they draw.
+LINK, CYLINDER, ROD, TRAVEL = "#2b3a55", "#6b7f9e", "#e07a1f", "#f3c58f"
+JOINT_FACE, GRIPPER, TARGET, PATH, GHOST = "white", "#c0392b", "#1e8449", "#1f77b4", "#7f8c8d"
+FRAME_X, FRAME_Y = "#d62728", "#2ca02c"
+CURVES = ("#1f77b4", "#e07a1f", "#8e44ad", "#16a085")
+ARROWS = ("#1f77b4", "#e07a1f", "#16a085", "#7f8c8d")
+
+
+def _is_ipympl():
+    backend = matplotlib.get_backend().lower()
+    return "ipympl" in backend or backend == "widget"
+
+
+def new_figure(figsize=(6, 6), projector=None):
+    """A figure that is not managed by pyplot (so a notebook never shows it twice).
+
+    Under ipympl (``%matplotlib widget``) its canvas is an ipympl Canvas widget, ready to
+    be put into a widget layout; otherwise an Agg canvas.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Width and height in inches, before the style's scale.
+    projector : bool, optional
+        Projector mode; default the module setting.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = style(projector)
+    w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
+    fig = Figure(figsize=(w * s.scale, h * s.scale), dpi=100)
+    if _is_ipympl():
+        try:
+            from ipympl.backend_nbagg import Canvas, FigureManager
+            FigureManager(Canvas(fig), 0)
+            return fig
+        except Exception:  # pragma: no cover - ipympl missing or changed: a still image instead
+            pass
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def freeze_layout(fig):
+    """Lay the figure out once (constrained layout), then keep the positions fixed.
+
+    Constrained layout costs more than the rest of a redraw, so it runs only here.
+    """
+    fig.set_layout_engine("constrained")
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+
+
+class StaticBackground(martist.Artist):
+    """Draws a figure's unchanging parts once, then pastes them from a saved raster.
+
+    The axes' backgrounds, axis lines, ticks, tick labels, titles and the artists in
+    `extra` are hidden from the normal draw and drawn by this artist, which sits below
+    everything else. On an Agg canvas (Agg, ipympl) it keeps the pixels and reuses them
+    while the figure's size, resolution and every axes' limits and position stay the
+    same; any change (zoom, pan, a HiDPI screen, new limits) redraws them. A full
+    ``fig.canvas.draw()`` then costs only the changing artists, which is what keeps a
+    slider event within a frame; the picture is the same as without it.
+
+    Parameters
+    ----------
+    fig : Figure
+        Already laid out (see :func:`freeze_layout`).
+    extra : iterable of Artist
+        Further artists that never change (a workspace disc, a legend).
+    """
+
+    def __init__(self, fig, extra=()):
+        super().__init__()
+        self.set_zorder(-1e9)
+        self._axes = list(fig.axes)
+        extra = list(extra)
+        self._static = []
+        for ax in self._axes + [None]:  # each axes' parts in its own draw order, then the rest
+            parts = [a for a in extra if a.axes is ax]
+            if ax is not None:
+                parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
+            patch = getattr(ax, "patch", None)
+            self._static += sorted(parts, key=lambda a: (a is not patch, a.get_zorder()))
+        for a in self._static:
+            a.set_visible(False)
+        self._key = self._pixels = None
+        fig.add_artist(self)
+
+    def _state(self, renderer):
+        for ax in self._axes:
+            ax.apply_aspect()
+        return (renderer.get_canvas_width_height(), self.figure.dpi,
+                tuple(tuple(ax.viewLim.bounds) + tuple(ax.get_position().bounds) + (ax.get_title(),)
+                      for ax in self._axes))
+
+    def draw(self, renderer):
+        key = self._state(renderer)
+        if key == self._key and hasattr(renderer, "restore_region"):
+            renderer.restore_region(self._pixels)
+            return
+        for a in self._static:
+            a.set_visible(True)
+            a.draw(renderer)
+            a.set_visible(False)
+        if hasattr(renderer, "copy_from_bbox"):
+            self._key, self._pixels = key, renderer.copy_from_bbox(self.figure.bbox)
+
+
+def finish(fig, extra=()):
+    """Lay `fig` out once and cache its static parts (:class:`StaticBackground`); returns fig."""
+    freeze_layout(fig)
+    StaticBackground(fig, extra)
+    return fig
+
+
+def _style_axes(ax, s):
+    # A few fixed-count ticks and a title at a fixed height: most of a redraw's cost is
+    # tick labels and the title's overlap search, so both are kept small.
+    if ax.get_yscale() == "log":
+        ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
+        ax.yaxis.set_major_formatter(ticker.LogFormatterSciNotation())
+    else:
+        ax.yaxis.set_major_locator(ticker.MaxNLocator(5))
+    ax.xaxis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
+    ax.xaxis.set_minor_locator(ticker.NullLocator())
+    ax.yaxis.set_minor_locator(ticker.NullLocator())
+    ax.title.set_y(1.01)
+    ax._autotitlepos = False
+    ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    for spine in ax.spines.values():
+        spine.set_linewidth(0.25 * s.line)
+    ax.xaxis.label.set_fontsize(s.font)
+    ax.yaxis.label.set_fontsize(s.font)
+    ax.title.set_fontsize(1.05 * s.font)
+
+
+def arm_axes(ax, arm, title=None, projector=None):
+    """Prepare `ax` for drawing `arm`: equal aspect, limits just beyond the reach, a light grid."""
+    s = style(projector)
+    r = 1.15 * arm.reach
+    ax.set(xlim=(-r, r), ylim=(-r, r), xlabel="x", ylabel="y")
+    ax.set_aspect("equal", adjustable="box")
+    ax.grid(True, color="#dddddd", linewidth=0.2 * s.line)
+    ax.set_axisbelow(True)
+    if title:
+        ax.set_title(title)
+    _style_axes(ax, s)
+
+
+def _segments(pairs):
+    """[(p, q), ...] -> (x, y) for one Line2D, segments separated by NaN."""
+    if not pairs:
+        return [], []
+    pts = np.concatenate([np.vstack([p, q, [np.nan, np.nan]]) for p, q in pairs])
+    return pts[:, 0], pts[:, 1]
+
+
+# ---- the arm -------------------------------------------------------------------------
+class ArmArtist:
+    r"""The arm at q: links, joints, the prismatic joint's travel, the gripper, optionally the frames.
+
+    A fixed link is a dark bar. A prismatic joint is a sleeve of its lower-limit length, a
+    rod out to the current length, and a pale band with end caps marking its travel
+    [lower, upper], so one sees where l2 sits in [5, 10]. Revolute joints are white
+    circles, the base a triangle; the gripper opens along the end-effector's heading θ.
+    Frames :math:`F_k = A_1\cdots A_k` (from :meth:`Arm.frames`) are small red (x) /
+    green (y) axis pairs.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    arm : Arm
+    q : array_like, shape (n,), optional
+        Initial joint vector (radians, lengths); default zero angles, lengths at their lower limits.
+    frames : bool
+        Draw the frames F0…Fm.
+    color : str, optional
+        Colour of the fixed links (ghost arms use grey).
+    alpha : float
+        Opacity of everything.
+    projector : bool, optional
+
+    Attributes
+    ----------
+    links, sleeves, rods, travel, joints, base, end, gripper : Line2D
+    frame_x, frame_y : LineCollection
+    frame_labels : list of Text
+    q : ndarray, shape (n,)
+        The joint vector drawn.
+    """
+
+    def __init__(self, ax, arm, q=None, frames=False, color=LINK, alpha=1.0, projector=None,
+                 zorder=4):
+        s = self.style = style(projector)
+        self.ax, self.arm = ax, arm
+        self._size = 0.06 * arm.reach
+        lw, ms = s.line, s.marker
+        kw = dict(alpha=alpha, solid_capstyle="round")
+        z = zorder
+        self.travel = ax.plot([], [], color=TRAVEL, lw=1.4 * lw, zorder=z, alpha=alpha,
+                              solid_capstyle="butt")[0]
+        self.sleeves = ax.plot([], [], color=CYLINDER, lw=1.9 * lw, zorder=z + 0.1, alpha=alpha,
+                               solid_capstyle="butt")[0]
+        self.links = ax.plot([], [], color=color, lw=lw, zorder=z + 0.2, **kw)[0]
+        self.rods = ax.plot([], [], color=ROD, lw=0.7 * lw, zorder=z + 0.3, **kw)[0]
+        self.base = ax.plot([], [], "^", color=color, ms=1.5 * ms, zorder=z + 0.4, alpha=alpha)[0]
+        self.joints = ax.plot([], [], "o", mfc=JOINT_FACE, mec=color, mew=0.5 * lw, ms=ms,
+                              ls="none", zorder=z + 0.5, alpha=alpha)[0]
+        self.gripper = ax.plot([], [], color=GRIPPER, lw=0.7 * lw, zorder=z + 0.6,
+                               solid_joinstyle="miter", alpha=alpha)[0]
+        self.end = ax.plot([], [], "o", color=GRIPPER, ms=0.6 * ms, zorder=z + 0.7, alpha=alpha)[0]
+        self.frame_x = LineCollection([], colors=FRAME_X, linewidths=0.45 * lw, zorder=z + 0.8)
+        self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=z + 0.8)
+        ax.add_collection(self.frame_x, autolim=False)
+        ax.add_collection(self.frame_y, autolim=False)
+        n_frames = len(arm.elements) + 1
+        self.frame_labels = [ax.text(0, 0, "", fontsize=0.8 * s.font, color="#444444",
+                                     ha="center", va="center", zorder=z + 0.9, clip_on=True)
+                             for _ in range(n_frames)]
+        self.show_frames = bool(frames)
+        self.update(arm.clip(np.zeros(arm.n)) if q is None else q)
+
+    @property
+    def show_frames(self):
+        """Whether the frames F0…Fm are drawn."""
+        return self._show_frames
+
+    @show_frames.setter
+    def show_frames(self, on):
+        self._show_frames = bool(on)
+        for a in (self.frame_x, self.frame_y, *self.frame_labels):
+            a.set_visible(self._show_frames)
+        if self._show_frames and hasattr(self, "q"):
+            self.update(self.q)
+
+    @property
+    def end_point(self):
+        """The drawn end-effector position, shape (2,)."""
+        return np.asarray(self.end.get_xydata()[0], float)
+
+    def update(self, q):
+        """Draw the arm at `q` (radians and lengths, shape (n,)); returns self."""
+        q = self.arm.check(q, check_limits=False)
+        F = self.arm.frames(q, check_limits=False)
+        P, X, Y = F[:, :2, 2], F[:, :2, 0], F[:, :2, 1]
+        links, sleeves, rods, travel, joints = [], [], [], [], []
+        for i, e in enumerate(self.arm.elements):
+            if e.kind == "link":
+                links.append((P[i], P[i + 1]))
+            elif e.kind == "revolute":
+                joints.append(P[i])
+            else:
+                lo, hi = e.limits
+                c = 0.5 * self._size * Y[i]
+                a, b = P[i] + lo * X[i], P[i] + hi * X[i]
+                sleeves.append((P[i], a))
+                rods.append((P[i], P[i + 1]))
+                travel += [(a, b), (a - c, a + c), (b - c, b + c)]
+        for line, pairs in ((self.links, links), (self.sleeves, sleeves), (self.rods, rods),
+                            (self.travel, travel)):
+            line.set_data(*_segments(pairs))
+        joints = np.array(joints).reshape(-1, 2)
+        self.joints.set_data(joints[:, 0], joints[:, 1])
+        self.base.set_data([P[0, 0]], [P[0, 1]])
+        e, x, y, g = P[-1], X[-1], Y[-1], self._size
+        jaw = np.array([e + g * (x + 0.5 * y), e + 0.5 * g * y, e - 0.5 * g * y, e + g * (x - 0.5 * y)])
+        self.gripper.set_data(jaw[:, 0], jaw[:, 1])
+        self.end.set_data([e[0]], [e[1]])
+        if self._show_frames:
+            self._update_frames(P, X, Y)
+        self.q = q
+        return self
+
+    def _update_frames(self, P, X, Y):
+        f = 1.3 * self._size
+        self.frame_x.set_segments(np.stack([P, P + f * X], axis=1))
+        self.frame_y.set_segments(np.stack([P, P + f * Y], axis=1))
+        # Frames that coincide (same origin and axes) share one label: "F2 = F3".
+        spot = np.round(np.hstack([P, X]), 6)
+        for k, text in enumerate(self.frame_labels):
+            same = [j for j in range(len(P)) if np.array_equal(spot[j], spot[k])]
+            first = same[0] == k
+            text.set_text(" = ".join(f"F{j}" for j in same) if first else "")
+            text.set_position(P[k] + 1.2 * f * X[k] - 0.55 * f * Y[k])
+
+
+class WorkspaceArtist:
+    """The reachable workspace: the disc of radius ``arm.reach`` around the base.
+
+    Attributes
+    ----------
+    disc : matplotlib.patches.Circle
+    """
+
+    def __init__(self, ax, arm, projector=None):
+        s = style(projector)
+        self.disc = Circle((0, 0), arm.reach, facecolor="#eef2f7", edgecolor="#9aa8bb",
+                           linestyle="--", linewidth=0.3 * s.line, zorder=0)
+        ax.add_patch(self.disc)
+
+
+class TargetArtist:
+    """The target t = (x, y), or a pose (x, y, θ) drawn with a dashed heading.
+
+    Attributes
+    ----------
+    marker, heading : Line2D
+    """
+
+    def __init__(self, ax, target=None, reach=20.0, projector=None):
+        s = style(projector)
+        self._size = 0.09 * reach
+        self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec="white",
+                              mew=0.5, zorder=8)[0]
+        self.heading = ax.plot([], [], "--", color=TARGET, lw=0.5 * s.line, zorder=8)[0]
+        if target is not None:
+            self.update(target)
+
+    def update(self, target):
+        """Move the target; `target` has shape (2,) or (3,) (θ in radians). Returns self."""
+        t = as_finite(target, "target")
+        if t.shape not in ((2,), (3,)):
+            raise ValueError(f"target must have shape (2,) or (3,), got {t.shape}")
+        self.marker.set_data([t[0]], [t[1]])
+        if t.size == 3:
+            tip = t[:2] + 1.6 * self._size * np.array([np.cos(t[2]), np.sin(t[2])])
+            self.heading.set_data([t[0], tip[0]], [t[1], tip[1]])
+        else:
+            self.heading.set_data([], [])
+        return self
+
+
+# ---- iterates ------------------------------------------------------------------------
+class IterateArtist:
+    r"""The history of an IK run at iteration k: faint ghost arms of earlier iterates and the path.
+
+    ``path`` holds every end-effector position :math:`K(q_0)…K(q_n)` (n + 1 points,
+    faint); ``trail`` the part travelled up to k, one dot per iterate.
+
+    Parameters
+    ----------
+    ax : Axes
+    arm : Arm
+    ghosts : int
+        At most this many ghost arms, spread evenly over 0…k−1.
+    color : str
+        Colour of the path.
+
+    Attributes
+    ----------
+    path, trail : Line2D
+    ghost_lines : LineCollection
+    """
+
+    def __init__(self, ax, arm, ghosts=8, color=PATH, projector=None):
+        s = style(projector)
+        self.arm, self.ghosts = arm, count(ghosts, "ghosts")
+        self.ghost_lines = LineCollection([], linewidths=0.5 * s.line, zorder=2, capstyle="round")
+        ax.add_collection(self.ghost_lines, autolim=False)
+        self.path = ax.plot([], [], "-", color=color, lw=0.3 * s.line, alpha=0.35, zorder=3)[0]
+        self.trail = ax.plot([], [], ".-", color=color, lw=0.45 * s.line, ms=0.55 * s.marker,
+                             zorder=3.5)[0]
+        self._points = self._xy = None
+
+    def set_result(self, result):
+        """Take the history of `result` (an :class:`~planar_arm.ik.IKResult`); returns self."""
+        self._points = self.arm.points(result.qs, check_limits=False)  # (n + 1, m + 1, 2)
+        self._xy = result.positions[:, :2]
+        self.path.set_data(self._xy[:, 0], self._xy[:, 1])
+        return self
+
+    def update(self, k):
+        """Show iterates 0…k (k clipped to the run's length); returns self."""
+        k = int(np.clip(k, 0, len(self._xy) - 1))
+        self.trail.set_data(self._xy[: k + 1, 0], self._xy[: k + 1, 1])
+        idx = np.unique(np.round(np.linspace(0, k - 1, min(k, self.ghosts))).astype(int)) if k else []
+        self.ghost_lines.set_segments(list(self._points[idx]))
+        rgba = to_rgba_array(GHOST).repeat(len(idx), 0)
+        rgba[:, 3] = np.linspace(0.12, 0.45, len(idx))
+        self.ghost_lines.set_color(rgba)
+        return self
+
+
+class ErrorCurve:
+    r"""The error :math:`\lVert t - K(q_k) \rVert` against k on a log axis, for one or more runs.
+
+    A dot and a vertical cursor mark the current iteration; a dotted line the tolerance.
+
+    Parameters
+    ----------
+    ax : Axes
+    labels : sequence of str, optional
+        One label per run (a legend is drawn when there are several).
+    colors : sequence of str, optional
+
+    Attributes
+    ----------
+    lines, markers : list of Line2D
+    cursor, tol_line : Line2D
+    """
+
+    def __init__(self, ax, labels=(None,), colors=CURVES, projector=None):
+        s = style(projector)
+        self.ax = ax
+        ax.set_yscale("log")
+        ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
+        ax.grid(True, which="major", color="#dddddd", linewidth=0.2 * s.line)
+        self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
+        self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
+        self.lines, self.markers = [], []
+        for label, color in zip(labels, colors):
+            self.lines.append(ax.plot([], [], color=color, lw=0.6 * s.line, label=label)[0])
+            self.markers.append(ax.plot([], [], "o", color=color, ms=0.9 * s.marker)[0])
+        if len(self.lines) > 1:
+            ax.legend(loc="upper right", fontsize=0.85 * s.font, frameon=False)
+        _style_axes(ax, s)
+        self._errors = [None] * len(self.lines)
+        self._limits = (0.0, 0.0)  # x max, y max
+
+    def set_result(self, result, i=0):
+        """Plot the errors of `result` as curve `i` and rescale; returns self."""
+        e = np.asarray(result.errors, float)
+        self._errors[i] = e
+        self.lines[i].set_data(np.arange(len(e)), e)
+        self.tol_line.set_ydata([result.tol, result.tol])
+        every = np.concatenate([x for x in self._errors if x is not None] + [[result.tol]])
+        every = every[np.isfinite(every)]
+        n = max(1, max(len(x) - 1 for x in self._errors if x is not None))
+        # Round limits that change rarely, so the cached axes stay valid: 1, 2, 5 × 10^k
+        # iterations and whole decades (from just below tol: a quadratic tail may drop out
+        # of sight), kept while the data fit them and fill more than a quarter / 1% of them.
+        xmax, top = self._limits
+        if not xmax / 4 <= n <= xmax:
+            nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
+            xmax = nice[np.argmax(nice >= n)]
+        if not top / 100 <= every.max() <= top:
+            top = 10.0 ** np.ceil(np.log10(every.max() * 2))
+        self._limits = xmax, top
+        self.ax.set_xlim(-0.02 * xmax, 1.02 * xmax)
+        self.ax.set_ylim(10.0 ** np.floor(np.log10(result.tol / 5)), top)
+        return self
+
+    def update(self, k):
+        """Mark iteration k on every curve (each clipped to its run's length); returns self."""
+        self.cursor.set_xdata([k, k])
+        for e, marker in zip(self._errors, self.markers):
+            if e is not None:
+                j = int(np.clip(k, 0, len(e) - 1))
+                marker.set_data([j], [e[j]])
+        return self
+
+
+# ---- the Jacobian --------------------------------------------------------------------
+class VelocityArtist:
+    r"""The columns of J as velocity arrows at the end-effector, and the manipulability ellipse.
+
+    Column i of :math:`J(q)` is the end-effector velocity per unit of joint i. Arrows and
+    ellipse share one scale: an arrow is :math:`s\,J_{:,i}` (the displacement for a joint
+    change of s rad, or s length units), the ellipse :math:`\{s\,J\,\Delta q : \lVert\Delta q\rVert \le 1\}`
+    with semi-axes :math:`s\,\sigma_1, s\,\sigma_2` along the columns of U (from :func:`planar_arm.pinv.svd`).
+
+    Parameters
+    ----------
+    ax : Axes
+    arm : Arm
+    scale : float
+        s above.
+
+    Attributes
+    ----------
+    arrows : matplotlib.quiver.Quiver
+    legend : Legend
+        Names the arrows (static: pass it to :func:`finish`).
+    ellipse, axes_lines : Line2D
+    J : ndarray, shape (2, n)
+        The Jacobian drawn.
+    svd : planar_arm.pinv.SVD
+    """
+
+    def __init__(self, ax, arm, q=None, scale=0.5, projector=None):
+        s = style(projector)
+        self.arm, self.scale = arm, positive(scale, "scale")
+        n = arm.n
+        colors = [ARROWS[i % len(ARROWS)] for i in range(n)]
+        self.arrows = ax.quiver(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), color=colors,
+                                angles="xy", scale_units="xy", scale=1 / self.scale,
+                                width=0.002 * s.line, zorder=9)
+        self.ellipse = ax.plot([], [], color="#8e44ad", lw=0.5 * s.line, zorder=8.5)[0]
+        handles = [Line2D([], [], color=c, lw=0.8 * s.line, label=f"∂K/∂{j.label}")
+                   for j, c in zip(arm.joints, colors)]
+        handles.append(Line2D([], [], color="#8e44ad", lw=0.5 * s.line, label="J Δq, ‖Δq‖ ≤ 1"))
+        self.legend = ax.legend(handles=handles, loc="upper right", fontsize=0.8 * s.font,
+                                framealpha=0.85, handlelength=1.2)
+        self.axes_lines = ax.plot([], [], color="#8e44ad", lw=0.3 * s.line, ls="--", zorder=8.5)[0]
+        phi = np.linspace(0, 2 * np.pi, 73)
+        self._circle = np.stack([np.cos(phi), np.sin(phi)])
+        if q is not None:
+            self.update(q)
+
+    def update(self, q):
+        """Draw J(q) at K(q); returns self."""
+        p = self.arm.position(q, check_limits=False)
+        J = self.arm.jacobian(q, check_limits=False)
+        self.J, self.svd = J, pinv.svd(J)
+        self.arrows.set_offsets(np.repeat(p[None], self.arm.n, 0))
+        self.arrows.set_UVC(J[0], J[1])
+        US = self.svd.U * self.svd.S[None, :]  # semi-axes σ_i u_i as columns
+        ring = p[:, None] + self.scale * US @ self._circle
+        self.ellipse.set_data(ring[0], ring[1])
+        self.axes_lines.set_data(*_segments([(p - self.scale * u, p + self.scale * u) for u in US.T]))
+        return self
+
+
+# ---- IK runs, composed --------------------------------------------------------------
+class IKFigure:
+    """One or more IK runs side by side, each at iteration k, with their error curves.
+
+    One row of axes: an arm panel per run (workspace, target, ghosts, path, arm at
+    :math:`q_k`) and one error axes shared by all runs.
+
+    Parameters
+    ----------
+    arm : Arm
+    titles : sequence of str
+        One title per run (its panel and its error curve).
+    fig : Figure, optional
+        Default :func:`new_figure` of a size fitting the panels.
+    projector : bool, optional
+
+    Attributes
+    ----------
+    figure : Figure
+    axes : list of Axes
+        The arm panels, then the error axes.
+    arm_artists, iterates, targets : list
+        One :class:`ArmArtist`, :class:`IterateArtist`, :class:`TargetArtist` per run.
+    labels : list of Text
+        "k = …" in each panel's corner.
+    static : list of Artist
+        The artists that never change (for :func:`finish`).
+    error_curve : ErrorCurve
+    results : list of IKResult or None
+    k : int
+    """
+
+    def __init__(self, arm, titles=("IK",), fig=None, projector=None):
+        s = style(projector)
+        n = len(titles)
+        self.arm = arm
+        side = 3.4 if n == 1 else 3.0  # a panel's size: the race's three panels fit a notebook too
+        self.figure = fig if fig is not None else new_figure((side * (n + 1) + 0.2, side), projector)
+        self.axes = list(self.figure.subplots(1, n + 1, width_ratios=[1] * n + [1.1]))
+        self.arm_artists, self.iterates, self.targets, self.labels, self.static = [], [], [], [], []
+        for ax, title, color in zip(self.axes, titles, CURVES):
+            arm_axes(ax, arm, title, projector)
+            self.static.append(WorkspaceArtist(ax, arm, projector).disc)
+            self.labels.append(ax.text(0.03, 0.97, "", transform=ax.transAxes, ha="left", va="top",
+                                       fontsize=s.font, zorder=10))
+            self.targets.append(TargetArtist(ax, None, arm.reach, projector))
+            self.iterates.append(IterateArtist(ax, arm, color=color, projector=projector))
+            self.arm_artists.append(ArmArtist(ax, arm, projector=projector))
+        self.error_curve = ErrorCurve(self.axes[-1], titles if n > 1 else (None,), projector=projector)
+        if self.axes[-1].get_legend():
+            self.static.append(self.axes[-1].get_legend())
+        self.results = [None] * n
+        self.k = 0
+
+    def set_result(self, result, i=0, show=True):
+        """Take `result` as run `i` and (unless `show` is False) show it at the current k; returns self."""
+        self.results[i] = result
+        self.targets[i].update(result.target)
+        self.iterates[i].set_result(result)
+        self.error_curve.set_result(result, i)
+        return self.show(self.k) if show else self
+
+    @property
+    def nit(self):
+        """The longest run's number of iterations."""
+        return max((r.nit for r in self.results if r is not None), default=0)
+
+    def show(self, k):
+        """Show every run at iteration k (clipped to each run's length); returns self."""
+        self.k = int(k)
+        for r, it, artist, label in zip(self.results, self.iterates, self.arm_artists, self.labels):
+            if r is not None:
+                j = int(np.clip(k, 0, r.nit))
+                it.update(j)
+                artist.update(r.qs[j])
+                label.set_text(f"k = {j}" + (" (done)" if j < k else ""))
+        self.error_curve.update(k)
+        return self
+
+
+def frame_indices(nit, max_frames=50):
+    """At most `max_frames` iterations out of 0…nit, evenly spread, always with 0 and nit.
+
+    Examples
+    --------
+    >>> frame_indices(4)
+    array([0, 1, 2, 3, 4])
+    >>> frame_indices(152, 5)
+    array([  0,  38,  76, 114, 152])
+    """
+    nit, max_frames = count(nit, "nit"), count(max_frames, "max_frames", 2)
+    return np.unique(np.round(np.linspace(0, nit, min(nit + 1, max_frames))).astype(int))
+
+
+def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
+    """The iterates of `result` as a :class:`matplotlib.animation.FuncAnimation`.
+
+    Use ``.to_jshtml()`` for static HTML (it plays offline) or :func:`save_gif`.
+
+    Parameters
+    ----------
+    result : IKResult
+    arm : Arm
+    max_frames : int
+        Subsample the iterations to at most this many frames (≈ 9 KiB each in HTML).
+    interval : float
+        Milliseconds per frame.
+    hold : int
+        Repeat the last frame this many times (a pause at the end of a GIF loop).
+    projector : bool, optional
+
+    Returns
+    -------
+    FuncAnimation
+        Its figure is not managed by pyplot; ``anim.ik_figure`` is the :class:`IKFigure`.
+    """
+    from matplotlib.animation import FuncAnimation
+    if result.qs is None:
+        raise ValueError("result has no history: use ik.solve (or solve_batch with history=True)")
+    frames = np.concatenate([frame_indices(result.nit, max_frames), [result.nit] * count(hold, "hold")])
+    title = "Newton" if result.method == "newton" else "gradient descent"
+    ikf = IKFigure(arm, (f"{title}, α = {result.alpha:g}",), projector=projector)
+    ikf.set_result(result)
+    finish(ikf.figure, ikf.static)
+
+    def draw(k):
+        ikf.show(k)
+        return []
+
+    anim = FuncAnimation(ikf.figure, draw, frames=frames, interval=positive(interval, "interval"),
+                         blit=False, repeat=True, cache_frame_data=False)
+    anim.ik_figure = ikf
+    return anim
+
+
+def save_gif(result, arm, path, max_frames=50, fps=8, dpi=80, hold=8, projector=None):
+    """Write the iterates of `result` as an animated GIF (Pillow) for lecture slides.
+
+    Parameters
+    ----------
+    path : str or path-like, or a binary file object
+    fps : float
+        Frames per second.
+    dpi : float
+        Resolution (pixels per inch of the figure).
+    hold : int
+        Frames to pause on the final iterate before the loop restarts.
+    Others
+        As for :func:`animation`.
+
+    Returns
+    -------
+    path
+    """
+    from matplotlib.animation import PillowWriter
+    anim = animation(result, arm, max_frames, 1000 / positive(fps, "fps"), hold, projector)
+    if isinstance(path, io.IOBase):  # PillowWriter writes to a file name; go through a temp file
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            name = f"{d}/anim.gif"
+            anim.save(name, writer=PillowWriter(fps=fps), dpi=positive(dpi, "dpi"))
+            with open(name, "rb") as f:
+                path.write(f.read())
+        return path
+    anim.save(path, writer=PillowWriter(fps=fps), dpi=positive(dpi, "dpi"))
+    return path
