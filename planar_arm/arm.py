@@ -129,6 +129,8 @@ class Arm:
         self._fixed_length = np.array([e.length for e in elements])
         self._revolute_at = np.nonzero([e.kind == "revolute" for e in elements])[0]
         self._prismatic_at = np.nonzero([e.kind == "prismatic" for e in elements])[0]
+        self._revolute_q = np.nonzero(self.revolute_mask)[0]
+        self._prismatic_q = np.nonzero(~self.revolute_mask)[0]
 
     def __repr__(self):
         parts = []
@@ -332,13 +334,14 @@ class Arm:
         ex, ey = x[..., -1], y[..., -1]
         J = np.zeros(q.shape[:-1] + (3 if pose else 2, self.n))
         r, p = self._revolute_at, self._prismatic_at
+        qr, qp = self._revolute_q, self._prismatic_q
         # A revolute element does not translate, so the origin after it is its pivot.
-        J[..., 0, self.revolute_mask] = y[..., r] - ey[..., None]
-        J[..., 1, self.revolute_mask] = ex[..., None] - x[..., r]
-        J[..., 0, ~self.revolute_mask] = np.cos(phi[..., p])
-        J[..., 1, ~self.revolute_mask] = np.sin(phi[..., p])
+        J[..., 0, qr] = y[..., r] - ey[..., None]
+        J[..., 1, qr] = ex[..., None] - x[..., r]
+        J[..., 0, qp] = np.cos(phi[..., p])
+        J[..., 1, qp] = np.sin(phi[..., p])
         if pose:
-            J[..., 2, self.revolute_mask] = 1.0
+            J[..., 2, qr] = 1.0
             return np.stack([ex, ey, phi[..., -1]], axis=-1), J
         return np.stack([ex, ey], axis=-1), J
 

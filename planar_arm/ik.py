@@ -259,21 +259,17 @@ def _singular(J, inverse):
     if inverse == "inv":
         n = J.shape[-1]
         return np.abs(np.linalg.det(J)) <= pinv.RANK_TOL * np.linalg.norm(J, axis=(-2, -1)) ** n
-    if inverse == "right" and J.shape[-2] == 2:
-        g00, g01, g11 = (np.sum(u * v, axis=-1) for u, v in ((J[..., 0, :], J[..., 0, :]),
-                                                             (J[..., 0, :], J[..., 1, :]), (J[..., 1, :], J[..., 1, :])))
-        return np.abs(g00 * g11 - g01 * g01) <= pinv.RANK_TOL**2 * (g00 + g11) ** 2
     if inverse == "right":
         G = J @ np.swapaxes(J, -1, -2)
         m = G.shape[-1]
-        return np.abs(np.linalg.det(G)) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** m
+        det = pinv._gram_inverse_2x2(G)[1] if m == 2 else np.linalg.det(G)
+        return np.abs(det) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** m
     return np.zeros(J.shape[:-2], bool)
 
 
-def _blocked(arm, q, dq):
-    """Joints sitting on a limit whose step points outwards, shape (B, n)."""
-    lo, hi = arm.limits[:, 0], arm.limits[:, 1]
-    return ((q <= lo + 1e-9 * (1 + np.abs(lo))) & (dq < 0)) | ((q >= hi - 1e-9 * (1 + np.abs(hi))) & (dq > 0))
+def _blocked(q, dq, low, high):
+    """Joints sitting on a limit (within `low`/`high`, the limits moved in by a hair) whose step points out."""
+    return ((q <= low) & (dq < 0)) | ((q >= high) & (dq > 0))
 
 
 def _aim(arm, t):
@@ -311,6 +307,8 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
     aim = _aim(arm, t) if method == "newton" else t
     clip = limits == "clip"
     wrap = arm.revolute_mask & np.all(np.isinf(arm.limits), axis=1)
+    with np.errstate(invalid="ignore"):
+        low, high = arm.limits.T + 1e-9 * (1 + np.abs(arm.limits.T)) * [[1], [-1]]
     if history:
         x_all, dq_all = np.zeros((B, t.size)), np.zeros((B, n))
         hist = {"qs": [], "positions": [], "errors": [], "dqs": []}
@@ -341,7 +339,7 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
                         # Two ways to respect a limit that the step pushes a joint past: clip the
                         # step, or freeze the joint and solve the step again without it. Where a
                         # joint is blocked, take whichever lands nearer the aim.
-                        blocked = _blocked(arm, qg, dqg)
+                        blocked = _blocked(qg, dqg, low, high)
                         rows = np.nonzero(blocked.any(-1))[0]
                         if rows.size:
                             free = ~blocked[rows][:, None, :]

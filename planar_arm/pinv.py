@@ -108,16 +108,22 @@ def right(A):
     return _right_unchecked(A)
 
 
+def _gram_inverse_2x2(G):
+    """Inverse and determinant of stacked 2×2 matrices by the adjugate (no LAPACK call per matrix)."""
+    det = G[..., 0, 0] * G[..., 1, 1] - G[..., 0, 1] * G[..., 1, 0]
+    adj = np.empty_like(G)
+    adj[..., 0, 0], adj[..., 1, 1] = G[..., 1, 1], G[..., 0, 0]
+    adj[..., 0, 1], adj[..., 1, 0] = -G[..., 0, 1], -G[..., 1, 0]
+    return adj / det[..., None, None], det
+
+
 def _right_unchecked(A):
     """Aᵀ(AAᵀ)⁻¹ without the rank test (the solvers test the Gram determinant themselves)."""
-    if A.shape[-2] == 2:
-        # A 2×2 Gram matrix inverted by its adjugate: elementwise, no LAPACK call per matrix.
-        a0, a1 = A[..., 0, :], A[..., 1, :]
-        g00, g01, g11 = (np.sum(u * v, axis=-1, keepdims=True) for u, v in ((a0, a0), (a0, a1), (a1, a1)))
-        det = g00 * g11 - g01 * g01
-        return np.stack([(g11 * a0 - g01 * a1) / det, (g00 * a1 - g01 * a0) / det], axis=-1)
     At = np.swapaxes(A, -1, -2)
-    return np.swapaxes(np.linalg.solve(A @ At, A), -1, -2)
+    G = A @ At
+    if G.shape[-1] == 2:
+        return At @ _gram_inverse_2x2(G)[0]
+    return np.swapaxes(np.linalg.solve(G, A), -1, -2)
 
 
 class SVD(NamedTuple):
