@@ -1,12 +1,14 @@
 # planar-arm — `make lab` to teach, `make test` to check. Both create .venv when it is
 # missing or older than requirements.txt / pyproject.toml, so a fresh clone needs only
 # Python 3 and make.
-PYTHON ?= python3
-VENV   ?= .venv
+PYTHON   ?= python3
+VENV     ?= .venv
+CHROMIUM ?= /usr/bin/chromium
+NB       ?= 04
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 
-.PHONY: lab test test-unit notebooks bench clean
+.PHONY: lab test test-unit notebooks bench clean test-browser html present chromium
 
 $(STAMP): requirements.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -29,8 +31,31 @@ test-unit: $(STAMP)
 notebooks: $(STAMP)
 	$(BIN)/python tools/refresh_notebooks.py
 
+# Debian's chromium for the browser test, installed only when missing (needs root, as on CI).
+chromium:
+	@test -x $(CHROMIUM) || { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium; }
+
+# Every notebook in JupyterLab (run all, drag a slider, press Play, no JS errors), one Voilà
+# page and the static site, in headless chromium; screenshots in artifacts/browser/.
+test-browser: $(STAMP) chromium
+	PLANAR_ARM_BROWSER=1 $(BIN)/python -m pytest tests/browser --browser -q -rfEs
+
+# The course as a static site in build/html/: every notebook executed, the iterate
+# animations embedded so they play offline.
+html: $(STAMP)
+	$(BIN)/python tools/build_site.py --clean --out build/html
+
+# One notebook as a clean Voilà app for a lecture: `make present NB=04`.
+present: $(STAMP)
+	@nb=$$(ls notebooks/$(NB)*.ipynb 2>/dev/null | head -n 1); \
+	test -n "$$nb" || { echo "no notebook matches notebooks/$(NB)*.ipynb" >&2; exit 1; }; \
+	echo "presenting $$nb"; \
+	$(BIN)/voila --Voila.ip=127.0.0.1 --ServerApp.allow_root=True "$$nb"
+
 bench: $(STAMP)
 	$(BIN)/python bench/ik_speed.py
+	$(BIN)/python bench/basin_map.py
+	$(BIN)/python bench/widget_latency.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis

@@ -719,13 +719,15 @@ def frame_indices(nit, max_frames=50):
 
 
 def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
-    """The iterates of `result` as a :class:`matplotlib.animation.FuncAnimation`.
+    """The iterates of `result` (or of several results side by side) as a FuncAnimation.
 
     Use ``.to_jshtml()`` for static HTML (it plays offline) or :func:`save_gif`.
 
     Parameters
     ----------
-    result : IKResult
+    result : IKResult or sequence of IKResult
+        Several results get one panel each, stepped together (a finished run holds its
+        last iterate).
     arm : Arm
     max_frames : int
         Subsample the iterations to at most this many frames (≈ 9 KiB each in HTML).
@@ -741,12 +743,15 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
         Its figure is not managed by pyplot; ``anim.ik_figure`` is the :class:`IKFigure`.
     """
     from matplotlib.animation import FuncAnimation
-    if result.qs is None:
+    results = list(result) if isinstance(result, (list, tuple)) else [result]
+    if not results or any(r.qs is None for r in results):
         raise ValueError("result has no history: use ik.solve (or solve_batch with history=True)")
-    frames = np.concatenate([frame_indices(result.nit, max_frames), [result.nit] * count(hold, "hold")])
-    title = "Newton" if result.method == "newton" else "gradient descent"
-    ikf = IKFigure(arm, (f"{title}, α = {result.alpha:g}",), projector=projector)
-    ikf.set_result(result)
+    nit = max(r.nit for r in results)
+    frames = np.concatenate([frame_indices(nit, max_frames), [nit] * count(hold, "hold")])
+    titles = [f"{'Newton' if r.method == 'newton' else 'gradient descent'}, α = {r.alpha:g}" for r in results]
+    ikf = IKFigure(arm, titles, projector=projector)
+    for i, r in enumerate(results):
+        ikf.set_result(r, i)
     finish(ikf.figure, ikf.static)
 
     def draw(k):

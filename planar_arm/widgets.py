@@ -32,6 +32,7 @@ Examples
 import html
 import io
 import math
+import os
 
 import ipywidgets as widgets
 import numpy as np
@@ -503,6 +504,16 @@ class _IKBase(_Explorer):
     def _runs(self):
         """(method, alpha, inverse) per run."""
         raise NotImplementedError
+
+    def _repr_mimebundle_(self, **kwargs):
+        """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site), the iterates as an
+        animation that plays offline without a kernel (``to_jshtml``, at most 40 frames)."""
+        if os.environ.get("PLANAR_ARM_STATIC") != "1":
+            return super()._repr_mimebundle_(**kwargs)
+        anim = plotting.animation(self.results, self.arm, max_frames=40)
+        anim.ik_figure.figure.set_dpi(60)          # ≈ 40 kB a frame: a page stays light
+        return {"text/html": anim.to_jshtml(default_mode="loop"),
+                "text/plain": "; ".join(r.message for r in self.results)}
 
     def solve(self):
         """Solve every run for the current controls and show the last iterate."""

@@ -1,5 +1,6 @@
 """The widget factories, headless: build each, move sliders by setting .value, read what is drawn."""
 import io
+import re
 
 import matplotlib
 
@@ -324,3 +325,17 @@ def test_save_gif_writes_the_frames(tmp_path):
     with Image.open(path) as gif:
         assert gif.format == "GIF" and gif.n_frames >= 3  # identical held frames may be merged
         assert gif.size == (210, 102)  # the 7.0 × 3.4 in figure at 30 dpi
+
+
+def test_static_mode_shows_an_offline_animation(monkeypatch):
+    """For the static site (PLANAR_ARM_STATIC=1) the IK widgets display a jshtml player."""
+    from planar_arm import widgets
+    race = widgets.race()
+    assert "application/vnd.jupyter.widget-view+json" in race._repr_mimebundle_()
+    monkeypatch.setenv("PLANAR_ARM_STATIC", "1")
+    bundle = race._repr_mimebundle_()
+    assert set(bundle) == {"text/html", "text/plain"}
+    frames = set(re.findall(r'frames\[(\d+)\] = "data:image/png', bundle["text/html"]))
+    assert 10 < len(frames) <= 40
+    assert len(bundle["text/html"]) < 3_000_000
+    assert "converged" in bundle["text/plain"]

@@ -1,0 +1,397 @@
+"""Shared machinery of the browser tests: servers, notebook discovery, page helpers.
+
+Nothing here imports Playwright at module level, so that collecting (or skipping) the
+browser tests never needs it.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+NOTEBOOKS_DIR = Path(os.environ.get("PLANAR_ARM_NOTEBOOKS_DIR", REPO / "notebooks"))
+ARTIFACTS = Path(os.environ.get("PLANAR_ARM_ARTIFACTS", REPO / "artifacts" / "browser"))
+
+CHROMIUM = os.environ.get("PLANAR_ARM_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+    "--disable-dev-shm-usage",
+]
+VIEWPORT = {"width": 1400, "height": 1300}  # tall enough for a whole explorer
+
+# A notebook whose source says it uses widgets must show rendered widgets in the browser.
+WIDGET_SOURCE = re.compile(
+    r"ipywidgets|planar_arm\.widgets|from planar_arm import[^\n]*widgets|"
+    r"\b\w+_explorer\s*\(|\brace\s*\(|%matplotlib\s+(widget|ipympl)")
+# ... and one that builds an iterate animation must show a Play button.
+PLAY_SOURCE = re.compile(r"\bik_explorer\s*\(|\brace\s*\(|\bPlay\s*\(")
+
+# Console messages proven harmless, each with the reason. Everything else fails the test.
+CONSOLE_ALLOW = [
+    # The tests block every request that leaves this machine (the pages must work
+    # offline) and Chromium logs each blocked load. Only such loads of other hosts are
+    # allowed here: e.g. the MathJax script of the exported pages (the formulas then
+    # show as TeX source). A failed load from 127.0.0.1 still fails the test.
+    (re.compile(r"^console\.error: Failed to load resource: net::ERR_FAILED  "
+                r"\[https?://(?!127\.0\.0\.1[:/])"), "blocked request to another host"),
+]
+
+
+def notebooks() -> list[Path]:
+    """Every notebook of the course, in order (new ones are picked up automatically)."""
+    return sorted(p for p in NOTEBOOKS_DIR.glob("*.ipynb") if p.is_file())
+
+
+def source_of(path: Path) -> str:
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    return "\n".join("".join(c.get("source", "")) for c in nb.get("cells", [])
+                     if c.get("cell_type") == "code")
+
+
+def uses_widgets(path: Path) -> bool:
+    return bool(WIDGET_SOURCE.search(source_of(path)))
+
+
+def needs_play(path: Path) -> bool:
+    return bool(PLAY_SOURCE.search(source_of(path)))
+
+
+def first_widget_notebook(prefer: str = "04") -> Path | None:
+    nbs = notebooks()
+    for p in nbs:
+        if p.name.startswith(prefer) and uses_widgets(p):
+            return p
+    return next((p for p in nbs if uses_widgets(p)), None)
+
+
+def copy_notebooks(dest: Path) -> Path:
+    """A copy of the notebooks folder: the run never touches the stored notebooks."""
+    def ignore(folder, names):
+        skip = {".ipynb_checkpoints", "__pycache__"}
+        return [n for n in names if n in skip
+                or not (os.path.isfile(os.path.join(folder, n))
+                        or os.path.isdir(os.path.join(folder, n)))]  # sockets, fifos
+
+    shutil.copytree(NOTEBOOKS_DIR, dest, ignore=ignore, dirs_exist_ok=True)
+    return dest
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def server_env(home: Path) -> dict:
+    """Environment for servers and their kernels: live widgets, no user configuration."""
+    env = dict(os.environ)
+    for var in ("PLANAR_ARM_STATIC", "MPLBACKEND", "JUPYTER_TOKEN"):
+        env.pop(var, None)
+    for var, sub in (("JUPYTER_CONFIG_DIR", "config"), ("JUPYTER_DATA_DIR", "data"),
+                     ("JUPYTER_RUNTIME_DIR", "runtime"), ("IPYTHONDIR", "ipython"),
+                     ("MPLCONFIGDIR", "mpl")):
+        (home / sub).mkdir(parents=True, exist_ok=True)
+        env[var] = str(home / sub)
+    return env
+
+
+class Server:
+    """A server process in its own process group, logged to a file, stopped for sure."""
+
+    def __init__(self, argv: list[str], env: dict, log: Path, cwd: Path | None = None):
+        log.parent.mkdir(parents=True, exist_ok=True)
+        self.log_path = log
+        self._log = open(log, "w", encoding="utf-8")
+        self.proc = subprocess.Popen(argv, env=env, cwd=cwd, stdout=self._log,
+                                     stderr=subprocess.STDOUT, start_new_session=True)
+
+    def wait_http(self, url: str, timeout: float = 90.0) -> None:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"server exited with {self.proc.returncode}:\n{self.log()}")
+            try:
+                with urllib.request.urlopen(url, timeout=5) as r:
+                    if r.status == 200:
+                        return
+            except OSError:
+                pass
+            time.sleep(0.25)
+        raise TimeoutError(f"{url} not up after {timeout} s:\n{self.log()}")
+
+    def log(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(encoding="utf-8", errors="replace")[-4000:]
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            try:
+                os.killpg(self.proc.pid, signal.SIGTERM)  # the server and its kernels
+                self.proc.wait(timeout=15)
+            except (ProcessLookupError, subprocess.TimeoutExpired):
+                try:
+                    os.killpg(self.proc.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                self.proc.wait(timeout=5)
+        self._log.close()
+
+
+def lab_settings(settings_dir: Path) -> None:
+    """User settings for the test's Lab: no news pop-up, no update checks."""
+    ext = settings_dir / "@jupyterlab" / "apputils-extension"
+    ext.mkdir(parents=True, exist_ok=True)
+    (ext / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False}), encoding="utf-8")
+
+
+def start_lab(root: Path, home: Path, log: Path) -> tuple[Server, str, str]:
+    """JupyterLab on 127.0.0.1 serving ``root``; returns (server, base_url, token)."""
+    port, token = free_port(), "planar-arm-" + os.urandom(8).hex()
+    settings = home / "lab-user-settings"
+    lab_settings(settings)
+    argv = [
+        sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1",
+        f"--port={port}", "--ServerApp.port_retries=0",
+        f"--IdentityProvider.token={token}", "--ServerApp.allow_root=True",
+        "--LabApp.expose_app_in_browser=True", f"--ServerApp.root_dir={root}",
+        f"--LabApp.user_settings_dir={settings}",
+        f"--LabApp.workspaces_dir={home / 'lab-workspaces'}",
+    ]
+    server = Server(argv, server_env(home), log, cwd=root)
+    base = f"http://127.0.0.1:{port}"
+    server.wait_http(f"{base}/api/status?token={token}")
+    return server, base, token
+
+
+def start_voila(notebook: Path, home: Path, log: Path) -> tuple[Server, str]:
+    port = free_port()
+    argv = [sys.executable, "-m", "voila", "--no-browser", "--Voila.ip=127.0.0.1",
+            f"--port={port}", "--ServerApp.allow_root=True", str(notebook)]
+    server = Server(argv, server_env(home), log, cwd=notebook.parent)
+    base = f"http://127.0.0.1:{port}"
+    # Voila's "/" starts a kernel and runs the notebook: wait for its banner instead.
+    deadline = time.monotonic() + 60
+    while "running at" not in server.log():
+        if server.proc.poll() is not None:
+            raise RuntimeError(f"voila exited with {server.proc.returncode}:\n{server.log()}")
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"voila not up after 60 s:\n{server.log()}")
+        time.sleep(0.25)
+    return server, base
+
+
+def delete_sessions(base: str, token: str) -> None:
+    """Shut every kernel of the Lab server down (one notebook's kernel at a time runs)."""
+    hdr = {"Authorization": f"token {token}"}
+    req = urllib.request.Request(f"{base}/api/sessions", headers=hdr)
+    with urllib.request.urlopen(req, timeout=10) as r:
+        sessions = json.load(r)
+    for s in sessions:
+        req = urllib.request.Request(f"{base}/api/sessions/{s['id']}", headers=hdr,
+                                     method="DELETE")
+        try:
+            urllib.request.urlopen(req, timeout=10).close()
+        except OSError:
+            pass
+
+
+# ---------------------------------------------------------------------------- pages
+
+
+class ConsoleLog:
+    """Console errors and uncaught page errors of one page."""
+
+    def __init__(self, page):
+        self.entries: list[str] = []
+        page.on("console", self._console)
+        page.on("pageerror", lambda err: self.entries.append(f"pageerror: {err}"))
+
+    def _console(self, msg) -> None:
+        if msg.type == "error":
+            loc = msg.location or {}
+            where = loc.get("url", "")
+            self.entries.append(f"console.error: {msg.text}" + (f"  [{where}]" if where else ""))
+
+    def dump(self, path: Path, title: str, since: int = 0) -> None:
+        """Append every entry to a log, the allowed ones marked as such."""
+        with open(path, "a", encoding="utf-8") as log:
+            log.write(f"== {title}\n")
+            for e in self.entries[since:]:
+                why = next((why for pat, why in CONSOLE_ALLOW if pat.search(e)), None)
+                log.write(f"  {'allowed (' + why + ')' if why else 'ERROR'}: {e}\n")
+
+    def unexpected(self, since: int = 0) -> list[str]:
+        return [e for e in self.entries[since:]
+                if not any(pat.search(e) for pat, _why in CONSOLE_ALLOW)]
+
+
+FINGERPRINT_JS = """
+(root) => Array.from(root.querySelectorAll('canvas, img')).map((n) => {
+  let s;
+  try { s = n.tagName === 'CANVAS' ? n.toDataURL() : (n.currentSrc || n.src || ''); }
+  catch (e) { s = 'unreadable:' + e; }
+  let h = 2166136261;
+  for (let i = 0; i < s.length; i++) { h ^= s.charCodeAt(i); h = Math.imul(h, 16777619); }
+  return n.tagName + ':' + s.length + ':' + (h >>> 0).toString(16);
+})
+"""
+
+HAS_FIGURE_JS = "(root) => root.querySelectorAll('canvas, img').length > 0"
+
+
+def figure_scope(handle):
+    """The output that holds a control and its figure (the whole page if none does)."""
+    return handle.evaluate_handle(
+        """(el) => {
+             const out = el.closest('.jp-OutputArea-output') || el.closest('.jp-OutputArea');
+             return out && out.querySelector('canvas, img') ? out : document.body;
+           }""")
+
+
+def fingerprint(scope) -> list[str]:
+    return scope.evaluate(FINGERPRINT_JS)
+
+
+def wait_changed(page, scope, before: list[str], timeout_ms: int) -> bool:
+    try:
+        page.wait_for_function(
+            "([root, before]) => JSON.stringify((" + FINGERPRINT_JS + ")(root)) !== before",
+            arg=[scope, json.dumps(before, separators=(",", ":"))], timeout=timeout_ms, polling=100)
+        return True
+    except Exception:  # playwright TimeoutError
+        return False
+
+
+def wait_stable(page, scope, quiet_ms: int = 400, timeout_ms: int = 6000) -> list[str]:
+    """The figure's fingerprint once it has stopped changing (ipympl redraws on resize,
+    e.g. right after scrolling into view)."""
+    last, since = fingerprint(scope), time.monotonic()
+    deadline = since + timeout_ms / 1000
+    while time.monotonic() < deadline:
+        page.wait_for_timeout(100)
+        now = fingerprint(scope)
+        if now != last:
+            last, since = now, time.monotonic()
+        elif (time.monotonic() - since) * 1000 >= quiet_ms:
+            break
+    return last
+
+
+def readout(slider) -> str:
+    r = slider.query_selector(".widget-readout")
+    return (r.inner_text() if r else "").strip()
+
+
+def drag_slider(page, slider, fraction: float = 0.35) -> None:
+    """Drag the slider's handle with the mouse, towards the end with more room."""
+    handle = slider.query_selector(".noUi-handle")
+    handle.scroll_into_view_if_needed()
+    box = handle.evaluate(
+        """(h) => { const t = h.closest('.noUi-target').getBoundingClientRect();
+                    const b = h.getBoundingClientRect();
+                    return {tx: t.x, ty: t.y, tw: t.width, th: t.height,
+                            cx: b.x + b.width / 2, cy: b.y + b.height / 2}; }""")
+    x, y = box["cx"], box["cy"]
+    page.mouse.move(x, y)
+    page.mouse.down()
+    if box["tw"] >= box["th"]:  # horizontal
+        right = (box["tx"] + box["tw"]) - x
+        left = x - box["tx"]
+        dx = fraction * box["tw"] * (1 if right >= left else -1)
+        page.mouse.move(x + dx, y, steps=8)
+    else:  # vertical
+        down = (box["ty"] + box["th"]) - y
+        up = y - box["ty"]
+        dy = fraction * box["th"] * (1 if down >= up else -1)
+        page.mouse.move(x, y + dy, steps=8)
+    page.mouse.up()
+
+
+def try_sliders(page, sliders, shot, timeout_ms: int = 8000) -> dict:
+    """Drag the sliders in turn until one changes the figure next to it.
+
+    ``shot(tag, scope)`` saves a screenshot. Returns what happened, for the assertion.
+    """
+    tried = []
+    for i, slider in enumerate(sliders):
+        if slider.query_selector(".noUi-target[disabled]") or not slider.is_visible():
+            continue
+        scope = figure_scope(slider)
+        if not scope.evaluate(HAS_FIGURE_JS):
+            tried.append(f"slider {i}: no figure next to it")
+            continue
+        label = slider.inner_text().strip().replace("\n", " ")
+        slider.scroll_into_view_if_needed()
+        before_fig, before_val = wait_stable(page, scope), readout(slider)
+        shot(f"slider{i}-before-drag", scope)
+        drag_slider(page, slider)
+        changed = wait_changed(page, scope, before_fig, timeout_ms)
+        after_val = readout(slider)
+        page.wait_for_timeout(300)  # let the last redraw land before the picture
+        shot(f"slider{i}-after-drag", scope)
+        tried.append(f"slider {i} ({label!r}): value {before_val!r} -> {after_val!r}, "
+                     f"figure {'changed' if changed else 'unchanged'}")
+        if changed and after_val != before_val:
+            return {"ok": True, "tried": tried}
+    return {"ok": False, "tried": tried}
+
+
+def press_play(page, play, shot, watch_ms: int = 8000) -> dict:
+    """Press a Play button; watch the readouts of the sliders next to it advance."""
+    scope = play.evaluate_handle(
+        "(el) => el.closest('.jp-OutputArea-output') || el.closest('.jp-OutputArea') "
+        "|| document.body")
+    play.scroll_into_view_if_needed()
+    read_js = ("(root) => Array.from(root.querySelectorAll('.widget-slider .widget-readout'))"
+               ".map((r) => r.innerText.trim())")
+    has_fig = scope.evaluate(HAS_FIGURE_JS)
+    before_fig = wait_stable(page, scope) if has_fig else []
+    shot("play-before", scope)
+    samples = [scope.evaluate(read_js)]
+    play.query_selector("button").click()
+    advanced = False
+    deadline = time.monotonic() + watch_ms / 1000
+    while time.monotonic() < deadline and not advanced:
+        page.wait_for_timeout(100)
+        samples.append(scope.evaluate(read_js))
+        advanced = _advanced(samples)
+    # watch a little longer so the figure shows a later iterate, then stop the animation
+    page.wait_for_timeout(500)
+    samples.append(scope.evaluate(read_js))
+    fig_changed = has_fig and fingerprint(scope) != before_fig
+    shot("play-after", scope)
+    try:
+        if play.query_selector("button"):
+            play.query_selector("button").click()  # pause
+    except Exception:
+        pass
+    first, last = samples[0], samples[-1]
+    return {"advanced": advanced or _advanced(samples), "figure_changed": fig_changed,
+            "has_figure": has_fig, "readouts": f"{first} -> {last}"}
+
+
+def _number(text: str):
+    try:
+        return float(text.replace("\u2212", "-"))
+    except ValueError:
+        return None
+
+
+def _advanced(samples: list[list[str]]) -> bool:
+    for a, b in zip(samples, samples[1:]):
+        for x, y in zip(a, b):
+            nx, ny = _number(x), _number(y)
+            if nx is not None and ny is not None and ny > nx:
+                return True
+    return False

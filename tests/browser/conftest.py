@@ -1,0 +1,138 @@
+"""Browser tests: JupyterLab, Voila and the static site, in Debian's chromium.
+
+They need chromium and Playwright and take one to three minutes, so plain ``pytest tests`` (and
+``make test``) does not even collect them. Select them with either
+
+    PLANAR_ARM_BROWSER=1 pytest tests/browser
+    pytest tests/browser --browser
+
+Environment: PLANAR_ARM_NOTEBOOKS_DIR (default notebooks/) to run them on other
+notebooks, PLANAR_ARM_ARTIFACTS (default artifacts/browser/) for the screenshots and
+server logs, PLANAR_ARM_CHROMIUM (default /usr/bin/chromium).
+"""
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, copy_notebooks, delete_sessions,
+                       start_lab)
+
+HERE = Path(__file__).resolve().parent
+BUDGET_S = 180  # the whole browser run must stay under 3 minutes
+_start = time.monotonic()
+
+
+def pytest_addoption(parser):
+    # Registered only when this folder is on the command line (pytest tests/browser);
+    # the environment variable works in every case.
+    parser.addoption("--browser", action="store_true", default=False,
+                     help="run the browser tests of tests/browser (chromium, Playwright)")
+
+
+def _selected(config) -> bool:
+    return (os.environ.get("PLANAR_ARM_BROWSER") == "1"
+            or bool(config.getoption("--browser", default=False)))
+
+
+def pytest_ignore_collect(collection_path, config):
+    # Not selected: don't collect (nor import, e.g. under --doctest-modules) a thing here.
+    path = collection_path.resolve()
+    if not _selected(config) and path.suffix == ".py" and HERE in path.parents:
+        return True
+    return None
+
+
+def pytest_sessionstart(session):
+    global _start
+    _start = time.monotonic()
+
+
+def pytest_collection_finish(session):
+    # The site build (kernels, no browser) overlaps the Lab tests, which mostly wait.
+    if _selected(session.config) and not session.config.option.collectonly:
+        for item in session.items:
+            if item.module.__name__.endswith("test_site"):
+                item.module.start_build()
+                session.config._planar_arm_site = item.module
+                break
+
+
+def pytest_sessionfinish(session, exitstatus):
+    module = getattr(session.config, "_planar_arm_site", None)
+    if module is not None:
+        module.stop_build()
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if not _selected(config) or config.option.collectonly:
+        return
+    took = time.monotonic() - _start
+    verdict = "within" if took <= BUDGET_S else "OVER"
+    terminalreporter.write_line(
+        f"browser run: {took:.1f} s ({verdict} the {BUDGET_S} s budget); "
+        f"screenshots and server logs in {ARTIFACTS}")
+
+
+@pytest.fixture(scope="session")
+def artifacts() -> Path:
+    # Fresh each run, so that what is there is what this run saw (only our kinds of file
+    # are removed, in case PLANAR_ARM_ARTIFACTS points somewhere shared).
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    for old in ARTIFACTS.iterdir():
+        if old.is_file() and old.suffix in {".png", ".log", ".txt"}:
+            old.unlink()
+    return ARTIFACTS
+
+
+@pytest.fixture(scope="session")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    if not os.path.exists(CHROMIUM):
+        pytest.fail(f"{CHROMIUM} is missing: apt-get install -y chromium")
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="session")
+def lab(tmp_path_factory, artifacts):
+    """One JupyterLab for every notebook, serving a copy of notebooks/."""
+    home = tmp_path_factory.mktemp("lab-home")
+    root = copy_notebooks(tmp_path_factory.mktemp("lab-root"))
+    server, base, token = start_lab(root, home, artifacts / "jupyterlab.log")
+    try:
+        yield {"base": base, "token": token, "root": root,
+               "delete_sessions": lambda: delete_sessions(base, token)}
+    finally:
+        server.stop()
+
+
+@pytest.fixture(scope="session")
+def new_context(browser):
+    """Fresh browser contexts that may talk to this machine only (the pages must not
+    need the network)."""
+    from ._harness import VIEWPORT
+
+    made = []
+
+    def make():
+        ctx = browser.new_context(viewport=VIEWPORT)
+        ctx.route(lambda url: not url.startswith(LOCAL), lambda route: route.abort())
+        made.append(ctx)
+        return ctx
+
+    yield make
+    for ctx in made:
+        try:
+            ctx.close()
+        except Exception:
+            pass
+
+
+LOCAL = ("http://127.0.0.1", "ws://127.0.0.1", "file://", "data:", "blob:", "about:")

@@ -1,0 +1,237 @@
+"""Every notebook in JupyterLab, as a student meets it: run all, move a slider, press Play.
+
+One Lab server and one Lab page for the whole run; each notebook is opened in it once and
+shared by the checks below (pytest runs them notebook by notebook, in this order), then
+closed and its kernel shut down.
+"""
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from ._harness import ConsoleLog, needs_play, notebooks, press_play, try_sliders, uses_widgets
+
+NOTEBOOKS = notebooks()
+RUN_ALL_TIMEOUT_MS = 150_000
+
+KERNEL_READY_JS = """
+(path) => {
+  const app = window.jupyterapp;
+  const w = app && app.shell.currentWidget;
+  if (!w || !w.sessionContext || !w.context || w.context.path !== path) return false;
+  const s = w.sessionContext.session;
+  return !!(s && s.kernel && s.kernel.connectionStatus === 'connected'
+            && s.kernel.status === 'idle');
+}
+"""
+
+RUN_ALL_JS = """
+async (ms) => {
+  const run = window.jupyterapp.commands.execute('notebook:run-all-cells');
+  const late = new Promise((_, reject) =>
+    setTimeout(() => reject(new Error('run-all not done after ' + ms + ' ms')), ms));
+  return await Promise.race([run, late]);
+}
+"""
+
+OPEN_JS = """
+async (path) => {
+  const app = window.jupyterapp;
+  await app.commands.execute('docmanager:open', {path, factory: 'Notebook'});
+}
+"""
+
+CLOSE_JS = """
+async () => {
+  const w = window.jupyterapp.shell.currentWidget;
+  if (!w || !w.context) return;
+  w.context.model.dirty = false;  // a copy: nothing to save, no "unsaved changes" dialog
+  try { await w.sessionContext.shutdown(); } catch (e) { /* the REST call cleans up */ }
+  w.dispose();
+}
+"""
+
+CELLS_JS = """
+() => {
+  const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
+  const out = [];
+  for (let i = 0; i < cells.length; i++) {
+    const c = cells.get(i);
+    if (c.type !== 'code') continue;
+    const src = c.sharedModel.getSource();
+    const outputs = c.outputs.toJSON();
+    out.push({
+      index: i, count: c.executionCount, empty: src.trim() === '',
+      head: src.split('\\n')[0].slice(0, 70),
+      errors: outputs.filter((o) => o.output_type === 'error')
+                     .map((o) => o.ename + ': ' + o.evalue),
+      widgets: outputs.filter((o) => o.data &&
+                              o.data['application/vnd.jupyter.widget-view+json']).length,
+    });
+  }
+  return out;
+}
+"""
+
+
+def wait_kernel(page, name, timeout_s=90):
+    """Wait for the notebook's kernel; a notebook stored without kernel metadata makes
+    Lab ask which kernel to use: take the default it proposes (this env's Python)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if page.evaluate(KERNEL_READY_JS, name):
+            return
+        dialog = page.locator(".jp-Dialog:has-text('Select Kernel')")
+        if dialog.count():
+            dialog.locator(".jp-Dialog-button.jp-mod-accept").click()
+        page.wait_for_timeout(200)
+    raise TimeoutError(f"{name}: no idle kernel after {timeout_s} s")
+
+
+class OpenNotebook:
+    def __init__(self, name, page, console, first_entry, cells, run_error, shots):
+        self.name, self.page, self.console = name, page, console
+        self.first_entry = first_entry  # the console log is the page's, shared
+        self.cells, self.run_error, self.shots = cells, run_error, shots
+
+    def log(self, line):
+        with open(self.shots / "timings.txt", "a", encoding="utf-8") as log:
+            log.write(f"  {self.name} {line}\n")
+
+    def console_errors(self):
+        return self.console.unexpected(self.first_entry)
+
+    def shot(self, tag, element=None):
+        path = self.shots / f"lab-{self.name}-{tag}.png"
+        try:
+            el = element.as_element() if element is not None else None
+            if el is not None:
+                el.screenshot(path=str(path))
+            else:
+                self.page.screenshot(path=str(path))
+        except Exception:  # an element scrolled away or detached: take the page
+            self.page.screenshot(path=str(path))
+
+
+@pytest.fixture(scope="module")
+def lab_page(lab, new_context, artifacts):
+    """One Lab page for every notebook of the run: Lab boots once (the costly part)."""
+    ctx = new_context()
+    page = ctx.new_page()
+    console = ConsoleLog(page)
+    page.goto(f"{lab['base']}/lab?token={lab['token']}&reset")
+    page.wait_for_function(
+        "() => window.jupyterapp && window.jupyterapp.shell && "
+        "document.querySelector('#jp-main-dock-panel') !== null", timeout=90_000)
+    page.evaluate("async () => { await window.jupyterapp.restored; }")
+    yield page, console
+    ctx.close()
+
+
+@pytest.fixture(scope="module", params=NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def nb(request, lab, lab_page, artifacts):
+    path = request.param
+    page, console = lab_page
+    first_entry = len(console.entries)
+    t0 = time.monotonic()
+    marks = []
+    mark = lambda what: marks.append(f"{what} {time.monotonic() - t0:.1f}s")  # noqa: E731
+    page.evaluate(OPEN_JS, path.name)
+    mark("opened")
+    try:
+        wait_kernel(page, path.name)
+    except Exception:
+        page.screenshot(path=str(artifacts / f"lab-{path.stem}-no-kernel.png"))
+        raise
+    mark("kernel")
+    run_error = None
+    try:
+        page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
+        wait_kernel(page, path.name, 60)
+    except Exception as exc:  # reported by test_cells_run_without_errors
+        run_error = str(exc).splitlines()[0]
+    mark("run-all")
+    cells = page.evaluate(CELLS_JS)
+    if any(c["widgets"] for c in cells):
+        # widget views render asynchronously after the kernel went idle
+        page.wait_for_function(
+            "() => !document.body.innerText.includes('Loading widget')", timeout=30_000)
+        page.wait_for_timeout(500)
+    mark("rendered")
+    opened = OpenNotebook(path.stem, page, console, first_entry, cells, run_error, artifacts)
+    opened.shot("ran")
+    yield opened
+    mark("checked")
+    console.dump(artifacts / "console.txt", f"lab {path.stem}", first_entry)
+    page.evaluate(CLOSE_JS)
+    lab["delete_sessions"]()
+    with open(artifacts / "timings.txt", "a", encoding="utf-8") as log:
+        log.write(f"lab {path.stem}: " + ", ".join(marks) + "\n")
+
+
+def test_cells_run_without_errors(nb):
+    assert nb.run_error is None, f"run-all failed: {nb.run_error}"
+    errors = [f"cell {c['index']} ({c['head']!r}): {e}" for c in nb.cells for e in c["errors"]]
+    assert not errors, "error outputs:\n" + "\n".join(errors)
+    # Lab shows a failing JavaScript output in the cell, not in the console
+    text = nb.page.locator(".jp-Notebook").inner_text()
+    assert "Javascript Error" not in text, "a JavaScript output failed in the page"
+    unrun = [f"cell {c['index']} ({c['head']!r})" for c in nb.cells
+             if not c["empty"] and c["count"] is None]
+    assert not unrun, "cells that never ran:\n" + "\n".join(unrun)
+
+
+def test_widgets_render(nb, request):
+    path = request.node.callspec.params["nb"]
+    views = sum(c["widgets"] for c in nb.cells)
+    if not views and not uses_widgets(path):
+        pytest.skip("no widgets in this notebook")
+    assert views, "the source uses widgets but no cell shows a widget view"
+    rendered = nb.page.locator(".jp-OutputArea-output .jupyter-widgets").count()
+    assert rendered, f"{views} widget view(s) in the outputs, none rendered in the page"
+    text = nb.page.locator(".jp-Notebook").inner_text()
+    for bad in ("Error displaying widget", "Failed to load model class",
+                "Loading widget..."):
+        assert bad not in text, f"the page says {bad!r}"
+
+
+def test_slider_drag_changes_figure(nb):
+    outputs = nb.page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
+    if outputs.count() == 0:
+        pytest.skip("no slider in this notebook")
+    checked = 0
+    for k in range(outputs.count()):
+        out = outputs.nth(k).element_handle()
+        if not out.query_selector("canvas, img"):
+            continue  # a control without a figure next to it: nothing to see change
+        sliders = out.query_selector_all(".widget-slider")
+        t0 = time.monotonic()
+        result = try_sliders(nb.page, sliders, lambda tag, el, k=k: nb.shot(f"w{k}-{tag}", el))
+        nb.log(f"drag in output {k} ({time.monotonic() - t0:.1f}s): " + "; ".join(result["tried"]))
+        assert result["ok"], (f"widget output {k}: no slider drag changed the figure:\n  "
+                              + "\n  ".join(result["tried"]))
+        checked += 1
+    assert checked, "sliders were found, but none has a figure in its output"
+
+
+def test_play_advances_counter(nb, request):
+    path = request.node.callspec.params["nb"]
+    plays = nb.page.locator(".jupyter-widgets.widget-play")
+    if plays.count() == 0:
+        if needs_play(path):
+            pytest.fail("the notebook builds an animation, but no Play button rendered")
+        pytest.skip("no Play button in this notebook")
+    for k in range(plays.count()):
+        play = plays.nth(k).element_handle()
+        t0 = time.monotonic()
+        res = press_play(nb.page, play, lambda tag, el, k=k: nb.shot(f"play{k}-{tag}", el))
+        nb.log(f"play {k} ({time.monotonic() - t0:.1f}s): readouts {res['readouts']}")
+        assert res["advanced"], f"Play {k}: the iterate counter did not advance ({res['readouts']})"
+        if res["has_figure"]:
+            assert res["figure_changed"], f"Play {k}: counter moved, figure did not"
+
+
+def test_no_console_errors(nb):
+    unexpected = nb.console_errors()
+    assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)

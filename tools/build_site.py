@@ -1,0 +1,342 @@
+#!/usr/bin/env python3
+"""Build the static course site: every notebook executed, exported to HTML, one index page.
+
+    python tools/build_site.py                      # notebooks/*.ipynb -> build/html/
+    python tools/build_site.py notebooks/04_newton_ik.ipynb --out /tmp/site
+
+Each notebook is executed with nbclient on a kernel running this very interpreter
+(``sys.executable``), with ``PLANAR_ARM_STATIC=1`` in the kernel's environment. That is the
+contract with ``planar_arm.widgets``: under it, a widget factory shows a
+``FuncAnimation.to_jshtml()`` player (HTML that plays offline, no kernel) instead of a
+live widget. A widget view still left in the outputs keeps its static picture if it has
+one (an ipympl figure does); any other needs a kernel and is replaced by a short note. The
+widget state is not embedded, so the pages load nothing from a widget CDN.
+
+Written next to the pages:
+  index.html   title and first paragraph of each notebook, with links
+  site.json    per notebook: title, page, animations (jshtml players), note_cells
+               and note_cell_ids (the cells whose widget was replaced by the note),
+               static_figures (ipympl figures kept as pictures), seconds
+  ipynb/       the source notebooks as stored, for download
+
+Offline: the animations, the pages and the index need nothing from the network. Only
+MathJax is loaded from its CDN (nbconvert's default); without a network the formulas
+show as their TeX source.
+"""
+from __future__ import annotations
+
+import argparse
+import html
+import json
+import os
+import re
+import shutil
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+STATIC_ENV = {"PLANAR_ARM_STATIC": "1"}
+WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
+NOTE_CLASS = "planar-arm-kernel-note"
+NOTE_TEXT = ("This control needs a running kernel \u2014 open the notebook in "
+             "JupyterLab or Binder.")
+
+# The jshtml player links Font Awesome from a CDN for its button icons. Offline the
+# buttons would be blank, so the link is removed and the icons drawn with plain glyphs.
+FONT_AWESOME_LINK = re.compile(r"<link[^>]*font-awesome[^>]*>\s*", re.IGNORECASE)
+ANIMATION_MARK = re.compile(r"new Animation\(")
+
+SITE_CSS = """
+.planar-arm-kernel-note {
+  margin: 6px 0; padding: 8px 12px; border-left: 4px solid #e0a800;
+  background: #fff8e1; color: #5d4300; font-family: var(--jp-ui-font-family, sans-serif);
+  font-size: 13px;
+}
+.planar-arm-nav { padding: 8px 0 4px 0; font-family: var(--jp-ui-font-family, sans-serif); }
+.anim-buttons i.fa { font-style: normal; font-size: 14px; line-height: 22px; }
+.anim-buttons i.fa-minus::before { content: "\\2212"; }
+.anim-buttons i.fa-plus::before { content: "+"; }
+.anim-buttons i.fa-fast-backward::before { content: "\\21E4"; }
+.anim-buttons i.fa-step-backward::before { content: "\\2759\\25C0\\FE0E"; font-size: 11px; }
+.anim-buttons i.fa-play::before { content: "\\25B6\\FE0E"; }
+.anim-buttons i.fa-flip-horizontal { display: inline-block; transform: scaleX(-1); }
+.anim-buttons i.fa-pause::before { content: "\\2759\\2759"; }
+.anim-buttons i.fa-step-forward::before { content: "\\25B6\\FE0E\\2759"; font-size: 11px; }
+.anim-buttons i.fa-fast-forward::before { content: "\\21E5"; }
+"""
+
+# Lab template, minus require.js (nothing here needs it: no embedded widgets, and the
+# jshtml player is plain JavaScript), plus the site's CSS and a link back to the index.
+PAGE_TEMPLATE = """{%- extends 'index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{% block extra_css %}<style type="text/css">""" + SITE_CSS + """</style>{% endblock extra_css %}
+{%- block body_header -%}
+{{ super() }}
+<nav class="planar-arm-nav"><a href="index.html">&larr; all notebooks</a>
+ &middot; <a href="ipynb/{{ resources['metadata']['name'] }}.ipynb">download the notebook</a></nav>
+{%- endblock body_header -%}
+"""
+
+INDEX_TEMPLATE = """<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1.0">
+<title>{title}</title>
+<style>
+body {{ font-family: system-ui, sans-serif; max-width: 52rem; margin: 2rem auto;
+       padding: 0 1rem; line-height: 1.5; color: #222; }}
+h1 {{ font-size: 1.6rem; }}
+ol.notebooks {{ padding-left: 1.4rem; }}
+ol.notebooks li {{ margin-bottom: 1.1rem; }}
+ol.notebooks a.title {{ font-size: 1.1rem; font-weight: 600; }}
+.summary p {{ margin: .2rem 0; }}
+.meta {{ font-size: .85rem; color: #666; }}
+</style>
+<script type="text/x-mathjax-config">
+MathJax.Hub.Config({{tex2jax: {{inlineMath: [['$', '$'], ['\\(', '\\)']], processEscapes: true}},
+                    messageStyle: 'none'}});
+</script>
+<script src="{mathjax_url}"></script>
+</head>
+<body>
+<h1>{title}</h1>
+<p>Worked notebooks for the planar 3-DoF arm (Newton and gradient-descent inverse
+kinematics). Each page was executed when the site was built; the iterate animations play
+in the browser without a kernel. The sliders need one: open the notebooks in JupyterLab
+or Binder to use them.</p>
+<ol class="notebooks">
+{items}
+</ol>
+</body>
+</html>
+"""
+
+INDEX_ITEM = """<li class="notebook"><a class="title" href="{page}">{title}</a>
+<div class="summary">{summary}</div>
+<div class="meta"><a href="ipynb/{name}.ipynb">{name}.ipynb</a>{extra}</div></li>"""
+
+
+def note_html(cell_index: int, name: str) -> str:
+    return (f'<div class="{NOTE_CLASS}" data-cell-index="{cell_index}">'
+            f"{html.escape(NOTE_TEXT)} "
+            f'(<a href="ipynb/{html.escape(name)}.ipynb">download it</a>)</div>')
+
+
+def title_and_summary(nb) -> tuple[str | None, str | None]:
+    """First markdown heading, and first markdown paragraph that is not a heading."""
+    title = summary = None
+    for cell in nb.cells:
+        if cell.cell_type != "markdown":
+            continue
+        for block in re.split(r"\n\s*\n", cell.source.strip()):
+            block = block.strip()
+            if not block:
+                continue
+            if block.startswith("#"):
+                first, _, rest = block.partition("\n")
+                if title is None:
+                    title = first.lstrip("#").strip()
+                block = rest.strip()
+                if not block:
+                    continue
+            if summary is None and not block.startswith(("<", "!", "|", "```", "$$")):
+                summary = block
+            if title is not None and summary is not None:
+                return title, summary
+    return title, summary
+
+
+def strip_widgets(nb, name: str) -> tuple[list[int], list[str], int]:
+    """Drop widget views from the outputs.
+
+    A view that carries its own static picture (an ipympl figure brings a PNG and an
+    HTML ``<img>``) keeps the picture: it is a figure, not a control. Any other view needs
+    a kernel and is replaced by the note. Returns (indices and ids of the cells that got
+    a note, number of views kept as pictures).
+    """
+    from nbformat.v4 import new_output
+
+    note_cells, note_ids, pictures = [], [], 0
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        outputs = []
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            if WIDGET_MIME not in data:
+                outputs.append(out)
+            elif "image/png" in data or "text/html" in data:
+                del data[WIDGET_MIME]
+                outputs.append(out)
+                pictures += 1
+            else:
+                outputs.append(new_output(
+                    "display_data",
+                    data={"text/html": note_html(index, name), "text/plain": NOTE_TEXT}))
+                note_cells.append(index)
+                note_ids.append(cell.get("id", ""))
+        cell.outputs = outputs
+    nb.metadata.pop("widgets", None)
+    return note_cells, note_ids, pictures
+
+
+def offline_animations(nb) -> int:
+    """Drop the jshtml player's CDN link; return how many players the notebook has."""
+    count = 0
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            data = out.get("data", {})
+            text = data.get("text/html")
+            if not text:
+                continue
+            if isinstance(text, list):
+                text = "".join(text)
+            found = len(ANIMATION_MARK.findall(text))
+            if found:
+                count += found
+                data["text/html"] = FONT_AWESOME_LINK.sub("", text)
+    return count
+
+
+def _kernel_manager():
+    from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
+    from jupyter_client.manager import KernelManager
+
+    class CurrentEnv(KernelSpecManager):
+        """Every kernel name resolves to this interpreter, with the static switch on."""
+
+        def get_kernel_spec(self, kernel_name):
+            return KernelSpec(
+                argv=[sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}",
+                      # the kernel's own start-up warnings are noise here; cell
+                      # warnings still reach the outputs
+                      "--IPKernelApp.log_level=ERROR"],
+                display_name=f"Python ({sys.executable})", language="python",
+                env=dict(STATIC_ENV))
+
+    return KernelManager(kernel_name="python3", kernel_spec_manager=CurrentEnv())
+
+
+def build_one(path: str, timeout: int) -> dict:
+    """Execute one notebook and export it; returns its page and its manifest entry."""
+    import nbformat
+    from jinja2 import DictLoader
+    from nbclient import NotebookClient
+    from nbconvert import HTMLExporter
+
+    os.environ.update(STATIC_ENV)
+    os.environ.pop("MPLBACKEND", None)
+    src = Path(path)
+    name = src.stem
+    start = time.perf_counter()
+    nb = nbformat.read(src, as_version=4)
+    title, summary = title_and_summary(nb)
+    km = _kernel_manager()
+    client = NotebookClient(
+        nb, km=km, timeout=timeout, kernel_name="python3",
+        resources={"metadata": {"path": str(src.parent)}}, store_widget_state=False)
+    try:
+        client.execute()
+    except Exception as exc:  # CellExecutionError, timeouts, dead kernels
+        return {"name": name, "error": re.sub(r"\x1b\[[0-9;]*m", "", f"{type(exc).__name__}: {exc}")}
+    finally:  # nbclient leaves a kernel it was handed running
+        if km.has_kernel:
+            km.shutdown_kernel(now=True)
+    note_cells, note_ids, pictures = strip_widgets(nb, name)
+    animations = offline_animations(nb)
+    exporter = HTMLExporter(
+        template_name="lab", template_file="planar_arm_site.html.j2",
+        extra_loaders=[DictLoader({"planar_arm_site.html.j2": PAGE_TEMPLATE})])
+    body, _ = exporter.from_notebook_node(nb, resources={"metadata": {"name": name}})
+    return {
+        "name": name, "title": title or name, "summary": summary or "",
+        "page": f"{name}.html", "animations": animations, "note_cells": note_cells,
+        "note_cell_ids": note_ids, "static_figures": pictures,
+        "seconds": round(time.perf_counter() - start, 2), "html": body,
+        "mathjax_url": exporter.mathjax_url,
+    }
+
+
+def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str) -> None:
+    from nbconvert.filters.markdown_mistune import markdown2html_mistune
+
+    items = []
+    for e in entries:
+        extra = ""
+        if e["animations"]:
+            n = e["animations"]
+            extra = f" &middot; {n} animation{'s' if n > 1 else ''}"
+        items.append(INDEX_ITEM.format(
+            page=html.escape(e["page"]), title=html.escape(e["title"]),
+            summary=markdown2html_mistune(e["summary"]) if e["summary"] else "",
+            name=html.escape(e["name"]), extra=extra))
+    (out / "index.html").write_text(
+        INDEX_TEMPLATE.format(title=html.escape(title), items="\n".join(items),
+                              mathjax_url=html.escape(mathjax_url)),
+        encoding="utf-8")
+
+
+def build(notebooks: list[Path], out: Path, jobs: int = 2, timeout: int = 600,
+          title: str = "planar-arm: PS05 notebooks") -> tuple[list[dict], list[dict]]:
+    """Build the pages of ``notebooks`` into ``out``; returns (built, failed)."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "ipynb").mkdir(exist_ok=True)
+    paths = [str(p) for p in notebooks]
+    import nbclient, nbconvert  # noqa: F401,E401  (imported once, before the workers fork)
+    jobs = max(1, min(jobs, len(paths)))
+    if jobs == 1:
+        results = [build_one(p, timeout) for p in paths]
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            results = list(pool.map(build_one, paths, [timeout] * len(paths)))
+    built, failed = [], []
+    for src, res in zip(notebooks, results):
+        if "error" in res:
+            failed.append(res)
+            continue
+        (out / res["page"]).write_text(res.pop("html"), encoding="utf-8")
+        shutil.copyfile(src, out / "ipynb" / f"{res['name']}.ipynb")
+        built.append(res)
+    if built:
+        write_index(out, built, title, built[0].pop("mathjax_url"))
+        for res in built:
+            res.pop("mathjax_url", None)
+    (out / "site.json").write_text(
+        json.dumps({"notebooks": built, "failed": failed}, indent=2), encoding="utf-8")
+    return built, failed
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("notebooks", nargs="*", type=Path,
+                        help="notebooks to build (default: NOTEBOOKS_DIR/*.ipynb)")
+    parser.add_argument("--notebooks-dir", type=Path, default=REPO / "notebooks")
+    parser.add_argument("--out", type=Path, default=REPO / "build" / "html")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                        help="notebooks executed in parallel (default: %(default)s)")
+    parser.add_argument("--timeout", type=int, default=600, help="seconds per cell")
+    parser.add_argument("--clean", action="store_true", help="empty --out first")
+    args = parser.parse_args(argv)
+    notebooks = args.notebooks or sorted(args.notebooks_dir.glob("*.ipynb"))
+    if not notebooks:
+        print(f"build_site: no notebooks in {args.notebooks_dir}", file=sys.stderr)
+        return 1
+    if args.clean and args.out.exists():
+        shutil.rmtree(args.out)
+    start = time.perf_counter()
+    built, failed = build(notebooks, args.out, jobs=args.jobs, timeout=args.timeout)
+    for e in built:
+        print(f"  {e['page']:<32} {e['seconds']:6.1f} s  {e['animations']} animation(s), "
+              f"{len(e['note_cells'])} kernel note(s), {e['static_figures']} static figure(s)")
+    for e in failed:
+        print(f"  FAILED {e['name']}: {e['error'][:2000]}", file=sys.stderr)
+    print(f"build_site: {len(built)} page(s) in {args.out} "
+          f"({time.perf_counter() - start:.1f} s){', %d FAILED' % len(failed) if failed else ''}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
