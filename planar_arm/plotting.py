@@ -752,7 +752,9 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
     ikf = IKFigure(arm, titles, projector=projector)
     for i, r in enumerate(results):
         ikf.set_result(r, i)
-    finish(ikf.figure, ikf.static)
+    # Frames are written with savefig, which the cached StaticBackground does not serve:
+    # lay the figure out once and draw every frame whole.
+    freeze_layout(ikf.figure)
 
     def draw(k):
         ikf.show(k)
