@@ -59,14 +59,15 @@ def _radians(q_deg, name):
 
 
 def _plain(x):
-    """`x` made JSON-ready: nested lists of floats, -0.0 as 0.0, non-finite values as None."""
+    """`x` made JSON-ready: nested lists of floats rounded to 12 decimals (so cos 90° is 0, not
+    6e-17), -0.0 as 0.0, non-finite values as None."""
     if isinstance(x, dict):
         return {k: _plain(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
         return [_plain(v) for v in x]
     if x is None or isinstance(x, (str, bool, np.bool_, int, np.integer)):
         return x.item() if isinstance(x, np.generic) else x
-    a = np.asarray(x, float) + 0.0
+    a = np.round(np.asarray(x, float), 12) + 0.0
     return np.where(np.isfinite(a), a, None).tolist()
 
 
