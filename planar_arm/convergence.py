@@ -37,7 +37,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from PIL import Image
 
-from . import closed_form, ik, pinv
+from . import closed_form, ik, pinv, plotting
 from ._validate import as_finite, as_vectors, choice, count, positive
 from .ik import IKResult
 from .transforms import wrap_angle
@@ -327,12 +327,24 @@ class FamilyPlot:
         ``branches[i][b]``: branch b's curve on axes i.
     paths, starts, ends : list of list of Line2D
         ``paths[j][i]``: result j's iterate path on axes i; ``starts``/``ends`` its first/last iterate.
+    markers : list of list of Line2D
+        ``markers[j][i]``: result j's iterate k on axes i, empty until :meth:`show`.
+    label : Text
+        "k = …" in the corner of the first axes, empty until :meth:`show`.
+    legend : Legend
+        The figure's legend; its entries for the paths follow :meth:`update`.
+    results : list of IKResult
+        The runs drawn.
+    k : int or None
+        The iteration :meth:`show` marks.
     """
 
-    def __init__(self, fig, axes, branches, paths, starts, ends, l2, target):
+    def __init__(self, fig, axes, branches, paths, starts, ends, l2, target, markers=None, label=None):
         self.fig, self.axes, self.branches = fig, axes, branches
         self.paths, self.starts, self.ends = paths, starts, ends
+        self.markers, self.label = markers or [[] for _ in paths], label
         self._l2, self.target = l2, target
+        self.results, self.k, self.legend = [], None, None
 
     @_styled
     def update(self, results=None, target=None):
@@ -343,21 +355,26 @@ class FamilyPlot:
         results : IKResult or sequence of IKResult, optional
         target : array_like, shape (2,), optional
         """
-        if target is not None:
-            self.target = _position_target(target)
-            fam = family_degrees(self.target, self._l2)
-            for i, angles in enumerate((fam.a2, fam.a1)):
-                for b in range(2):
-                    self.branches[i][b].set_data(*_seam_path(fam.l2, angles[b]))
-        if results is not None:
+        t = self.target if target is None else _position_target(target)
+        if results is not None:             # check everything before changing anything
             results = _results(results)
             for r in results:
-                if r.target.shape != (2,) or not np.allclose(r.target, self.target):
-                    raise ValueError(f"results must solve the plotted target {self.target.tolist()}, "
+                if r.target.shape != (2,) or not np.allclose(r.target, t):
+                    raise ValueError(f"results must solve the plotted target {t.tolist()}, "
                                      f"got a run to {r.target.tolist()}")
             if len(results) != len(self.paths):
                 raise ValueError(f"results must hold {len(self.paths)} results (as at creation), "
                                  f"got {len(results)}")
+        if target is not None:
+            self.target = t
+            fam = family_degrees(self.target, self._l2)
+            for i, angles in enumerate((fam.a2, fam.a1)):
+                for b in range(2):
+                    self.branches[i][b].set_data(*_seam_path(fam.l2, angles[b]))
+            if self.fig._suptitle is not None:
+                self.fig._suptitle.set_text(_family_title(self.target))
+        if results is not None:
+            self.results = results
             for j, r in enumerate(results):
                 qd = np.degrees(wrap_angle(r.qs[:, :2]))
                 for i, col in enumerate((1, 0)):
@@ -365,6 +382,29 @@ class FamilyPlot:
                     self.paths[j][i].set_label(_label_of(r))
                     self.starts[j][i].set_data(r.qs[:1, 2], qd[:1, col])
                     self.ends[j][i].set_data(r.qs[-1:, 2], qd[-1:, col])
+                if self.legend is not None:
+                    self.legend.texts[2 + j].set_text(_label_of(r))
+            if self.k is not None:
+                self.show(self.k)
+        return self
+
+    def show(self, k):
+        """Mark iterate k on every path (clipped to each run's length); returns self.
+
+        Parameters
+        ----------
+        k : int
+        """
+        self.k = int(k)
+        for r, markers in zip(self.results, self.markers):
+            j = int(np.clip(self.k, 0, r.nit))
+            qd = np.degrees(wrap_angle(r.qs[j, :2]))
+            for marker, col in zip(markers, (1, 0)):
+                marker.set_data([r.qs[j, 2]], [qd[col]])
+        if self.label is not None:
+            done = [f"{_METHOD_NAMES.get(r.method, r.method)} done at {r.nit}"
+                    for r in self.results if r.nit < self.k]
+            self.label.set_text(f"k = {self.k}" + (f" ({', '.join(done)})" if done else ""))
         return self
 
 
@@ -419,28 +459,40 @@ def plot_family(target, results=None, fig=None, l2=None):
             ax.axvline(edge, color=_GREY, ls=":", lw=1.5)
     axes[0].set_title("α2 against l2")
     axes[1].set_title("α1 against l2")
-    paths, starts, ends = [], [], []
+    paths, starts, ends, markers = [], [], [], []
     styles = ["-", "--", "-.", ":"]
     for j, (r, colour) in enumerate(zip(results, _colours(results))):
-        pj, sj, ej = [], [], []
+        pj, sj, ej, mj = [], [], [], []
         for ax in axes:
             pj.append(ax.plot([], [], color=colour, ls=styles[j % 4], marker="o", ms=4, lw=2,
                               label=_label_of(r))[0])
             sj.append(ax.plot([], [], ls="none", marker="s", ms=11, mfc="white", mec=colour, mew=2.5)[0])
             ej.append(ax.plot([], [], ls="none", marker="*", ms=18, color=colour, mec="white", mew=1)[0])
+            mj.append(ax.plot([], [], ls="none", marker="o", ms=15, mfc=colour, mec="white", mew=2,
+                              zorder=5)[0])
         paths.append(pj)
         starts.append(sj)
         ends.append(ej)
-    plot = FamilyPlot(fig, axes, branches, paths, starts, ends, fam.l2, t)
+        markers.append(mj)
+    label = axes[0].text(0.03, 0.97, "", transform=axes[0].transAxes, ha="left", va="top",
+                         fontsize=_STYLE["font.size"], zorder=6,
+                         bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=2))
+    plot = FamilyPlot(fig, axes, branches, paths, starts, ends, fam.l2, t, markers, label)
     if results:
         plot.update(results)
     handles = branches[0] + [p[0] for p in paths] + [
         Line2D([], [], ls="none", marker="s", ms=11, mfc="white", mec="0.3", mew=2.5, label="start"),
         Line2D([], [], ls="none", marker="*", ms=18, color="0.3", label="landing point"),
         Line2D([], [], color=_GREY, ls=":", lw=1.5, label="l2 limits")]
-    fig.legend(handles=handles, loc="outside lower center", ncols=min(4, len(handles)), frameon=False)
-    fig.suptitle(f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space")
+    columns = 4 if fig.get_figwidth() >= 11 else 3          # a narrower figure: a taller legend
+    plot.legend = fig.legend(handles=handles, loc="outside lower center", ncols=min(columns, len(handles)),
+                             frameon=False)
+    fig.suptitle(_family_title(t))
     return plot
+
+
+def _family_title(t):
+    return f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space"
 
 
 # ---- 2. basins of attraction -------------------------------------------------------------
@@ -494,6 +546,20 @@ class BasinMap:
         """Share of the starts with the label `name` (one of :data:`LABELS`)."""
         choice(name, "name", LABELS)
         return float(np.mean(self.label == LABELS.index(name)))
+
+    def at(self, a1, a2):
+        """The label (a name from :data:`LABELS`) of the grid start nearest to (a1, a2), in degrees.
+
+        Examples
+        --------
+        >>> from planar_arm import PS05_ARM
+        >>> basin_map(PS05_ARM, [5, 10], n=8).at(90, 0)        # the sheet's start, at l2 = 8
+        'branch α2 < 0'
+        """
+        a1, a2 = (float(as_finite(v, name)) for v, name in ((a1, "a1"), (a2, "a2")))
+        step = 360.0 / self.a1.size
+        j, i = (int(np.round((180.0 - (180.0 - v) % 360.0 + 180.0) / step)) % self.a1.size for v in (a1, a2))
+        return LABELS[int(self.label[i, j])]
 
 
 def basin_labels(result):
@@ -597,6 +663,10 @@ class BasinPlot:
             im.set_data(_basin_values(m, self.by))
             sol.set_data(*_solutions_at(m))
             ax.set_title(_basin_title(m))
+        if self.by == "nit":                 # the colour scale follows the new maps (and its colorbar)
+            top = _nit_top(maps)
+            for im in self.images:
+                im.norm.vmax = top
         return self
 
 
@@ -622,12 +692,16 @@ def _solutions_at(m):
     return fam.a1[:, 0], fam.a2[:, 0]
 
 
+def _nit_top(maps):
+    return max(max(int(m.result.nit.max()) for m in maps), 10)
+
+
 def _basin_title(m):
-    return f"{_METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:g}, l2 = {m.l2:g}"
+    return f"{_METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
 
 
 @_styled
-def plot_basins(maps, by="branch", fig=None):
+def plot_basins(maps, by="branch", fig=None, legend="present"):
     r"""Colour each start of basin maps by the branch it reached, its iteration count, or its failure.
 
     Parameters
@@ -639,6 +713,9 @@ def plot_basins(maps, by="branch", fig=None):
         converge (log colour scale), non-converged starts in vermillion; "failure": converged
         starts light grey, failures coloured by kind.
     fig : Figure, optional
+    legend : {"present", "all"}
+        Name the labels that occur in `maps`, or every label (for a plot whose maps
+        :meth:`BasinPlot.update` will change).
 
     Returns
     -------
@@ -654,6 +731,7 @@ def plot_basins(maps, by="branch", fig=None):
     """
     maps = _maps(maps)
     choice(by, "by", BASIN_VIEWS)
+    choice(legend, "legend", ("present", "all"))
     fig = _figure(fig)
     fig.get_layout_engine().set(wspace=0.06)       # keep "180" and "−180" of neighbours apart
     axes = [_tidy(ax) for ax in np.atleast_1d(fig.subplots(1, len(maps), sharex=True, sharey=True))]
@@ -661,9 +739,8 @@ def plot_basins(maps, by="branch", fig=None):
     h = 360.0 / maps[0].a1.size
     extent = (-180 - h / 2, 180 - h / 2, -180 - h / 2, 180 - h / 2)
     if by == "nit":
-        cmax = max(int(m.result.nit.max()) for m in maps)
         cmap = mpl.colormaps["viridis"].with_extremes(bad=_VERMILLION)
-        norm = LogNorm(1, max(cmax, 10))
+        norm = LogNorm(1, _nit_top(maps))
     elif by == "failure":
         # Values: −1 converged, 2… failures (0 and 1 never occur in this view).
         cmap = ListedColormap(["#E6E6E6"] * 3 + list(_LABEL_COLOURS[2:]))
@@ -695,7 +772,7 @@ def plot_basins(maps, by="branch", fig=None):
         handles = [Patch(facecolor=_VERMILLION, edgecolor="0.3", label="did not converge"), star]
     else:
         present = set(np.unique(np.concatenate([m.label.ravel() for m in maps])))
-        shown = [i for i in range(len(LABELS)) if i in present or i < 2]
+        shown = [i for i in range(len(LABELS)) if i in present or i < 2 or legend == "all"]
         if by == "failure":
             handles = [Patch(facecolor="#E6E6E6", edgecolor="0.3", label="converged")]
             shown = [i for i in shown if i >= 2]
@@ -1214,7 +1291,7 @@ def export(fig, path, projector=True, size=PROJECTOR_SIZE):
     if not projector:
         fig.savefig(path)
         return path
-    copy = pickle.loads(pickle.dumps(fig))
+    copy = plotting.StaticBackground.remove_from(pickle.loads(pickle.dumps(fig)))
     FigureCanvasAgg(copy)
     if copy.get_layout_engine() is None:
         copy.set_layout_engine("constrained")
@@ -1250,7 +1327,6 @@ def export_gif(result, arm, path, fps=4, max_frames=40, dpi=100, hold=4):
     -------
     Path
     """
-    from . import plotting
     results = _results(result, "result")
     if not results:
         raise ValueError("result must hold at least one IKResult")
@@ -1267,8 +1343,24 @@ def export_gif(result, arm, path, fps=4, max_frames=40, dpi=100, hold=4):
 
     ikf = plotting.IKFigure(arm, [_label_of(r) for r in results], projector=True)
     fig = ikf.figure
+    # The frames are drawn off screen. Under %matplotlib widget the figure comes with an ipympl
+    # canvas, which would send every frame (and any resize) to the browser: draw on Agg instead.
+    shown, _ = fig.canvas, FigureCanvasAgg(fig)
+    if callable(getattr(shown, "close", None)):
+        shown.close()
     fig.set_dpi(dpi)
-    title = fig.suptitle("k = 0", fontsize=plotting.PROJECTOR.font)
+
+    def caption(k):
+        # One line per run (one long line overflows the figure); k is in each panel's corner.
+        lines = []
+        for r in results:
+            i = min(k, r.nit)
+            a1, a2, l2 = arm.to_degrees(r.qs[i])
+            lines.append(f"{_METHOD_NAMES.get(r.method, r.method)}: α1 = {a1:.1f}°, α2 = {a2:.1f}°, "
+                         f"l2 = {l2:.2f}, ‖e‖ = {r.errors[i]:.2g}".replace("-", "−"))
+        return "\n".join(lines)
+
+    title = fig.suptitle(caption(0), fontsize=plotting.PROJECTOR.font)   # laid out with its lines
     for i, r in enumerate(results):
         ikf.set_result(r, i)
     # Lay out once and cache the unchanging parts (axes, ticks, labels): each frame then
@@ -1278,13 +1370,7 @@ def export_gif(result, arm, path, fps=4, max_frames=40, dpi=100, hold=4):
     images = []
     for k in frames:
         ikf.show(k)
-        parts = []
-        for r in results:
-            i = min(k, r.nit)
-            a1, a2, l2 = arm.to_degrees(r.qs[i])
-            parts.append(f"{_METHOD_NAMES.get(r.method, r.method)}: α1 = {a1:.1f}°, "
-                         f"α2 = {a2:.1f}°, l2 = {l2:.2f}, ‖e‖ = {r.errors[i]:.2g}")
-        title.set_text(f"k = {k}:   " + ";   ".join(parts))
+        title.set_text(caption(k))
         fig.canvas.draw()
         rgb = Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
         # Fast octree quantisation: Pillow's default median cut costs as much as the drawing.

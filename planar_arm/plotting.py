@@ -34,6 +34,7 @@ import matplotlib
 import numpy as np
 from matplotlib import artist as martist
 from matplotlib import ticker
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba_array
 from matplotlib.figure import Figure
@@ -198,6 +199,19 @@ class StaticBackground(martist.Artist):
             a.set_visible(False)
         self._key = self._pixels = None
         fig.add_artist(self)
+
+    def __getstate__(self):
+        # The cached pixels belong to one renderer; a copied figure redraws them.
+        return {**super().__getstate__(), "_key": None, "_pixels": None}
+
+    @classmethod
+    def remove_from(cls, fig):
+        """Undo the cache on `fig` (a copy made for export): its static parts draw normally again."""
+        for bg in [a for a in fig.artists if isinstance(a, cls)]:
+            for a in bg._static:
+                a.set_visible(True)
+            bg.remove()
+        return fig
 
     def _state(self, renderer):
         for ax in self._axes:
@@ -750,6 +764,9 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
     frames = np.concatenate([frame_indices(nit, max_frames), [nit] * count(hold, "hold")])
     titles = [f"{'Newton' if r.method == 'newton' else 'gradient descent'}, α = {r.alpha:g}" for r in results]
     ikf = IKFigure(arm, titles, projector=projector)
+    # Offline frames: an Agg canvas even under %matplotlib widget, where an ipympl canvas
+    # would send every frame to the browser.
+    FigureCanvasAgg(ikf.figure)
     for i, r in enumerate(results):
         ikf.set_result(r, i)
     # Frames are written with savefig, which the cached StaticBackground does not serve:

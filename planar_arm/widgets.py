@@ -5,6 +5,8 @@ r"""Interactive explorers for the sheet, each one call in a notebook.
 :func:`jacobian_explorer`   the same sliders; J(q), its columns as arrows, the ellipse, σ1, σ2
 :func:`ik_explorer`         Newton or gradient descent from q0 to t, animated k = 0…n
 :func:`race`                Newton and gradient descent side by side, one Play control
+:func:`family_explorer`     the race in joint space: both runs on the solution family
+:func:`basin_explorer`      basins of attraction of a grid of starts; method, α, l2, colouring
 ==========================  ==============================================================
 
 Each returns a :class:`ipywidgets.VBox` whose controls and drawings are attributes
@@ -33,17 +35,19 @@ import html
 import io
 import math
 import os
+import time
 
 import ipywidgets as widgets
 import numpy as np
 
-from . import ik, pinv, plotting, sheet
+from . import convergence, ik, pinv, plotting, sheet
 from ._validate import as_finite, choice, count, positive
 from .arm import PS05_ARM, Arm
 from .transforms import wrap_angle
 
-__all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "FigureView",
-           "FKExplorer", "JacobianExplorer", "IKExplorer", "Race"]
+__all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
+           "FigureView", "FKExplorer", "JacobianExplorer", "IKExplorer", "Race", "FamilyExplorer",
+           "BasinExplorer"]
 
 METHOD_NAMES = {"newton": "Newton", "gradient": "gradient descent"}
 INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD  VW⁺Uᵀ", "svd"),
@@ -461,7 +465,7 @@ class _IKBase(_Explorer):
                                               layout=self._layout("min(520px, 60vw)"))
         widgets.jslink((self.play, "value"), (self.sliders["k"], "value"))
         self.table = widgets.HTML()
-        self.ik_figure = plotting.IKFigure(arm, self._titles, projector=projector)
+        self._make_drawing(projector)
         self.results = [None] * len(self._titles)
         self.view = None
         self.sliders["k"].observe(lambda change: self._safely(self._show, change["new"]), "value")
@@ -472,7 +476,7 @@ class _IKBase(_Explorer):
             self.solve()
         except Exception as err:
             raise ValueError(str(err)) from None
-        self._finish_figure(self.ik_figure.figure, self.ik_figure.static)
+        self._finish_figure(*self._figure_and_static())
         self._assemble(controls, self.view, below, beside)
         self.view.refresh()
 
@@ -507,11 +511,11 @@ class _IKBase(_Explorer):
 
     def _repr_mimebundle_(self, **kwargs):
         """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site), the iterates as an
-        animation that plays offline without a kernel (``to_jshtml``, at most 40 frames)."""
+        animation that plays offline without a kernel (``to_jshtml``, at most 30 frames)."""
         if os.environ.get("PLANAR_ARM_STATIC") != "1":
             return super()._repr_mimebundle_(**kwargs)
-        anim = plotting.animation(self.results, self.arm, max_frames=40)
-        anim.ik_figure.figure.set_dpi(60)          # ≈ 40 kB a frame: a page stays light
+        anim = plotting.animation(self.results, self.arm, max_frames=30)
+        anim.ik_figure.figure.set_dpi(72)          # ≈ 60 kB a frame: a page stays light
         return {"text/html": anim.to_jshtml(default_mode="loop"),
                 "text/plain": "; ".join(r.message for r in self.results)}
 
@@ -521,11 +525,8 @@ class _IKBase(_Explorer):
         results = [ik.solve(self.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
                    for m, a, inv in self._runs()]
         # everything computed: now draw
+        self._draw_runs(results)
         self.results = results
-        for i, r in enumerate(results):
-            self.ik_figure.set_result(r, i, show=False)
-        for ax, r, name in zip(self.ik_figure.axes, results, self._titles):
-            ax.title.set_text(f"{name or METHOD_NAMES[r.method]}, α = {r.alpha:.3g}")
         n = max(r.nit for r in results)
         self._busy = True
         try:
@@ -536,12 +537,32 @@ class _IKBase(_Explorer):
         finally:
             self._busy = False
         kinds = ["ok" if r.success else "warn" for r in results]
-        self._say([f"{METHOD_NAMES[r.method]}: {r.message}" for r in results] if len(results) > 1
-                  else results[0].message, "ok" if all(k == "ok" for k in kinds) else "warn")
+        self._say(self._report(results), "ok" if all(k == "ok" for k in kinds) else "warn")
         self._show(n)
 
-    def _show(self, k):
+    # The drawing: an IKFigure here (arm panels and error curves); a subclass may draw elsewhere.
+    def _make_drawing(self, projector):
+        self.ik_figure = plotting.IKFigure(self.arm, self._titles, projector=projector)
+
+    def _figure_and_static(self):
+        return self.ik_figure.figure, self.ik_figure.static
+
+    def _draw_runs(self, results):
+        for i, r in enumerate(results):
+            self.ik_figure.set_result(r, i, show=False)
+        for ax, r, name in zip(self.ik_figure.axes, results, self._titles):
+            ax.title.set_text(f"{name or METHOD_NAMES[r.method]}, α = {r.alpha:.3g}")
+
+    def _draw_iteration(self, k):
         self.ik_figure.show(k)
+
+    def _report(self, results):
+        """The status line: each run's message."""
+        return ([f"{METHOD_NAMES[r.method]}: {r.message}" for r in results] if len(results) > 1
+                else results[0].message)
+
+    def _show(self, k):
+        self._draw_iteration(k)
         self.table.value = self._table(k)
         if self.view is not None:
             self.view.refresh()
@@ -761,3 +782,260 @@ def race(pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newto
     ([153, 42], 153)
     """
     return Race(pose, arm, target, q0_deg, alpha_newton, alpha_gradient, max_iter, projector)
+
+
+# ---- the convergence lab ------------------------------------------------------------
+def _lab_figure(size, style):
+    """A figure for the lab's plots, whose fonts are set in points by :mod:`planar_arm.convergence`.
+
+    In projector mode the same layout gets more pixels per inch, so fonts, lines and
+    markers grow with the figure.
+    """
+    fig = plotting.new_figure((size[0] / style.scale, size[1] / style.scale), style is plotting.PROJECTOR)
+    fig.set_dpi(fig.dpi * style.scale)
+    return fig
+
+
+class FamilyExplorer(Race):
+    """The race drawn in joint space: both runs' iterates on the solution family. See :func:`family_explorer`.
+
+    Attributes
+    ----------
+    sliders : dict
+        As for :class:`Race`: ``"x"``, ``"y"``; ``"a1"``, ``"a2"``, ``"l2"``; ``"alpha_newton"``,
+        ``"alpha_gradient"``, ``"max_iter"``, ``"k"``.
+    results : list of IKResult
+        [Newton's, gradient descent's].
+    family_plot : convergence.FamilyPlot
+        Its artists: ``branches`` (the closed-form curves), ``paths``, ``starts``, ``ends``,
+        ``markers`` (iterate k), ``label``.
+    figure : Figure
+    view : FigureView
+    play : Play
+    status, table : HTML
+    """
+
+    def __init__(self, arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG,
+                 alpha_newton=sheet.ALPHA_NEWTON, alpha_gradient=sheet.ALPHA_GRADIENT, max_iter=500,
+                 projector=None):
+        super().__init__(False, arm, target, q0_deg, alpha_newton, alpha_gradient, max_iter, projector)
+
+    def _make_drawing(self, projector):
+        self.ik_figure, self.family_plot = None, None
+        self._family_figure = _lab_figure((9.2, 6.2), self.style)
+
+    def _figure_and_static(self):
+        return self.family_plot.fig, ()
+
+    def _draw_runs(self, results):
+        t = results[0].target
+        if self.family_plot is None:          # the paths' artists are made with the first runs
+            self.family_plot = convergence.plot_family(t, results, fig=self._family_figure)
+        else:
+            self.family_plot.update(results, target=t)
+
+    def _draw_iteration(self, k):
+        self.family_plot.show(k)
+
+    def _report(self, results):
+        lines = []
+        for r in results:
+            text = f"{METHOD_NAMES[r.method]}: {r.message}"
+            if r.success:
+                a1, a2, l2 = self.arm.to_degrees(r.q)
+                b = int(convergence.branch_of(r.q, r.target))
+                text += (f" — lands on the branch {convergence.BRANCHES[b]} at (α1, α2, l2) = "
+                         f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})".replace("-", "−"))
+            lines.append(text)
+        if np.all(np.isnan(convergence.family_degrees(results[0].target).a2)):
+            lines.append(f"no solution to draw: t = ({_number(results[0].target[0])}, "
+                         f"{_number(results[0].target[1])}) is out of reach for every l2 in [5, 10]")
+        return lines
+
+    arm_artists = property(lambda self: [])
+
+
+def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alpha_newton=sheet.ALPHA_NEWTON,
+                    alpha_gradient=sheet.ALPHA_GRADIENT, projector=None, max_iter=500):
+    r"""Where the iterates go: the solution family in joint space with both runs on top, live.
+
+    For a position target the arm is redundant, so the solutions of K(q) = t form two
+    curves in (α1, α2, l2), one per sign of α2 (the closed form,
+    :func:`planar_arm.convergence.plot_family`): α2 against l2 and α1 against l2, in
+    degrees. On top, Newton's and gradient descent's iterates from the same start; each
+    lands on a different point of the family. Controls as for :func:`race`: the target,
+    the start, the two step sizes and the cap (each change re-solves); Play or the
+    iteration slider moves a marker along both paths. The status line gives each run's
+    message and where it landed.
+
+    Parameters
+    ----------
+    arm : Arm
+        The sheet's arm (the family is its closed form).
+    target : sequence of float, shape (2,)
+        Default the sheet's (5, 10).
+    q0_deg : sequence of float, shape (3,)
+        The start (α1, α2 in degrees, l2); default the sheet's (90°, 0°, 8).
+    alpha_newton, alpha_gradient : float
+        Step sizes in [1e-4, 2]; default the sheet's 0.1 and 0.01.
+    projector : bool, optional
+    max_iter : int, default 500
+
+    Returns
+    -------
+    FamilyExplorer
+
+    Examples
+    --------
+    >>> w = family_explorer(alpha_newton=1.0)
+    >>> [round(float(r.q[2]), 3) for r in w.results]          # l2 where each landed
+    [5.004, 7.244]
+    """
+    return FamilyExplorer(arm, target, q0_deg, alpha_newton, alpha_gradient, max_iter, projector)
+
+
+class BasinExplorer(_Explorer):
+    """Basins of attraction, live: method, step size, start l2 and the colouring. See :func:`basin_explorer`.
+
+    Attributes
+    ----------
+    sliders : dict
+        ``"alpha"`` (log), ``"l2"``.
+    method, colour_by : Dropdown
+    map : convergence.BasinMap
+        The last map solved.
+    seconds : float
+        How long that took.
+    basin_plot : convergence.BasinPlot
+    figure : Figure
+    view : FigureView
+    status : HTML
+    """
+
+    _COLOURINGS = [("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")]
+
+    def __init__(self, arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=None, by="branch", l2=8.0,
+                 n=100, max_iter=100, projector=None):
+        super().__init__(arm, projector)
+        choice(method, "method", ik.METHODS)
+        choice(by, "by", convergence.BASIN_VIEWS)
+        t = as_finite(target, "target")
+        if t.shape != (2,):
+            raise ValueError(f"target must be a position (x, y), shape (2,), got {t.shape}")
+        self.target, self.n = t, count(n, "n", 2)
+        self.max_iter = count(max_iter, "max_iter", 1)
+        alpha = self._default_alpha(method) if alpha is None else positive(alpha, "alpha")
+        lo, hi = arm.joints[2].limits
+        self.method = widgets.Dropdown(options=[(v, k) for k, v in METHOD_NAMES.items()], value=method,
+                                       description="method", style=self._desc(), layout=self._layout())
+        alpha_slider = self._slider("alpha", "step α", alpha, *self.ALPHA_RANGES[method], None, False, ".3g",
+                                    log=True)
+        l2_slider = self._slider("l2", "start l2", float(as_finite(l2, "l2")), lo, hi, 0.05, False, ".2f")
+        self.colour_by = widgets.Dropdown(options=self._COLOURINGS, value=by, description="colour by",
+                                          style=self._desc(), layout=self._layout())
+        try:
+            self._solve()
+        except ValueError as err:
+            raise ValueError(str(err)) from None
+        fig = _lab_figure((10.0, 6.0), self.style)
+        self.basin_plot = convergence.plot_basins(self.map, by, fig=fig, legend="all")
+        self._finish_figure(fig)
+        self.method.observe(lambda change: self._safely(self._method_changed), "value")
+        self._watch([alpha_slider, l2_slider], self.update)
+        self._watch([self.colour_by], self._recolour)
+        self._assemble([self._heading("solver"), self.method, alpha_slider,
+                        self._heading("starts (α1, α2) on a grid, at"), l2_slider,
+                        self._heading("view"), self.colour_by], self.view)
+        self._report()
+        self.view.refresh()
+
+    #: The α slider's range per method: where something happens within a cap of about 100.
+    ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
+    _default_alpha = staticmethod(lambda method: 1.0 if method == "newton" else sheet.ALPHA_GRADIENT)
+
+    def _solve(self):
+        start = time.perf_counter()
+        m = convergence.basin_map(self.arm, self.target, l2=self.sliders["l2"].value, n=self.n,
+                                  method=self.method.value, alpha=self.sliders["alpha"].value,
+                                  max_iter=self.max_iter)
+        self.map, self.seconds = m, time.perf_counter() - start
+
+    def update(self):
+        """Solve the grid for the current controls and show it in the same images."""
+        self._solve()
+        self.basin_plot.update(self.map)
+        self._report()
+        self.view.refresh()
+
+    def _method_changed(self):
+        s, (lo, hi) = self.sliders["alpha"], self.ALPHA_RANGES[self.method.value]
+        self._busy = True
+        try:                            # widen first, so that min <= max holds at every step
+            s.min, s.max = min(s.min, math.log10(lo)), max(s.max, math.log10(hi))
+            s.value = self._default_alpha(self.method.value)
+            s.min, s.max = math.log10(lo), math.log10(hi)
+        finally:
+            self._busy = False
+        self.update()
+
+    def _recolour(self):
+        # Another colouring has its own colour scale, legend (and colorbar): redraw the same figure.
+        self.basin_plot = convergence.plot_basins(self.map, self.colour_by.value, fig=self.figure,
+                                                  legend="all")
+        plotting.finish(self.figure)
+        self.view.refresh()
+
+    def _report(self):
+        m = self.map
+        shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
+        capped = m.fraction("iteration cap")
+        text = [f"{METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {self.n} × {self.n} "
+                f"starts solved at once in {self.seconds:.2f} s (cap {self.max_iter} iterations)", shares]
+        if capped > 0.5:
+            text.append(f"most starts ran all {self.max_iter} iterations without converging — that is "
+                        "what the time is spent on; try another α")
+        self._say(text, "warn" if capped > 0.5 or m.fraction("diverged") > 0.5 else "ok")
+
+
+def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=None, by="branch", l2=8.0,
+                   n=100, max_iter=100, projector=None):
+    r"""Basins of attraction, live: which solution branch each start (α1, α2) reaches.
+
+    An n × n grid of starts at a fixed l2 is solved in one batched call
+    (:func:`planar_arm.convergence.basin_map`) on every change of the method, the step
+    size α or l2, and drawn into the same image (:meth:`~planar_arm.convergence.BasinPlot.update`).
+    "colour by" switches between the branch reached, the iterations taken and the kind of
+    failure. The status line gives the shares and the time taken. At step sizes where
+    most starts fail, every start runs the whole cap, so the cap is kept modest.
+
+    Parameters
+    ----------
+    arm : Arm
+    target : sequence of float, shape (2,)
+    method : {"newton", "gradient"}
+    alpha : float, optional
+        Default 1 for Newton, 0.01 for gradient descent (and on a method change); the slider
+        spans [0.05, 2.5] for Newton and [0.001, 0.1] for gradient descent
+        (:attr:`BasinExplorer.ALPHA_RANGES`).
+    by : {"branch", "nit", "failure"}
+    l2 : float
+        The starts' l2, in [5, 10].
+    n : int, default 100
+        Grid points per axis (about 0.2 s an event at 100 when most starts converge).
+    max_iter : int, default 100
+    projector : bool, optional
+
+    Returns
+    -------
+    BasinExplorer
+
+    Examples
+    --------
+    >>> w = basin_explorer(n=20)
+    >>> w.map.label.shape, w.sliders["alpha"].value
+    ((20, 20), 1.0)
+    >>> w.method.value = "gradient"
+    >>> w.map.method, w.map.alpha
+    ('gradient', 0.01)
+    """
+    return BasinExplorer(arm, target, method, alpha, by, l2, n, max_iter, projector)

@@ -366,3 +366,82 @@ def test_export_gif_validates(tmp_path):
         convergence.export_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.png")
     with pytest.raises(ValueError, match="single-start solve"):
         convergence.export_gif(ik.solve_batch(ARM, T, Q0[None]), ARM, tmp_path / "a.gif")
+
+
+# ---- additions for the convergence lab's explorers --------------------------------------------
+
+def test_basin_map_at_reads_the_nearest_grid_start():
+    m = convergence.basin_map(ARM, T, n=40)
+    for a1, a2 in [(90, 0), (-180, 45), (171, -99), (180, 180), (-9.1, 360 + 27)]:
+        j = int(np.argmin(np.abs(ik.wrap_angle(np.radians(m.a1 - a1)))))
+        i = int(np.argmin(np.abs(ik.wrap_angle(np.radians(m.a2 - a2)))))
+        assert m.at(a1, a2) == convergence.LABELS[m.label[i, j]]
+    r = ik.newton(ARM, T, Q0)                                   # the sheet's start is a grid point
+    assert m.at(90, 0) == convergence.LABELS[int(ik.wrap_angle(r.q[1]) < 0)]
+
+
+def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():
+    rn, rg = ik.newton(ARM, T, Q0, alpha=0.1), ik.gradient_descent(ARM, T, Q0)
+    plot = convergence.plot_family(T, [rn, rg])
+    assert all(m.get_xydata().size == 0 for pair in plot.markers for m in pair)   # nothing until show
+    plot.show(30)
+    for r, (m2, m1) in zip((rn, rg), plot.markers):
+        j = min(30, r.nit)
+        assert_allclose(m2.get_xydata()[0], [r.qs[j, 2], np.degrees(ik.wrap_angle(r.qs[j, 1]))])
+        assert_allclose(m1.get_xydata()[0], [r.qs[j, 2], np.degrees(ik.wrap_angle(r.qs[j, 0]))])
+    assert plot.label.get_text() == "k = 30"
+    plot.show(100)
+    assert plot.label.get_text() == "k = 100 (gradient descent done at 42)"
+    t = [-6.0, 9.0]
+    rn1, rg1 = ik.newton(ARM, t, Q0, alpha=1.0), ik.gradient_descent(ARM, t, Q0)
+    plot.update([rn1, rg1], target=t)
+    assert plot.fig._suptitle.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    assert plot.legend.texts[2].get_text() == "Newton, α = 1"
+    assert_allclose(plot.markers[0][0].get_xydata()[0][0], rn1.q[2])   # still at k = 100: the end
+    # A mismatched target changes nothing.
+    with pytest.raises(ValueError, match="results must solve the plotted target"):
+        plot.update([rn, rg], target=[1.0, 2.0])
+    assert_allclose(plot.target, t)
+
+
+def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_label():
+    fast = convergence.basin_map(ARM, T, n=12)
+    slow = convergence.basin_map(ARM, T, n=12, alpha=0.2)
+    plot = convergence.plot_basins(fast, by="nit")
+    plot.update(slow)
+    assert plot.images[0].norm.vmax == slow.nit.max() > fast.nit.max()
+    names = [t.get_text() for t in convergence.plot_basins(fast, legend="all").fig.legends[0].texts]
+    assert names[:-1] == list(convergence.LABELS)
+    present = [t.get_text() for t in convergence.plot_basins(fast).fig.legends[0].texts]
+    assert len(present) < len(names)
+    with pytest.raises(ValueError, match="legend must be one of"):
+        convergence.plot_basins(fast, legend="some")
+
+
+def test_export_gif_draws_off_screen_even_when_the_figure_comes_with_a_widget_canvas(tmp_path, monkeypatch):
+    # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser
+    # would hear about): export_gif must draw on Agg and close that widget.
+    from matplotlib.backend_bases import FigureCanvasBase
+    from planar_arm import plotting
+    closed = []
+
+    class Shown(FigureCanvasBase):
+        def close(self):
+            closed.append(True)
+
+    real = plotting.new_figure
+    monkeypatch.setattr(plotting, "new_figure", lambda *a, **k: Shown(real(*a, **k)).figure)
+    path = convergence.export_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.gif", max_frames=3, dpi=40)
+    assert closed == [True]
+    with Image.open(path) as im:
+        assert im.n_frames >= 3
+
+
+def test_export_of_a_live_widget_figure_keeps_its_axes(tmp_path):
+    """Widget figures cache their static parts; the exported copy must draw them itself."""
+    from PIL import Image
+    from planar_arm import widgets
+    path = convergence.export(widgets.ik_explorer().ik_figure.figure, tmp_path / "w.png", size=(1280, 720))
+    pixels = np.asarray(Image.open(path).convert("L"))
+    assert pixels.shape == (720, 1280)
+    assert (pixels[:, :80] < 160).sum() > 500          # the y tick labels of the arm panel

@@ -1,4 +1,5 @@
 """The widget factories, headless: build each, move sliders by setting .value, read what is drawn."""
+import base64
 import io
 import re
 
@@ -335,7 +336,246 @@ def test_static_mode_shows_an_offline_animation(monkeypatch):
     monkeypatch.setenv("PLANAR_ARM_STATIC", "1")
     bundle = race._repr_mimebundle_()
     assert set(bundle) == {"text/html", "text/plain"}
-    frames = set(re.findall(r'frames\[(\d+)\] = "data:image/png', bundle["text/html"]))
-    assert 10 < len(frames) <= 40
+    frames = dict(re.findall(r'frames\[(\d+)\] = "data:image/png;base64,([^"]+)"', bundle["text/html"]))
+    assert 10 < len(frames) <= 30
     assert len(bundle["text/html"]) < 3_000_000
+    # every frame is drawn whole: the y tick labels at the left edge are there
+    from PIL import Image
+    for key in ("0", str(len(frames) - 1)):
+        png = Image.open(io.BytesIO(base64.b64decode(frames[key].replace("\\n", "")))).convert("L")
+        left = np.asarray(png)[:, : png.width // 12]
+        assert (left < 160).sum() > 200, f"frame {key} lost its axes"   # ≈ 400 drawn, ≈ 30 without
     assert "converged" in bundle["text/plain"]
+
+
+# ---- the convergence lab: the family and basin explorers ------------------------------
+from planar_arm import closed_form, convergence  # noqa: E402
+from numpy.testing import assert_array_equal  # noqa: E402
+
+
+def drawn_paths(w):
+    """(α2 path, α1 path) of each run as drawn: (l2, degrees) points."""
+    return [[line.get_xydata() for line in pair] for pair in w.family_plot.paths]
+
+
+def history_in_degrees(r):
+    a = np.degrees(ik.wrap_angle(r.qs[:, :2]))
+    return [np.column_stack([r.qs[:, 2], a[:, 1]]), np.column_stack([r.qs[:, 2], a[:, 0]])]
+
+
+def assert_family_of(w, t):
+    """The drawn curves are the closed form's solutions at their l2, for target t."""
+    for i, col in enumerate((1, 0)):                      # axes 0: α2, axes 1: α1
+        for b in range(2):
+            x, y = w.family_plot.branches[i][b].get_data()
+            keep = ~np.isnan(y)
+            assert keep.sum() > 10
+            fam = closed_form.position_family(t, l2=np.asarray(x)[keep])
+            gap = ik.wrap_angle(np.radians(np.asarray(y)[keep]) - fam.q[b, :, col])   # ±180° is one angle
+            assert_allclose(gap, 0, atol=1e-7)
+
+
+@pytest.fixture
+def family_w():
+    return widgets.family_explorer()
+
+
+def test_family_explorer_draws_both_runs_on_the_closed_form_family(family_w):
+    w = family_w
+    newton, gradient = w.results
+    assert (newton.method, newton.alpha, newton.nit) == ("newton", 0.1, 153)
+    assert (gradient.method, gradient.alpha, gradient.nit) == ("gradient", 0.01, 42)
+    for drawn, r in zip(drawn_paths(w), w.results):
+        for line, expected in zip(drawn, history_in_degrees(r)):
+            assert_allclose(line, expected)                   # no seam crossing: the history itself
+    assert_family_of(w, sheet.TARGET)
+    assert "Newton: converged in 153" in w.status.value
+    assert "gradient descent: converged in 42" in w.status.value
+    assert "(102.9°, −100.9°, 7.244)" in w.status.value      # where gradient descent lands
+    assert w.play.max == w.sliders["k"].max == 153
+    assert [t.get_text() for t in w.family_plot.legend.texts[2:4]] == ["Newton, α = 0.1",
+                                                                     "gradient descent, α = 0.01"]
+
+
+@pytest.mark.parametrize("k", [0, 20, 153])
+def test_family_explorer_iteration_slider_moves_a_marker_along_both_paths(family_w, k):
+    w = family_w
+    w.sliders["k"].value = k
+    for r, markers, expected in zip(w.results, w.family_plot.markers, map(history_in_degrees, w.results)):
+        j = min(k, r.nit)
+        for marker, path in zip(markers, expected):
+            assert_allclose(marker.get_xydata()[0], path[j])
+    label = w.family_plot.label.get_text()
+    assert label.startswith(f"k = {k}")
+    assert ("gradient descent done at 42" in label) == (k > 42)
+    assert f"q<sub>{min(k, 42)}</sub>" in w.table.value
+
+
+def test_family_explorer_resolves_on_every_control_in_place(family_w):
+    w = family_w
+    fig, view = w.figure, w.view.widget
+    artists = [list(ax.get_children()) for ax in fig.axes]
+    t = np.array([-6.0, 9.0])
+    w.sliders["x"].value, w.sliders["y"].value = t
+    assert_allclose(w.results[0].target, t)
+    assert_family_of(w, t)
+    assert fig._suptitle.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    w.sliders["alpha_newton"].value = 1.0
+    w.sliders["alpha_gradient"].value = 0.005
+    w.sliders["a1"].value, w.sliders["l2"].value = 60.0, 9.0
+    for r in w.results:
+        assert_allclose(r.qs[0], ARM.from_degrees([60, 0, 9]))
+    assert (w.results[0].alpha, w.results[1].alpha) == (1.0, 0.005)
+    for drawn, r in zip(drawn_paths(w), w.results):
+        for line, expected in zip(drawn, history_in_degrees(r)):
+            assert_allclose(line[~np.isnan(line[:, 1])][[0, -1]], expected[[0, -1]])
+            if not np.isnan(line).any():
+                assert_allclose(line, expected)
+    assert w.family_plot.legend.texts[2].get_text() == "Newton, α = 1"
+    assert w.play.max == max(r.nit for r in w.results)
+    assert w.figure is fig and w.view.widget is view
+    assert [list(ax.get_children()) for ax in fig.axes] == artists
+
+
+def test_family_explorer_with_full_newton_steps_lands_at_the_lower_limit():
+    w = widgets.family_explorer(alpha_newton=1.0)
+    newton, gradient = w.results
+    assert_allclose(ARM.to_degrees(newton.q), [90.021, -90.021, 5.004], atol=1e-3)
+    assert_allclose(ARM.to_degrees(gradient.q), [102.944, -100.934, 7.244], atol=1e-3)
+    assert list(convergence.branch_of(np.stack([newton.q, gradient.q]), sheet.TARGET)) == [1, 1]
+    assert w.status.value.count("lands on the branch α2 &lt; 0") == 2
+
+
+@pytest.mark.parametrize("events, says", [
+    ([("x", 22.0), ("y", 0.0)], "out of reach for every l2"),      # no solution at all
+    ([("alpha_gradient", 1e-4)], "iteration cap reached"),           # tiny α: too slow for the cap
+    ([("alpha_gradient", 2.0), ("alpha_newton", 2.0)], "⚠ gradient descent: "),   # huge α
+    ([("max_iter", 1)], "iteration cap reached: 1 iterations"),
+])
+def test_family_explorer_reports_bad_input_without_raising(family_w, events, says):
+    w = family_w
+    for key, value in events:
+        w.sliders[key].value = value
+    assert says in w.status.value and "Traceback" not in w.status.value
+    for drawn, r in zip(drawn_paths(w), w.results):     # whatever happened, the paths are the runs'
+        assert len(drawn[0][~np.isnan(drawn[0][:, 1])]) >= r.nit + 1
+    w.sliders["k"].value = 0
+
+
+def test_family_explorer_keeps_the_last_drawing_when_an_event_fails(family_w, monkeypatch):
+    w = family_w
+    before = w.results
+    paths = [p.copy() for pair in drawn_paths(w) for p in pair]
+    monkeypatch.setattr(ik, "solve", lambda *a, **k: (_ for _ in ()).throw(RuntimeError("solver exploded")))
+    w.sliders["x"].value = 1.0
+    assert "solver exploded" in w.status.value and "last valid state" in w.status.value
+    assert w.results is before
+    for old, new in zip(paths, [p for pair in drawn_paths(w) for p in pair]):
+        assert_allclose(new, old)
+
+
+def test_family_explorer_view_is_refreshed_on_events(family_w):
+    first = family_w.view.widget.value
+    assert first[:8] == b"\x89PNG\r\n\x1a\n"
+    family_w.sliders["k"].value = 3
+    assert family_w.view.widget.value != first
+
+
+@pytest.fixture
+def basin_w():
+    return widgets.basin_explorer(n=24)
+
+
+def test_basin_explorer_shows_the_batched_map_and_the_time(basin_w):
+    w = basin_w
+    m = w.map
+    assert (m.method, m.alpha, m.l2, m.label.shape) == ("newton", 1.0, 8.0, (24, 24))
+    assert_array_equal(w.basin_plot.images[0].get_array(), m.label)
+    single = ik.solve(ARM, sheet.TARGET, ARM.from_degrees([m.a1[5], m.a2[7], 8.0]), "newton", 1.0, max_iter=100)
+    assert m.result.status[7, 5] == single.status and m.nit[7, 5] == single.nit
+    assert re.search(r"24 × 24 starts solved at once in \d+\.\d\d s \(cap 100 iterations\)", w.status.value)
+    assert "% branch α2 ≥ 0" in w.status.value
+    assert w.sliders["alpha"].continuous_update is False and w.sliders["l2"].continuous_update is False
+    assert isinstance(w.sliders["alpha"], widgets.widgets.FloatLogSlider)
+
+
+def test_basin_explorer_redraws_the_same_images(basin_w):
+    w = basin_w
+    fig, view, image = w.figure, w.view.widget, w.basin_plot.images[0]
+    w.sliders["alpha"].value = 0.5
+    w.sliders["l2"].value = 6.0
+    assert (w.map.alpha, w.map.l2) == (0.5, 6.0)
+    assert w.basin_plot.images[0] is image
+    assert_array_equal(image.get_array(), w.map.label)
+    stars = np.array(w.basin_plot.solutions[0].get_data()).T
+    fam = convergence.family_degrees(sheet.TARGET, [6.0])
+    assert_allclose(stars, np.column_stack([fam.a1[:, 0], fam.a2[:, 0]]))
+    assert "α = 0.5, l2 = 6" in w.basin_plot.axes[0].get_title()
+    w.method.value = "gradient"                                # takes the sheet's step size
+    assert (w.map.method, w.map.alpha) == ("gradient", 0.01)
+    assert w.sliders["alpha"].value == pytest.approx(0.01)
+    assert w.basin_plot.images[0] is image
+    assert w.figure is fig and w.view.widget is view
+
+
+@pytest.mark.parametrize("by", ["nit", "failure", "branch"])
+def test_basin_explorer_colours_by_each_view(basin_w, by):
+    w = basin_w
+    fig = w.figure
+    w.colour_by.value = by
+    assert w.basin_plot.by == by and w.figure is fig
+    shown = np.ma.filled(w.basin_plot.images[0].get_array(), -99)
+    ok = w.map.result.success
+    if by == "nit":
+        assert_array_equal(shown[ok], w.map.nit[ok])
+        w.sliders["alpha"].value = 0.3                      # slower: the colour scale follows
+        assert w.basin_plot.images[0].norm.vmax == w.map.nit.max()
+    elif by == "failure":
+        assert np.all(shown[ok] == -1)
+    else:
+        assert_array_equal(shown, w.map.label)
+    w.sliders["l2"].value = 9.0                               # later events keep the colouring
+    assert w.basin_plot.by == by
+
+
+@pytest.mark.parametrize("method, alpha", [("gradient", 0.1), ("gradient", 1e-3), ("newton", 2.5), ("newton", 0.05)])
+def test_basin_explorer_says_when_most_starts_fail(basin_w, method, alpha):
+    w = basin_w
+    w.method.value = method
+    lo, hi = w.ALPHA_RANGES[method]                        # the slider spans the method's range
+    assert w.sliders["alpha"].min == pytest.approx(np.log10(lo)) and w.sliders["alpha"].max == pytest.approx(np.log10(hi))
+    w.sliders["alpha"].value = alpha
+    assert w.map.alpha == pytest.approx(alpha)
+    assert w.map.fraction("iteration cap") + w.map.fraction("diverged") > 0.5
+    assert "most starts ran all 100 iterations" in w.status.value or "diverged" in w.status.value
+    assert "⚠" in w.status.value
+
+
+def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypatch):
+    w = basin_w
+    before, shown = w.map, w.basin_plot.images[0].get_array().copy()
+    monkeypatch.setattr(convergence, "basin_map", lambda *a, **k: (_ for _ in ()).throw(MemoryError("too big")))
+    w.sliders["alpha"].value = 0.7
+    assert "too big" in w.status.value and w.map is before
+    assert_array_equal(w.basin_plot.images[0].get_array(), shown)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"method": "bfgs"}, "method"), ({"by": "colour"}, "by"), ({"l2": 12}, "l2"), ({"n": 1}, "n"),
+    ({"alpha": 0}, "alpha"), ({"target": (1, 2, 3)}, "target"), ({"method": "gradient", "alpha": 1.0}, "alpha"),
+])
+def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        widgets.basin_explorer(**kwargs)
+
+
+def test_lab_explorers_in_projector_mode_draw_the_same_layout_at_more_pixels():
+    plain, big = widgets.family_explorer(), widgets.family_explorer(projector=True)
+    assert_allclose(big.figure.get_size_inches(), plain.figure.get_size_inches())
+    assert big.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * plain.figure.dpi)
+    assert png_size(big.view.widget.value)[0] > 1.4 * png_size(plain.view.widget.value)[0]
+    assert "planar-arm-projector" in big._dom_classes
+    basins = widgets.basin_explorer(n=8, projector=True)
+    assert basins.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * 100)
+    basins.colour_by.value = "nit"                       # a redrawn figure keeps its resolution
+    assert basins.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * 100)
