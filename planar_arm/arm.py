@@ -133,15 +133,35 @@ class Arm:
         self._prismatic_q = np.nonzero(~self.revolute_mask)[0]
 
     def __repr__(self):
-        parts = []
+        return "Arm(" + " ".join(self.factor_labels()) + ")"
+
+    def factor_labels(self, q=None, number="{:g}".format):
+        """The chain's factors as text: ``T(10)``, and ``R(α1)`` or, given q, ``R(α1 = 90°)``.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,), optional
+            Joint values (radians) to show; angles are shown in degrees.
+        number : callable
+            Formats a value.
+
+        Examples
+        --------
+        >>> PS05_ARM.factor_labels(deg(90, 0, 8))
+        ['R(α1 = 90°)', 'T(10)', 'R(α2 = 0°)', 'T(l2 = 8)']
+        """
+        shown = iter(self.to_degrees(q)) if q is not None else None
+        labels = []
         for e in self.elements:
             if e.kind == "link":
-                parts.append(f"T({e.length:g})")
-            elif e.kind == "revolute":
-                parts.append(f"R({e.name})")
+                labels.append(f"T({number(e.length)})")
+            elif shown is None:
+                limits = "" if e.kind == "revolute" else f" in [{number(e.limits[0])}, {number(e.limits[1])}]"
+                labels.append(("R" if e.kind == "revolute" else "T") + f"({e.label}{limits})")
             else:
-                parts.append(f"T({e.name} in [{e.limits[0]:g}, {e.limits[1]:g}])")
-        return "Arm(" + " ".join(parts) + ")"
+                unit = "°" if e.kind == "revolute" else ""
+                labels.append(("R" if e.kind == "revolute" else "T") + f"({e.label} = {number(next(shown))}{unit})")
+        return labels
 
     # ---- units at the surface -------------------------------------------------
     def from_degrees(self, q_deg):

@@ -285,14 +285,7 @@ class FKExplorer(_Explorer):
     def _update(self):
         q = self._joints()
         factors, F, (x, y, theta) = self.arm.elementary(q), self.arm.frames(q), self.arm.pose(q)
-        names, joint_values = [], iter(q)
-        for e in self.arm.elements:
-            if e.kind == "link":
-                names.append(f"T({e.length:g})")
-            elif e.kind == "revolute":
-                names.append(f"R({e.label} = {_number(np.degrees(next(joint_values)))}°)")
-            else:
-                names.append(f"T({e.label} = {_number(next(joint_values))})")
+        names = self.arm.factor_labels(q, _number)
         # all computed: now draw
         self.q = q
         self.arm_artist.update(q)
