@@ -16,8 +16,11 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	@touch $(STAMP)
 
+# (as root — containers, this course's lab machines — Jupyter needs --allow-root)
+ROOT_FLAG = $(if $(filter 0,$(shell id -u)),--allow-root,)
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks/
+	$(BIN)/jupyter lab $(ROOT_FLAG) notebooks/
 
 # Unit tests, doctests of the package, and nbval over every notebook.
 test: $(STAMP)
@@ -50,7 +53,7 @@ present: $(STAMP)
 	@nb=$$(ls notebooks/$(NB)*.ipynb 2>/dev/null | head -n 1); \
 	test -n "$$nb" || { echo "no notebook matches notebooks/$(NB)*.ipynb" >&2; exit 1; }; \
 	echo "presenting $$nb"; \
-	$(BIN)/voila --Voila.ip=127.0.0.1 --ServerApp.allow_root=True "$$nb"
+	$(BIN)/voila --Voila.ip=127.0.0.1 $(if $(ROOT_FLAG),--ServerApp.allow_root=True,) "$$nb"
 
 bench: $(STAMP)
 	$(BIN)/python bench/ik_speed.py
