@@ -199,7 +199,7 @@ def _ik(args):
 
 
 def _show_ik(d):
-    name = {"newton": "Newton", "gradient": "gradient descent"}[d["method"]]
+    name = ik.METHOD_NAMES[d["method"]]
     how = f" with J⁺ = {_FORMULA[d['inverse']]} ({d['inverse']})" if d["inverse"] else " (Δq = Jᵀe)"
     pose = d["target_theta"] is not None
     head = ["k", *_labels(unit=True), "x", "y", *(["θ [°]"] if pose else []), "‖e‖"]

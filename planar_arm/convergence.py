@@ -70,7 +70,6 @@ _PURPLE, _SKY, _YELLOW, _GREY = "#CC79A7", "#56B4E9", "#F0E442", "#8C8C8C"
 _BRANCH_COLOURS = (_BLUE, _ORANGE)
 _LABEL_COLOURS = (_BLUE, _ORANGE, _VERMILLION, "#000000", _GREY, _YELLOW, _PURPLE)
 _METHOD_COLOURS = {"newton": "#000000", "gradient": _GREEN}
-_METHOD_NAMES = {"newton": "Newton", "gradient": "gradient descent"}
 
 # Sized so that a 16:9 figure 12 in wide, saved at 1920 px, stays readable on a projector.
 _STYLE = {"font.size": 15, "axes.titlesize": 17, "axes.labelsize": 16, "xtick.labelsize": 14,
@@ -147,7 +146,7 @@ def _colours(results):
 
 
 def _label_of(result):
-    return f"{_METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
+    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
 
 
 def _seam_path(x, y_deg):
@@ -402,7 +401,7 @@ class FamilyPlot:
             for marker, col in zip(markers, (1, 0)):
                 marker.set_data([r.qs[j, 2]], [qd[col]])
         if self.label is not None:
-            done = [f"{_METHOD_NAMES.get(r.method, r.method)} done at {r.nit}"
+            done = [f"{ik.METHOD_NAMES.get(r.method, r.method)} done at {r.nit}"
                     for r in self.results if r.nit < self.k]
             self.label.set_text(f"k = {self.k}" + (f" ({', '.join(done)})" if done else ""))
         return self
@@ -697,7 +696,7 @@ def _nit_top(maps):
 
 
 def _basin_title(m):
-    return f"{_METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
+    return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
 
 
 @_styled
@@ -1024,7 +1023,7 @@ def plot_sweep(sweeps, fig=None):
         ax.set_ylim(top=cap * 1.6)
         ax.set_xlim(lo_edges[0], hi_edges[-1])
         ax.set_xlabel("step size α")
-        ax.set_title(_METHOD_NAMES[s.method])
+        ax.set_title(ik.METHOD_NAMES[s.method])
     axes[0].set_ylabel("iterations to converge")
     handles = [Line2D([], [], ls="none", marker="o", ms=8, color=_BRANCH_COLOURS[b],
                       label=f"converged to {BRANCHES[b]}") for b in range(2)]
@@ -1356,7 +1355,7 @@ def export_gif(result, arm, path, fps=4, max_frames=40, dpi=100, hold=4):
         for r in results:
             i = min(k, r.nit)
             a1, a2, l2 = arm.to_degrees(r.qs[i])
-            lines.append(f"{_METHOD_NAMES.get(r.method, r.method)}: α1 = {a1:.1f}°, α2 = {a2:.1f}°, "
+            lines.append(f"{ik.METHOD_NAMES.get(r.method, r.method)}: α1 = {a1:.1f}°, α2 = {a2:.1f}°, "
                          f"l2 = {l2:.2f}, ‖e‖ = {r.errors[i]:.2g}".replace("-", "−"))
         return "\n".join(lines)
 

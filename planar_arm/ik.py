@@ -27,9 +27,11 @@ from .transforms import wrap_angle
 
 __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch",
            "newton_step", "gradient_step", "error", "error_function", "gradient",
-           "wrap_angle", "METHODS", "INVERSES", "LIMITS", "STATUSES"]
+           "wrap_angle", "METHODS", "METHOD_NAMES", "INVERSES", "LIMITS", "STATUSES"]
 
 METHODS = ("newton", "gradient")
+#: How each method is named in tables, titles and status lines.
+METHOD_NAMES = {"newton": "Newton", "gradient": "gradient descent"}
 INVERSES = ("right", "svd", "damped", "inv")
 LIMITS = ("clip", "ignore")
 #: Every status a run can end with.

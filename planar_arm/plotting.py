@@ -41,7 +41,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-from . import pinv
+from . import ik, pinv
 from ._validate import as_finite, count, positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
@@ -762,7 +762,7 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
         raise ValueError("result has no history: use ik.solve (or solve_batch with history=True)")
     nit = max(r.nit for r in results)
     frames = np.concatenate([frame_indices(nit, max_frames), [nit] * count(hold, "hold")])
-    titles = [f"{'Newton' if r.method == 'newton' else 'gradient descent'}, α = {r.alpha:g}" for r in results]
+    titles = [f"{ik.METHOD_NAMES[r.method]}, α = {r.alpha:g}" for r in results]
     ikf = IKFigure(arm, titles, projector=projector)
     # Offline frames: an Agg canvas even under %matplotlib widget, where an ipympl canvas
     # would send every frame to the browser.

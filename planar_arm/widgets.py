@@ -49,7 +49,6 @@ __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_ex
            "FigureView", "FKExplorer", "JacobianExplorer", "IKExplorer", "Race", "FamilyExplorer",
            "BasinExplorer"]
 
-METHOD_NAMES = {"newton": "Newton", "gradient": "gradient descent"}
 INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD  VW⁺Uᵀ", "svd"),
                    ("damped  Jᵀ(JJᵀ+λ²I)⁻¹", "damped"), ("inverse  J⁻¹", "inv")]
 #: J counts as close to singular when σ_min < SINGULAR · σ_max.
@@ -544,14 +543,14 @@ class _IKBase(_Explorer):
         for i, r in enumerate(results):
             self.ik_figure.set_result(r, i, show=False)
         for ax, r, name in zip(self.ik_figure.axes, results, self._titles):
-            ax.title.set_text(f"{name or METHOD_NAMES[r.method]}, α = {r.alpha:.3g}")
+            ax.title.set_text(f"{name or ik.METHOD_NAMES[r.method]}, α = {r.alpha:.3g}")
 
     def _draw_iteration(self, k):
         self.ik_figure.show(k)
 
     def _report(self, results):
         """The status line: each run's message."""
-        return ([f"{METHOD_NAMES[r.method]}: {r.message}" for r in results] if len(results) > 1
+        return ([f"{ik.METHOD_NAMES[r.method]}: {r.message}" for r in results] if len(results) > 1
                 else results[0].message)
 
     def _show(self, k):
@@ -571,7 +570,7 @@ class _IKBase(_Explorer):
             q = self.arm.to_degrees(r.qs[j])
             dq = r.dqs[j]
             dq = self.arm.to_degrees(dq) if np.all(np.isfinite(dq)) else [None] * len(q)
-            name = METHOD_NAMES[r.method] if len(self.results) > 1 else ""
+            name = ik.METHOD_NAMES[r.method] if len(self.results) > 1 else ""
             head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
             for row, a, b in zip(rows, q, dq):
                 row += [_number(a), "—" if b is None else _number(b)]
@@ -623,7 +622,7 @@ class IKExplorer(_IKBase):
         choice(inverse, "inverse", [v for _, v in INVERSE_OPTIONS])
         super().__init__(arm, pose, target, q0_deg, max_iter, projector)
         alpha = self._default_alpha(method) if alpha is None else alpha
-        self.method = widgets.Dropdown(options=[(v, k) for k, v in METHOD_NAMES.items()], value=method,
+        self.method = widgets.Dropdown(options=[(v, k) for k, v in ik.METHOD_NAMES.items()], value=method,
                                        description="method", style=self._desc(), layout=self._layout())
         self.inverse = widgets.Dropdown(options=INVERSE_OPTIONS, value=inverse, description="J⁺ by",
                                         style=self._desc(), layout=self._layout())
@@ -833,7 +832,7 @@ class FamilyExplorer(Race):
     def _report(self, results):
         lines = []
         for r in results:
-            text = f"{METHOD_NAMES[r.method]}: {r.message}"
+            text = f"{ik.METHOD_NAMES[r.method]}: {r.message}"
             if r.success:
                 a1, a2, l2 = self.arm.to_degrees(r.q)
                 b = int(convergence.branch_of(r.q, r.target))
@@ -919,7 +918,7 @@ class BasinExplorer(_Explorer):
         self.max_iter = count(max_iter, "max_iter", 1)
         alpha = self._default_alpha(method) if alpha is None else positive(alpha, "alpha")
         lo, hi = arm.joints[2].limits
-        self.method = widgets.Dropdown(options=[(v, k) for k, v in METHOD_NAMES.items()], value=method,
+        self.method = widgets.Dropdown(options=[(v, k) for k, v in ik.METHOD_NAMES.items()], value=method,
                                        description="method", style=self._desc(), layout=self._layout())
         alpha_slider = self._slider("alpha", "step α", alpha, *self.ALPHA_RANGES[method], None, False, ".3g",
                                     log=True)
@@ -982,7 +981,7 @@ class BasinExplorer(_Explorer):
         m = self.map
         shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
         capped = m.fraction("iteration cap")
-        text = [f"{METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {self.n} × {self.n} "
+        text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {self.n} × {self.n} "
                 f"starts solved at once in {self.seconds:.2f} s (cap {self.max_iter} iterations)", shares]
         if capped > 0.5:
             text.append(f"most starts ran all {self.max_iter} iterations without converging — that is "
