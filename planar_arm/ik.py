@@ -346,9 +346,11 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
                         if rows.size:
                             free = ~blocked[rows][:, None, :]
                             resolved = newton_step(Jg[rows] * free, eg[rows], "svd")
-                            aim_error = [_distance(arm, aim, arm.clip(qg[rows] + alpha * d), pose)
-                                         for d in (dqg[rows], resolved)]
-                            better = aim_error[1] < aim_error[0]
+                            # both candidates in one kinematics call: clipped first, then re-solved
+                            steps = np.concatenate([dqg[rows], resolved])
+                            clipped, freed = np.split(
+                                _distance(arm, aim, arm.clip(np.tile(qg[rows], (2, 1)) + alpha * steps), pose), 2)
+                            better = freed < clipped
                             dqg[rows[better]] = resolved[better]
                 else:
                     dqg = gradient_step(Jg, e if every else e[go])
