@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
+from ._columns import ARRAYS, stack
 from ._validate import as_finite, as_vectors
 
 __all__ = ["Element", "revolute", "prismatic", "link", "Arm", "PS05_ARM"]
@@ -125,12 +126,13 @@ class Arm:
         # Which entry of q drives each element (-1 for fixed links).
         index = iter(range(self.n))
         self._q_index = np.array([next(index) if e.is_joint else -1 for e in elements])
+        # The walk's plan: per element (turns?, its q entry or -1, fixed length); then which
+        # elements are the revolute joints (pivots) and the prismatic ones (sliders), with their q entry.
+        self._plan = tuple((e.kind == "revolute", int(i), e.length) for e, i in zip(elements, self._q_index))
+        self._pivots = tuple((k, i) for k, (turns, i, _) in enumerate(self._plan) if turns)
+        self._sliders = tuple((k, i) for k, (turns, i, _) in enumerate(self._plan) if not turns and i >= 0)
         self._rotates = np.array([e.kind == "revolute" for e in elements])
         self._fixed_length = np.array([e.length for e in elements])
-        self._revolute_at = np.nonzero([e.kind == "revolute" for e in elements])[0]
-        self._prismatic_at = np.nonzero([e.kind == "prismatic" for e in elements])[0]
-        self._revolute_q = np.nonzero(self.revolute_mask)[0]
-        self._prismatic_q = np.nonzero(~self.revolute_mask)[0]
 
     def __repr__(self):
         return "Arm(" + " ".join(self.factor_labels()) + ")"
@@ -224,20 +226,59 @@ class Arm:
         points[..., 1:, 0], points[..., 1:, 1] = x, y
         return phi, points
 
+    def _walk(self, qc, xp=ARRAYS):
+        """Walk the chain on joint columns ``qc`` (n columns: floats, or arrays of one shape).
+
+        Returns, for each element, the tuple (φ, cos φ, sin φ, x, y) after it: the heading,
+        and the origin of the frame that follows it. Cosine and sine are filled in at the
+        elements that translate (links and prismatic joints; None at revolute joints), and
+        computed once per heading. ``xp`` is :data:`~planar_arm._columns.FLOATS` or ``ARRAYS``.
+        """
+        heading, c, s, px, py = 0.0, 1.0, 0.0, 0.0, 0.0
+        after = []
+        for turns, i, length in self._plan:
+            value = qc[i] if i >= 0 else length
+            if turns:
+                heading, c = heading + value, None
+                after.append((heading, None, None, px, py))
+                continue
+            if c is None:
+                c, s = xp.cos(heading), xp.sin(heading)
+            px, py = px + value * c, py + value * s
+            after.append((heading, c, s, px, py))
+        return after
+
     def _headings_and_points(self, q):
         """φ_i (heading after element i) and the origin (x_i, y_i) after element i, each (..., m)."""
-        # Walked element by element on whole columns: a few vector operations per element
-        # rather than cumulative sums along a short last axis (3× faster for 40,000 rows).
         phi, x, y = (np.empty(q.shape[:-1] + (len(self.elements),)) for _ in range(3))
-        heading = px = py = 0.0
-        for k, (e, i) in enumerate(zip(self.elements, self._q_index)):
-            value = q[..., i] if i >= 0 else e.length
-            if e.kind == "revolute":
-                heading = heading + value
-            else:
-                px, py = px + value * np.cos(heading), py + value * np.sin(heading)
+        for k, (heading, _, _, px, py) in enumerate(self._walk(np.moveaxis(q, -1, 0))):
             phi[..., k], x[..., k], y[..., k] = heading, px, py
         return phi, x, y
+
+    def _kinematics(self, qc, pose=False, jacobian=True, xp=ARRAYS):
+        """K(q) (or the pose) and J on joint columns ``qc``, as in :meth:`_walk`.
+
+        Returns ``x``, a tuple of m columns, and ``J``, a list of m rows of n columns
+        (``J[i][j]`` = ∂x_i/∂q_j; the constant entries of the pose row are numbers), or None
+        with ``jacobian=False``.
+        """
+        after = self._walk(qc, xp)
+        heading, _, _, ex, ey = after[-1]
+        x = (ex, ey, heading) if pose else (ex, ey)
+        if not jacobian:
+            return x, None
+        J = [[None] * self.n for _ in x]
+        for k, i in self._pivots:
+            # A revolute element does not translate: the origin after it is its pivot.
+            _, _, _, px, py = after[k]
+            J[0][i], J[1][i] = py - ey, ex - px
+        for k, i in self._sliders:
+            # A prismatic joint pushes along its own heading.
+            _, c, s, _, _ = after[k]
+            J[0][i], J[1][i] = c, s
+        if pose:
+            J[2] = [1.0 if turns else 0.0 for turns in self.revolute_mask]
+        return x, J
 
     def elementary(self, q, check_limits=True):
         r"""The chain's factors at `q`, e.g. :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`.
@@ -349,21 +390,12 @@ class Arm:
         return self._position_and_jacobian(self.check(q, check_limits), pose)[1]
 
     def _position_and_jacobian(self, q, pose):
-        """K(q) (or the pose) and J in one pass, for the solvers; `q` already checked."""
-        phi, x, y = self._headings_and_points(q)
-        ex, ey = x[..., -1], y[..., -1]
-        J = np.zeros(q.shape[:-1] + (3 if pose else 2, self.n))
-        r, p = self._revolute_at, self._prismatic_at
-        qr, qp = self._revolute_q, self._prismatic_q
-        # A revolute element does not translate, so the origin after it is its pivot.
-        J[..., 0, qr] = y[..., r] - ey[..., None]
-        J[..., 1, qr] = ex[..., None] - x[..., r]
-        J[..., 0, qp] = np.cos(phi[..., p])
-        J[..., 1, qp] = np.sin(phi[..., p])
-        if pose:
-            J[..., 2, qr] = 1.0
-            return np.stack([ex, ey, phi[..., -1]], axis=-1), J
-        return np.stack([ex, ey], axis=-1), J
+        """K(q) (or the pose), shape (..., m), and J, shape (..., m, n), in one pass; `q` already checked."""
+        x, J = self._kinematics(np.moveaxis(q, -1, 0), pose)
+        shape = q.shape[:-1]
+        x = np.broadcast_to(stack(x), (len(x),) + shape)
+        J = np.broadcast_to(stack([c for row in J for c in row]), (len(J) * self.n,) + shape)
+        return np.moveaxis(x, 0, -1), np.moveaxis(J, 0, -1).reshape(shape + (-1, self.n))
 
 
 def _ps05_arm():

@@ -12,9 +12,10 @@ angle error is wrapped to (−π, π]. The loop owns stopping, joint limits, div
 and the history; each method is a one-line step function. Not converging is a result
 (``success=False`` and a status), never an exception.
 
-The loop is vectorised over starts: :func:`solve_batch` runs thousands of starts
-at once (basin-of-attraction maps); :func:`newton` and :func:`gradient_descent`
-are the single-start views with the whole history.
+The loop is written once over *columns* (:mod:`planar_arm._columns`): for a single start
+(:func:`solve`, :func:`newton`, :func:`gradient_descent`, with the whole history) it runs
+on Python floats, a few µs an iteration; for many (:func:`solve_batch`, basin-of-attraction
+maps) on arrays over the starts still running.
 """
 
 from dataclasses import dataclass, field
@@ -22,8 +23,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import pinv
+from ._columns import ARRAYS, FLOATS, dot, stack
 from ._validate import as_finite, as_vectors, choice, count, positive
-from .transforms import wrap_angle
+from .transforms import _wrap, wrap_angle
 
 __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch",
            "newton_step", "gradient_step", "error", "error_function", "gradient",
@@ -50,12 +52,16 @@ def error(target, x):
     x : array_like, shape (..., m)
         K(q): a position (m = 2) or a pose (m = 3).
     """
-    e = np.asarray(target, float) - np.asarray(x, float)
-    if e.shape[-1] == 3:
-        e = e.copy()
-        e[..., 2] = wrap_angle(e[..., 2])
-    return e
+    t, x = np.broadcast_arrays(np.asarray(target, float), np.asarray(x, float))
+    return np.moveaxis(stack(_error_columns(np.moveaxis(t, -1, 0), np.moveaxis(x, -1, 0))), 0, -1)
 
+
+def _error_columns(t, x):
+    """:func:`error` on columns (:mod:`planar_arm._columns`): t and x sequences of m columns."""
+    e = [a - b for a, b in zip(t, x)]
+    if len(e) == 3:
+        e[2] = _wrap(e[2])
+    return e
 
 def error_function(arm, target, q):
     r"""The IK objective :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2`.
@@ -112,22 +118,79 @@ def newton_step(J, e, inverse="right", damping=0.1):
     Returns
     -------
     dq : ndarray, shape (..., n)
+        NaN where the chosen inverse does not exist (a singular J for "right" or "inv").
+
+    Examples
+    --------
+    >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
+    array([-0.231959, -0.103093, -8.      ])
     """
-    if inverse == "right":
-        J_pinv = pinv._right_unchecked(J)
-    elif inverse == "inv":
-        J_pinv = np.linalg.inv(J)
-    elif inverse == "svd":
-        J_pinv = pinv.svd(J).pinv
-    else:
-        J_pinv = pinv._damped_unchecked(J, damping)
-    return (J_pinv @ e[..., None])[..., 0]
+    J, e, shape = _as_columns(J, e)
+    with np.errstate(all="ignore"):
+        dq, singular = _newton_columns(J, e, inverse, damping, ARRAYS)
+    return _as_rows(np.where(singular, np.nan, stack(dq)), shape)
 
 
 def gradient_step(J, e):
     r"""Gradient descent's step :math:`\Delta q = J^T e = -\nabla E(q)`, shape (..., n)."""
-    return (np.swapaxes(J, -1, -2) @ e[..., None])[..., 0]
+    J, e, shape = _as_columns(J, e)
+    return _as_rows(stack(_gradient_columns(J, e)), shape)
 
+
+def _as_columns(J, e):
+    """Stacked J (..., m, n) and e (..., m) as columns over the flattened stack, and the stack's shape."""
+    J, e = np.asarray(J, float), np.asarray(e, float)
+    m, n = J.shape[-2:]
+    shape = np.broadcast_shapes(J.shape[:-2], e.shape[:-1])
+    J = np.moveaxis(np.broadcast_to(J, shape + (m, n)).reshape(-1, m, n), 0, -1)   # (m, n, B)
+    return J, np.broadcast_to(e, shape + (m,)).reshape(-1, m).T, shape
+
+
+def _as_rows(dq, shape):
+    """dq from columns (n, B) back to the stack's shape (..., n)."""
+    return dq.T.reshape(shape + dq.shape[:1])
+
+
+def _gradient_columns(J, e):
+    """:math:`J^T e` on columns: J rows of n columns, e m columns → n columns."""
+    return [dot(column, e) for column in zip(*J)]
+
+
+def _newton_columns(J, e, inverse, damping, xp):
+    """Newton's step on columns, and which Jacobians the inverse cannot invert.
+
+    J is m rows of n columns and e m columns (:mod:`planar_arm._columns`); returns the
+    step (n columns) and the mask. Two-row Jacobians take the closed forms of
+    :mod:`planar_arm.pinv`; others are stacked into matrices for numpy's linear algebra
+    (only where J is finite and invertible).
+    """
+    m = len(J)
+    if m == 2 and inverse != "inv":
+        if inverse == "svd":
+            return pinv._svd_columns(J, e, xp=xp), False
+        dq, det, trace = pinv._right_columns(J, e, damping**2 if inverse == "damped" else 0.0, xp)
+        if inverse == "damped":
+            return dq, False
+        return dq, abs(det) <= pinv.RANK_TOL**2 * trace * trace
+    n = len(J[0])
+    Jr = np.moveaxis(stack([c for row in J for c in row]).reshape(m, n, -1), -1, 0)   # (B, m, n)
+    er = stack(e).reshape(m, -1).T
+    singular = _singular(Jr, inverse)
+    ok = ~singular & np.all(np.isfinite(Jr), axis=(-2, -1)) & np.all(np.isfinite(er), axis=-1)
+    dq = np.full((len(Jr), n), np.nan)
+    Jo = Jr[ok]
+    if inverse == "right":
+        J_pinv = pinv._right_unchecked(Jo)
+    elif inverse == "inv":
+        J_pinv = np.linalg.inv(Jo)
+    elif inverse == "svd":
+        J_pinv = pinv.svd(Jo).pinv
+    else:
+        J_pinv = pinv._right_unchecked(Jo, damping**2)
+    dq[ok] = (J_pinv @ er[ok][..., None])[..., 0]
+    if xp is FLOATS:
+        return dq[0].tolist(), bool(singular[0])
+    return list(dq.T), singular
 
 @dataclass(frozen=True)
 class IKResult:
@@ -257,21 +320,14 @@ def _options(arm, t, method, alpha, tol, max_iter, inverse, damping, limits):
 
 
 def _singular(J, inverse):
-    """Rows whose Jacobian the chosen inverse cannot invert, shape (B,)."""
+    """Stacked Jacobians (..., m, n) that the chosen inverse cannot invert, shape (...)."""
     if inverse == "inv":
         n = J.shape[-1]
         return np.abs(np.linalg.det(J)) <= pinv.RANK_TOL * np.linalg.norm(J, axis=(-2, -1)) ** n
     if inverse == "right":
         G = J @ np.swapaxes(J, -1, -2)
-        m = G.shape[-1]
-        det = pinv._gram_inverse_2x2(G)[1] if m == 2 else np.linalg.det(G)
-        return np.abs(det) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** m
+        return np.abs(np.linalg.det(G)) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** G.shape[-1]
     return np.zeros(J.shape[:-2], bool)
-
-
-def _blocked(q, dq, low, high):
-    """Joints sitting on a limit (within `low`/`high`, the limits moved in by a hair) whose step points out."""
-    return ((q <= low) & (dq < 0)) | ((q >= high) & (dq > 0))
 
 
 def _aim(arm, t):
@@ -284,10 +340,10 @@ def _aim(arm, t):
     return aim
 
 
-def _distance(arm, target, q, pose):
-    """‖t − K(q)‖ for a stack of q."""
-    e = error(target, arm._position_and_jacobian(q, pose)[0])
-    return np.sqrt(np.einsum("ij,ij->i", e, e))
+def _distance(arm, target, q, pose, xp):
+    """‖t − K(q)‖ on columns: target m numbers, q n columns."""
+    e = _error_columns(target, arm._kinematics(q, pose, jacobian=False, xp=xp)[0])
+    return xp.sqrt(dot(e, e))
 
 
 _CODE = {s: i for i, s in enumerate(STATUSES)}
@@ -297,83 +353,72 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
     """The one loop, over B starts at once; only the runs still going are computed.
 
     Parameters are checked by the callers; q0 has shape (B, n). Returns the final
-    ``q``, status ``code``, ``nit`` and ``error`` (arrays over B), and the history
+    ``q`` (B, n), status ``code``, ``nit`` and ``error`` (arrays over B), and the history
     (arrays (B, K + 1, ...)) when asked.
+
+    The state is a list of n joint columns (:mod:`planar_arm._columns`): Python floats
+    for a single start, arrays over the runs still going for many. Runs that end leave
+    the columns at the end of their iteration.
     """
-    pose = t.size == 3
     B, n = q0.shape
-    q = q0.copy()
-    code = np.full(B, -1)
-    nit = np.zeros(B, int)
-    err_all = np.zeros(B)
-    aim = _aim(arm, t) if method == "newton" else t
-    clip = limits == "clip"
-    wrap = arm.revolute_mask & np.all(np.isinf(arm.limits), axis=1)
-    with np.errstate(invalid="ignore"):
-        low, high = arm.limits.T + 1e-9 * (1 + np.abs(arm.limits.T)) * [[1], [-1]]
-    if history:
-        x_all, dq_all = np.zeros((B, t.size)), np.zeros((B, n))
-        hist = {"qs": [], "positions": [], "errors": [], "dqs": []}
+    xp = FLOATS if B == 1 else ARRAYS
+    pose, newton, clip = t.size == 3, method == "newton", limits == "clip"
+    tc = t.tolist()
+    aim = _aim(arm, t).tolist() if newton else tc
+    far = aim != tc
+    # Each joint's limits, and the same moved in by a hair (to tell which joints sit on
+    # theirs); limits are enforced on the joints that have any. Angles without limits are
+    # kept in (−π, π] so the printed degrees stay readable.
+    lo, hi = arm.limits.T.tolist()
+    inner = [(a + 1e-9 * (1 + abs(a)), b - 1e-9 * (1 + abs(b))) for a, b in zip(lo, hi)]
+    limited = [j for j in range(n) if clip and np.isfinite(arm.limits[j]).any()]
+    wrap = [j for j in range(n) if arm.revolute_mask[j] and np.isinf(arm.limits[j]).all()]
+
+    q = q0[0].tolist() if xp is FLOATS else list(q0.T.copy())
+    q_end, code, nit, err_end = q0.copy(), np.full(B, -1), np.zeros(B, int), np.zeros(B)
     idx = np.arange(B)
+    records = []      # with history: (idx, q, x, ‖e‖, Δq) of the runs going, per iteration
     with np.errstate(all="ignore"):
         for k in range(max_iter + 1):
-            qa = q[idx]
-            x, J = arm._position_and_jacobian(qa, pose)
-            e = error(t, x)
-            err = np.sqrt(np.einsum("ij,ij->i", e, e))
+            x, J = arm._kinematics(q, pose, xp=xp)
+            e = _error_columns(tc, x)
+            err = xp.sqrt(dot(e, e))
             if k == 0:
                 bound = _DIVERGED * (1 + err)
-            done = np.where(err < tol, _CODE["converged"], -1)
-            done[~(err <= bound[idx]) | ~(np.max(np.abs(qa), -1) <= _DIVERGED)] = _CODE["diverged"]
+            size = _largest(q, xp)
+            # Go on while above tol and within bounds (NaN fails both) and invertible.
+            go = (err >= tol) & (err <= bound) & (size <= _DIVERGED)
+            singular = False
+            if newton:
+                ea = _error_columns(aim, x) if far else e
+                dq, singular = _newton_columns(J, ea, inverse, damping, xp)
+                go = go & xp.not_(singular)
+                if limited:
+                    dq = _respect_limits(arm, aim, q, J, ea, dq, alpha, limited, (lo, hi), inner, pose, xp)
+            else:
+                dq = _gradient_columns(J, e)
             if k == max_iter:
-                done[done < 0] = _CODE["max_iter"]
-            if method == "newton":
-                done[(done < 0) & _singular(J, inverse)] = _CODE["singular"]
-            go = done < 0
-            dq = np.full_like(qa, np.nan)
-            if go.any():
-                every = go.all()
-                qg, Jg = (qa, J) if every else (qa[go], J[go])
-                if method == "newton":
-                    eg = error(aim, x if every else x[go]) if aim is not t else (e if every else e[go])
-                    dqg = newton_step(Jg, eg, inverse, damping)
-                    if clip:
-                        # Two ways to respect a limit that the step pushes a joint past: clip the
-                        # step, or freeze the joint and solve the step again without it. Where a
-                        # joint is blocked, take whichever lands nearer the aim.
-                        blocked = _blocked(qg, dqg, low, high)
-                        rows = np.nonzero(blocked.any(-1))[0]
-                        if rows.size:
-                            free = ~blocked[rows][:, None, :]
-                            resolved = newton_step(Jg[rows] * free, eg[rows], "svd")
-                            # both candidates in one kinematics call: clipped first, then re-solved
-                            steps = np.concatenate([dqg[rows], resolved])
-                            clipped, freed = np.split(
-                                _distance(arm, aim, arm.clip(np.tile(qg[rows], (2, 1)) + alpha * steps), pose), 2)
-                            better = freed < clipped
-                            dqg[rows[better]] = resolved[better]
-                else:
-                    dqg = gradient_step(Jg, e if every else e[go])
-                dq[go] = dqg
-            err_all[idx] = err
+                go = go & False
+            q_new = [a + alpha * d for a, d in zip(q, dq)]
+            for j in limited:
+                q_new[j] = xp.minimum(xp.maximum(q_new[j], lo[j]), hi[j])
+            stalled = go & (_largest([(a - b) / (1 + abs(b)) for a, b in zip(q_new, q)], xp) < _STALL)
+            for j in wrap:
+                q_new[j] = _wrap(q_new[j])
             if history:
-                x_all[idx], dq_all[:], dq_all[idx] = x, np.nan, dq
-                for key, v in zip(hist, (q, x_all, err_all, dq_all)):
-                    hist[key].append(v.copy())
-            code[idx[~go]] = done[~go]
-            if not go.any():
+                records.append((idx, q, x, err, [xp.where(go, d, np.nan) for d in dq]))
+            keep = go & xp.not_(stalled)
+            if xp.all(keep):
+                q = q_new
+                continue
+            ending = _ending(err, tol, bound, size, singular, k == max_iter, xp)
+            if xp is FLOATS:
+                q_end[0], code[0], nit[0], err_end[0] = q, ending, k, err
                 break
-            q_new = qg + alpha * dqg
-            if clip:
-                q_new = arm.clip(q_new)
-            stalled = np.max(np.abs(q_new - qg) / (1 + np.abs(qg)), -1) < _STALL
-            # Angles without limits are kept in (−π, π] so the printed degrees stay readable.
-            q_new[:, wrap] = wrap_angle(q_new[:, wrap])
-            gi = idx[go]
-            code[gi[stalled]] = _CODE["stalled"]
-            idx = gi[~stalled]
-            q[idx] = q_new[~stalled]
-            nit[idx] += 1
+            end = ~keep
+            i = idx[end]
+            q_end[i], code[i], nit[i], err_end[i] = stack(q).T[end], ending[end], k, err[end]
+            q, idx, bound = [c[keep] for c in q_new], idx[keep], bound[keep]
             if idx.size == 0:
                 break
     # Name why the runs that ended without converging stopped, where a better reason is known.
@@ -381,11 +426,91 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
     if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
         code[ended] = _CODE["out_of_reach"]
     elif clip:
-        code[(code == _CODE["stalled"]) & np.any(arm.at_limit(q), -1)] = _CODE["limit"]
-    final = {"q": q, "code": code, "nit": nit, "error": err_all}
-    if history:
-        hist = {key: np.stack(v, axis=1) for key, v in hist.items()}
-    return final, (hist if history else {key: None for key in ("qs", "positions", "errors", "dqs")})
+        code[(code == _CODE["stalled"]) & np.any(arm.at_limit(q_end), -1)] = _CODE["limit"]
+    final = {"q": q_end, "code": code, "nit": nit, "error": err_end}
+    return final, _history(records, B) if history else dict.fromkeys(_HISTORY)
+
+
+_HISTORY = ("qs", "positions", "errors", "dqs")
+
+
+def _largest(columns, xp):
+    """max_j |c_j| over a sequence of columns."""
+    if xp is FLOATS:
+        return max(map(abs, columns))
+    size = abs(columns[0])
+    for c in columns[1:]:
+        size = np.maximum(size, abs(c))
+    return size
+
+
+def _ending(err, tol, bound, size, singular, capped, xp):
+    """Why runs stop: the status code of each, by precedence diverged > converged >
+    max_iter > singular > stalled (what is left once the others are ruled out)."""
+    code = xp.where(singular, _CODE["singular"], _CODE["stalled"])
+    code = xp.where(capped, _CODE["max_iter"], code)
+    code = xp.where(err < tol, _CODE["converged"], code)
+    return xp.where((err <= bound) & (size <= _DIVERGED), code, _CODE["diverged"])
+
+
+def _history(records, B):
+    """The loop's records as whole arrays (B, K + 1, ...): runs that stopped repeat their
+    last q, K(q) and ‖e‖, and have NaN steps."""
+    if B == 1:                                # one start, on floats
+        return {key: np.array([r[j] for r in records], float)[None] for j, key in enumerate(_HISTORY, start=1)}
+    every = records[-1][0].size == B          # no run stopped before the last iteration
+    hist = {}
+    for j, key in enumerate(_HISTORY, start=1):
+        rows = [stack(r[j]) if j != 3 else r[j] for r in records]
+        if not every:
+            for k, (idx, *_) in enumerate(records):
+                if idx.size < B:              # fill in the runs that have stopped
+                    full = np.full(rows[k].shape[:-1] + (B,), np.nan) if key == "dqs" else rows[k - 1].copy()
+                    full[..., idx] = rows[k]
+                    rows[k] = full
+        hist[key] = np.moveaxis(np.stack(rows), -1, 0)
+    return hist
+
+
+def _respect_limits(arm, aim, q, J, e, dq, alpha, limited, limits, inner, pose, xp):
+    """Newton's step where it pushes a joint that sits on its limit further out.
+
+    Two ways to respect the limit: clip the step, or freeze the joint and solve the step
+    again without it. Where a joint is blocked, take whichever lands nearer the aim.
+    On columns (:mod:`planar_arm._columns`); returns the step.
+    """
+    blocked = [((q[j] <= inner[j][0]) & (dq[j] < 0)) | ((q[j] >= inner[j][1]) & (dq[j] > 0)) for j in limited]
+    hit = blocked[0]
+    for b in blocked[1:]:
+        hit = hit | b
+    if not xp.any(hit):
+        return dq
+    rows = None if xp is FLOATS or hit.all() else np.flatnonzero(hit)   # else: the runs that are blocked
+    if rows is not None:
+        q, e, dq_all, dq = [c[rows] for c in q], [c[rows] for c in e], dq, [c[rows] for c in dq]
+        J = [[c[rows] if np.ndim(c) else c for c in row] for row in J]
+        blocked = [b[rows] for b in blocked]
+    # J with the blocked joints' columns zeroed
+    free = dict(zip(limited, map(xp.not_, blocked)))
+    Jf = [[c * free[j] if j in free else c for j, c in enumerate(row)] for row in J]
+    # The right formula where what is left of J has full row rank, else the SVD route.
+    resolved, singular = _newton_columns(Jf, e, "right" if len(J) == 2 else "svd", 0.0, xp)
+    if xp.any(singular):
+        resolved = [xp.where(singular, s, r) for s, r in zip(pinv._svd_columns(Jf, e, xp=xp), resolved)]
+
+    def distance(step):
+        landed = [a + alpha * d for a, d in zip(q, step)]
+        for j in limited:
+            landed[j] = xp.minimum(xp.maximum(landed[j], limits[0][j]), limits[1][j])
+        return _distance(arm, aim, landed, pose, xp)
+
+    better = distance(resolved) < distance(dq)
+    chosen = [xp.where(better, r, s) for r, s in zip(resolved, dq)]
+    if rows is None:
+        return chosen
+    for d, c in zip(dq_all, chosen):
+        d[rows] = c
+    return dq_all
 
 
 def _at_limits(arm, q):

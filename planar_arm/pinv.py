@@ -22,6 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._columns import ARRAYS, dot
 from ._validate import as_matrices, non_negative, positive
 
 __all__ = ["left", "right", "svd", "damped", "inverse", "SVD", "RANK_TOL"]
@@ -108,22 +109,75 @@ def right(A):
     return _right_unchecked(A)
 
 
-def _gram_inverse_2x2(G):
-    """Inverse and determinant of stacked 2×2 matrices by the adjugate (no LAPACK call per matrix)."""
-    det = G[..., 0, 0] * G[..., 1, 1] - G[..., 0, 1] * G[..., 1, 0]
-    adj = np.empty_like(G)
-    adj[..., 0, 0], adj[..., 1, 1] = G[..., 1, 1], G[..., 0, 0]
-    adj[..., 0, 1], adj[..., 1, 0] = -G[..., 0, 1], -G[..., 1, 0]
-    return adj / det[..., None, None], det
+def _right_unchecked(A, lam2=0.0):
+    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` without the rank test; ``lam2`` = λ² (0 for the right formula).
+
+    For two rows, the adjugate route of :func:`_right_columns` applied to the unit vectors.
+    """
+    m, n = A.shape[-2:]
+    if m == 2:
+        rows = np.moveaxis(A.reshape(-1, 2, n), 0, -1)                     # (2, n, B): rows of columns
+        columns = [_right_columns(rows, unit, lam2)[0] for unit in ((1.0, 0.0), (0.0, 1.0))]
+        return np.moveaxis(np.array(columns), -1, 0).swapaxes(-1, -2).reshape(A.shape[:-2] + (n, 2))
+    return np.swapaxes(np.linalg.solve(A @ np.swapaxes(A, -1, -2) + lam2 * np.eye(m), A), -1, -2)
 
 
-def _right_unchecked(A):
-    """Aᵀ(AAᵀ)⁻¹ without the rank test (the solvers test the Gram determinant themselves)."""
-    At = np.swapaxes(A, -1, -2)
-    G = A @ At
-    if G.shape[-1] == 2:
-        return At @ _gram_inverse_2x2(G)[0]
-    return np.swapaxes(np.linalg.solve(G, A), -1, -2)
+def _right_columns(A, b, lam2=0.0, xp=ARRAYS):
+    r"""Apply the right pseudo-inverse, :math:`x = A^T(AA^T + \lambda^2 I)^{-1} b`, to 2×n matrices.
+
+    The solvers' column layout (:mod:`planar_arm._columns`): ``A`` is two rows of n
+    columns, ``b`` two columns. The 2×2 Gram matrix is inverted by its adjugate.
+    ``lam2`` = λ² gives damped least squares; 0 the right formula.
+
+    Returns
+    -------
+    x : list of n columns
+    det, trace : column
+        Of :math:`AA^T + \lambda^2 I`: the caller's rank test.
+    """
+    r0, r1 = A
+    g00, g01, g11 = dot(r0, r0), dot(r0, r1), dot(r1, r1)
+    if lam2:
+        g00, g11 = g00 + lam2, g11 + lam2
+    det = g00 * g11 - g01 * g01
+    # x = Aᵀ adj(G) b / det
+    u0, u1 = g11 * b[0] - g01 * b[1], g00 * b[1] - g01 * b[0]
+    return [xp.divide(a0 * u0 + a1 * u1, det) for a0, a1 in zip(r0, r1)], det, g00 + g11
+
+
+def _svd_columns(A, b, cutoff=RANK_TOL, xp=ARRAYS):
+    r"""Apply the SVD pseudo-inverse :math:`x = A^+ b` (singular values ≤ cutoff·σ_max cut off) to 2×n matrices.
+
+    The same column layout as :func:`_right_columns`, but stable for every rank: the
+    rows are orthogonalised (:math:`A^T = QR`, the longer row first), σ_max and σ_min
+    are those of the 2×2 factor R, and where σ_min is cut off x is the minimum-norm
+    solution of the rank-one part. Equal to :func:`svd`'s ``pinv @ b`` to rounding,
+    without a LAPACK call per matrix.
+
+    Returns
+    -------
+    x : list of n columns
+    """
+    where, divide = xp.where, xp.divide
+    n0, n1 = dot(A[0], A[0]), dot(A[1], A[1])
+    swap = n1 > n0
+    p = [where(swap, a1, a0) for a0, a1 in zip(*A)]                       # the longer row first
+    o = [where(swap, a0, a1) for a0, a1 in zip(*A)]
+    bp, bo = where(swap, b[1], b[0]), where(swap, b[0], b[1])
+    r11 = xp.sqrt(xp.maximum(n0, n1))
+    u = [divide(c, r11) for c in p]
+    r12 = dot(u, o)
+    v = [c - r12 * d for c, d in zip(o, u)]
+    r22 = xp.sqrt(dot(v, v))
+    # σ_max² + σ_min² = ‖R‖_F², σ_max·σ_min = |det R| = r11·r22
+    frob = r11 * r11 + r12 * r12 + r22 * r22
+    s_max = xp.sqrt(0.5 * (frob + xp.sqrt(xp.maximum(frob * frob - 4 * (r11 * r22) ** 2, 0.0))))
+    full = r11 * r22 > cutoff * s_max * s_max                             # σ_min > cutoff·σ_max
+    z0 = divide(bp, r11)
+    z1 = divide(bo - r12 * z0, r22 * r22)
+    z_one = divide(r11 * bp + r12 * bo, frob)                             # rank one: A ≈ (r11, r12)ᵀ uᵀ
+    some = s_max > np.finfo(float).tiny
+    return [where(some, where(full, z0 * a + z1 * c, z_one * a), 0.0) for a, c in zip(u, v)]
 
 
 class SVD(NamedTuple):
@@ -220,13 +274,7 @@ def damped(A, damping=0.1):
     """
     A = as_matrices(A, "A")
     lam = positive(damping, "damping")
-    return _damped_unchecked(A, lam)
-
-
-def _damped_unchecked(A, lam):
-    At = np.swapaxes(A, -1, -2)
-    m = A.shape[-2]
-    return np.swapaxes(np.linalg.solve(A @ At + lam**2 * np.eye(m), A), -1, -2)
+    return _right_unchecked(A, lam**2)
 
 
 def inverse(A):

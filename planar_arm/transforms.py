@@ -107,4 +107,9 @@ def wrap_angle(a):
     >>> wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi / 2])).round(6)
     array([ 3.141593,  3.141593, -1.570796])
     """
-    return np.pi - np.mod(np.pi - np.asarray(a, float), 2 * np.pi)
+    return _wrap(np.asarray(a, float))
+
+
+def _wrap(a):
+    """:func:`wrap_angle` for a float or an array, as it comes (the solvers' columns)."""
+    return np.pi - (np.pi - a) % (2 * np.pi)

@@ -181,3 +181,44 @@ def test_bad_input_names_the_argument(kwargs, message):
     args = {"arm": ARM, "target": T, "q0": Q0, **kwargs}
     with pytest.raises(ValueError, match=message):
         ik.solve(**args)
+
+
+@pytest.mark.parametrize("options", [
+    dict(method="newton", alpha=0.5),
+    dict(method="newton", alpha=0.1, max_iter=60),
+    dict(method="newton", inverse="svd", alpha=0.7),
+    dict(method="newton", inverse="damped", alpha=0.5),
+    dict(method="newton", limits="ignore", alpha=0.5),
+    dict(method="gradient", alpha=0.005, max_iter=80),
+    dict(method="newton", target=(30.0, 5.0), alpha=0.5),
+    dict(method="newton", target=(6.0, 8.0, 0.3)),
+    dict(method="newton", target=(6.0, 8.0, 0.3), inverse="svd", alpha=0.5),
+])
+def test_one_start_on_floats_follows_the_same_path_as_many_on_arrays(rng, options):
+    """solve() runs on Python floats, solve_batch() on arrays: the same iterates, step by step."""
+    options = dict(options)
+    target = np.array(options.pop("target", T))
+    starts = random_q(rng, 12)
+    b = ik.solve_batch(ARM, target, starts, history=True, **options)
+    for i, q0 in enumerate(starts):
+        s = ik.solve(ARM, target, q0, **options)
+        assert (s.status, s.nit) == (b.status[i], b.nit[i])
+        k = s.nit + 1
+        assert_allclose(s.qs, b.qs[i, :k], atol=1e-8)
+        assert_allclose(s.positions, b.positions[i, :k], atol=1e-8)
+        assert_allclose(s.errors, b.errors[i, :k], atol=1e-8)
+        assert_allclose(s.dqs, b.dqs[i, :k], atol=1e-8)
+        assert_allclose(s.q, b.q[i], atol=1e-8)
+        # runs that stopped early repeat their last iterate, with no step
+        assert_allclose(b.qs[i, k:], np.broadcast_to(s.q, b.qs[i, k:].shape), atol=1e-8)
+        assert np.isnan(b.dqs[i, k:]).all()
+
+
+def test_newton_step_is_nan_where_the_inverse_does_not_exist():
+    J = np.array([[[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]], [[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]]])
+    e = np.array([5.0, -8.0])
+    dq = ik.newton_step(J, e)
+    assert_allclose(dq[0], [-5 * 18 / 388, -5 * 8 / 388, -8.0])
+    assert np.isnan(dq[1]).all()
+    assert np.isfinite(ik.newton_step(J, e, "svd")).all()
+    assert_allclose(ik.newton_step(J[1], e, "svd"), np.linalg.pinv(J[1]) @ e, atol=1e-12)

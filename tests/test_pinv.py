@@ -121,3 +121,41 @@ def test_bad_matrices(f, bad, message):
 def test_damping_must_be_positive(damping):
     with pytest.raises(ValueError, match="damping"):
         pinv.damped(J0, damping)
+
+
+def _matrices_of_every_rank(rng, n):
+    """Stacked 2×n matrices: random (rank 2), nearly and exactly rank 1, a zero row, zero."""
+    A = rng.normal(size=(60, 2, n))
+    A[10:20, 1] = A[10:20, 0] * rng.normal(size=(10, 1))                 # rank 1
+    A[20:30, 1] = 2 * A[20:30, 0] + 1e-13 * rng.normal(size=(10, n))    # rank 1 below the cutoff
+    A[30:35, 0] = 0.0                                                     # a zero row
+    A[35:40] = 0.0                                                        # zero
+    A[40:50, :, -1] = 0.0                                                 # a frozen (zeroed) joint
+    return A
+
+
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_svd_on_columns_equals_the_svd_pseudo_inverse(rng, n):
+    """The closed form the solvers use, against LAPACK's SVD, on arrays and on floats."""
+    from planar_arm._columns import ARRAYS, FLOATS
+    A, b = _matrices_of_every_rank(rng, n), rng.normal(size=(60, 2))
+    expected = (pinv.svd(A).pinv @ b[..., None])[..., 0]
+    with np.errstate(all="ignore"):
+        columns = pinv._svd_columns(np.moveaxis(A, 0, -1), b.T, xp=ARRAYS)
+    assert_allclose(np.array(columns).T, expected, atol=1e-9)
+    for Ai, bi, xi in zip(A, b, expected):
+        assert_allclose(pinv._svd_columns(Ai.tolist(), bi.tolist(), xp=FLOATS), xi, atol=1e-9)
+
+
+def test_right_and_damped_on_columns_equal_the_matrix_formulas(rng):
+    from planar_arm._columns import FLOATS
+    A, b = rng.normal(size=(20, 2, 3)), rng.normal(size=(20, 2))
+    for lam2, reference in ((0.0, pinv.right(A)), (0.09, pinv.damped(A, 0.3))):
+        for Ai, bi, Pi in zip(A, b, reference):
+            x, det, trace = pinv._right_columns(Ai.tolist(), bi.tolist(), lam2, FLOATS)
+            assert_allclose(x, Pi @ bi, atol=1e-12)
+            G = Ai @ Ai.T + lam2 * np.eye(2)
+            assert_allclose((det, trace), (np.linalg.det(G), np.trace(G)), rtol=1e-12)
+    # a singular Gram matrix divides by zero: IEEE results on floats too, never ZeroDivisionError
+    x, det, _ = pinv._right_columns([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]], [1.0, 0.0], 0.0, FLOATS)
+    assert det == 0.0 and all(np.isinf(v) or np.isnan(v) for v in x)
