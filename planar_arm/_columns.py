@@ -60,4 +60,4 @@ def dot(u, v):
 
 def stack(columns):
     """A sequence of columns (floats, arrays, or a mix broadcasting together) as one array (k, ...)."""
-    return np.array(np.broadcast_arrays(*columns)) if columns else np.empty((0,))
+    return np.array(np.broadcast_arrays(*columns)) if len(columns) else np.empty((0,))

@@ -160,11 +160,14 @@ def _newton_columns(J, e, inverse, damping, xp):
     """Newton's step on columns, and which Jacobians the inverse cannot invert.
 
     J is m rows of n columns and e m columns (:mod:`planar_arm._columns`); returns the
-    step (n columns) and the mask. Two-row Jacobians take the closed forms of
-    :mod:`planar_arm.pinv`; others are stacked into matrices for numpy's linear algebra
+    step (n columns) and the mask. Two-row and square 3×3 Jacobians take the closed forms
+    of :mod:`planar_arm.pinv`; others are stacked into matrices for numpy's linear algebra
     (only where J is finite and invertible).
     """
     m = len(J)
+    if inverse == "inv" and m == 3 == len(J[0]):
+        dq, det, frob = pinv._inverse_columns(J, e, xp)
+        return dq, abs(det) <= pinv.RANK_TOL * frob**3
     if m == 2 and inverse != "inv":
         if inverse == "svd":
             return pinv._svd_columns(J, e, xp=xp), False

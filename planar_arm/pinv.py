@@ -145,6 +145,26 @@ def _right_columns(A, b, lam2=0.0, xp=ARRAYS):
     return [xp.divide(a0 * u0 + a1 * u1, det) for a0, a1 in zip(r0, r1)], det, g00 + g11
 
 
+def _inverse_columns(A, b, xp=ARRAYS):
+    r"""Apply the inverse of a 3×3 matrix, :math:`x = A^{-1} b = \operatorname{adj}(A)\,b / \det A`
+    (Cramer's rule), in the column layout of :func:`_right_columns`.
+
+    Returns
+    -------
+    x : list of 3 columns
+    det, frob : column
+        det A and ‖A‖_F (the caller's rank test).
+    """
+    (a, b_, c), (d, e, f), (g, h, i) = A
+    # cofactors C[r][s] of A; A⁻¹[s][r] = C[r][s] / det
+    C = [[e * i - f * h, f * g - d * i, d * h - e * g],
+         [c * h - b_ * i, a * i - c * g, b_ * g - a * h],
+         [b_ * f - c * e, c * d - a * f, a * e - b_ * d]]
+    det = a * C[0][0] + b_ * C[0][1] + c * C[0][2]
+    x = [xp.divide(C[0][s] * b[0] + C[1][s] * b[1] + C[2][s] * b[2], det) for s in range(3)]
+    return x, det, xp.sqrt(dot([v for row in A for v in row], [v for row in A for v in row]))
+
+
 def _svd_columns(A, b, cutoff=RANK_TOL, xp=ARRAYS):
     r"""Apply the SVD pseudo-inverse :math:`x = A^+ b` (singular values ≤ cutoff·σ_max cut off) to 2×n matrices.
 

@@ -159,3 +159,17 @@ def test_right_and_damped_on_columns_equal_the_matrix_formulas(rng):
     # a singular Gram matrix divides by zero: IEEE results on floats too, never ZeroDivisionError
     x, det, _ = pinv._right_columns([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]], [1.0, 0.0], 0.0, FLOATS)
     assert det == 0.0 and all(np.isinf(v) or np.isnan(v) for v in x)
+
+
+def test_inverse_on_columns_is_cramers_rule(rng):
+    from planar_arm._columns import ARRAYS, FLOATS
+    A, b = rng.normal(size=(30, 3, 3)), rng.normal(size=(30, 3))
+    A[0] = [[1, 2, 3], [2, 4, 6], [0, 1, 1]]                           # singular
+    with np.errstate(divide="ignore", invalid="ignore"):                 # the singular one
+        x, det, frob = pinv._inverse_columns(np.moveaxis(A, 0, -1), b.T, ARRAYS)
+    assert_allclose(det, np.linalg.det(A), atol=1e-12)
+    assert_allclose(frob, np.linalg.norm(A, axis=(-2, -1)))
+    assert_allclose(np.array(x).T[1:], np.linalg.solve(A[1:], b[1:, :, None])[..., 0], atol=1e-9)
+    xf, detf, _ = pinv._inverse_columns(A[1].tolist(), b[1].tolist(), FLOATS)
+    assert_allclose(xf, np.linalg.solve(A[1], b[1]), atol=1e-12)
+    assert abs(detf - np.linalg.det(A[1])) < 1e-12
