@@ -402,9 +402,7 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
                 dq = _gradient_columns(J, e)
             if k == max_iter:
                 go = go & False
-            q_new = [a + alpha * d for a, d in zip(q, dq)]
-            for j in limited:
-                q_new[j] = xp.minimum(xp.maximum(q_new[j], lo[j]), hi[j])
+            q_new = _take_step(q, dq, alpha, limited, (lo, hi), xp)
             stalled = go & (_largest([(a - b) / (1 + abs(b)) for a, b in zip(q_new, q)], xp) < _STALL)
             for j in wrap:
                 q_new[j] = _wrap(q_new[j])
@@ -435,6 +433,14 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
 
 
 _HISTORY = ("qs", "positions", "errors", "dqs")
+
+
+def _take_step(q, dq, alpha, limited, limits, xp):
+    """q + α·Δq with the limited joints clipped into their limits; n columns."""
+    new = [a + alpha * d for a, d in zip(q, dq)]
+    for j in limited:
+        new[j] = xp.minimum(xp.maximum(new[j], limits[0][j]), limits[1][j])
+    return new
 
 
 def _largest(columns, xp):
@@ -502,10 +508,7 @@ def _respect_limits(arm, aim, q, J, e, dq, alpha, limited, limits, inner, pose, 
         resolved = [xp.where(singular, s, r) for s, r in zip(pinv._svd_columns(Jf, e, xp=xp), resolved)]
 
     def distance(step):
-        landed = [a + alpha * d for a, d in zip(q, step)]
-        for j in limited:
-            landed[j] = xp.minimum(xp.maximum(landed[j], limits[0][j]), limits[1][j])
-        return _distance(arm, aim, landed, pose, xp)
+        return _distance(arm, aim, _take_step(q, step, alpha, limited, limits, xp), pose, xp)
 
     better = distance(resolved) < distance(dq)
     chosen = [xp.where(better, r, s) for r, s in zip(resolved, dq)]
