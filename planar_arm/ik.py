@@ -507,10 +507,12 @@ def _respect_limits(arm, aim, q, J, e, dq, alpha, limited, limits, inner, pose, 
     if xp.any(singular):
         resolved = [xp.where(singular, s, r) for s, r in zip(pinv._svd_columns(Jf, e, xp=xp), resolved)]
 
-    def distance(step):
-        return _distance(arm, aim, _take_step(q, step, alpha, limited, limits, xp), pose, xp)
-
-    better = distance(resolved) < distance(dq)
+    clipped, freed = (_take_step(q, step, alpha, limited, limits, xp) for step in (dq, resolved))
+    if xp is FLOATS:
+        better = _distance(arm, aim, freed, pose, xp) < _distance(arm, aim, clipped, pose, xp)
+    else:                   # both candidates in one kinematics call
+        d = _distance(arm, aim, [np.concatenate(pair) for pair in zip(clipped, freed)], pose, xp)
+        better = d[len(d) // 2:] < d[:len(d) // 2]
     chosen = [xp.where(better, r, s) for r, s in zip(resolved, dq)]
     if rows is None:
         return chosen
