@@ -18,6 +18,7 @@ on Python floats, a few µs an iteration; for many (:func:`solve_batch`, basin-o
 maps) on arrays over the starts still running.
 """
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -373,7 +374,8 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
     # theirs); limits are enforced on the joints that have any. Angles without limits are
     # kept in (−π, π] so the printed degrees stay readable.
     lo, hi = arm.limits.T.tolist()
-    inner = [(a + 1e-9 * (1 + abs(a)), b - 1e-9 * (1 + abs(b))) for a, b in zip(lo, hi)]
+    inner = [(a + 1e-9 * (1 + abs(a)) if math.isfinite(a) else a, b - 1e-9 * (1 + abs(b)) if math.isfinite(b) else b)
+             for a, b in zip(lo, hi)]
     limited = [j for j in range(n) if clip and np.isfinite(arm.limits[j]).any()]
     wrap = [j for j in range(n) if arm.revolute_mask[j] and np.isinf(arm.limits[j]).all()]
 
@@ -389,8 +391,8 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
             if k == 0:
                 bound = _DIVERGED * (1 + err)
             size = _largest(q, xp)
-            # Go on while above tol and within bounds (NaN fails both) and invertible.
-            go = (err >= tol) & (err <= bound) & (size <= _DIVERGED)
+            # Go on while above tol, within bounds (NaN fails both), under the cap and invertible.
+            go = (err >= tol) & (err <= bound) & (size <= _DIVERGED) & (k < max_iter)
             singular = False
             if newton:
                 ea = _error_columns(aim, x) if far else e
@@ -400,8 +402,6 @@ def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, hi
                     dq = _respect_limits(arm, aim, q, J, ea, dq, alpha, limited, (lo, hi), inner, pose, xp)
             else:
                 dq = _gradient_columns(J, e)
-            if k == max_iter:
-                go = go & False
             q_new = _take_step(q, dq, alpha, limited, (lo, hi), xp)
             stalled = go & (_largest([(a - b) / (1 + abs(b)) for a, b in zip(q_new, q)], xp) < _STALL)
             for j in wrap:
