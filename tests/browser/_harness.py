@@ -44,7 +44,28 @@ CONSOLE_ALLOW = [
     # show as TeX source). A failed load from 127.0.0.1 still fails the test.
     (re.compile(r"^console\.error: Failed to load resource: net::ERR_FAILED  "
                 r"\[https?://(?!127\.0\.0\.1[:/])"), "blocked request to another host"),
+    # JupyterLab 4's Notebook._ensureFocus reads this.layout.footer when an activate
+    # request reaches it; Lumino posts that request without checking for disposal, and a
+    # widget's layout is null only once it is disposed. So this is Lab tidying up after a
+    # notebook the tests have closed, with nothing left on screen (seen once on CI, just
+    # after the notebook before had been closed).
+    (re.compile(r"^console\.error: TypeError: Cannot read properties of null "
+                r"\(reading 'footer'\)\s+at \w+\._ensureFocus .*\s+at \w+\.onActivateRequest "
+                r".*/static/lab/jlab_core\.", re.S), "Lab focusing a closed notebook"),
 ]
+
+
+# What a widget view shows while (or instead of) rendering.
+WIDGET_TROUBLE = ("Loading widget", "Error displaying widget", "Failed to load model class")
+
+
+def unrendered(views: list[dict]) -> list[str]:
+    """The widget views that have not (or not properly) rendered, described.
+
+    ``views``: one ``{"cell", "rendered", "text"}`` per widget-view output.
+    """
+    return [f"cell {v['cell']}: {v['text'] or 'nothing rendered'!r}" for v in views
+            if not v["rendered"] or any(bad in v["text"] for bad in WIDGET_TROUBLE)]
 
 
 def notebooks() -> list[Path]:

@@ -10,7 +10,8 @@ import time
 
 import pytest
 
-from ._harness import ConsoleLog, needs_play, notebooks, press_play, try_sliders, uses_widgets
+from ._harness import (ConsoleLog, needs_play, notebooks, press_play, try_sliders, unrendered,
+                       uses_widgets)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -49,6 +50,9 @@ async () => {
   w.context.model.dirty = false;  // a copy: nothing to save, no "unsaved changes" dialog
   try { await w.sessionContext.shutdown(); } catch (e) { /* the REST call cleans up */ }
   w.dispose();
+  // let what the disposal schedules run now, in this notebook's time, not the next one's
+  for (let i = 0; i < 3; i++) await new Promise((done) => requestAnimationFrame(done));
+  await new Promise((done) => setTimeout(done, 300));
 }
 """
 
@@ -75,6 +79,35 @@ CELLS_JS = """
 """
 
 
+# Every widget-view output of the model and what its view shows in the page. These read
+# textContent, not innerText: Lab's default windowing (content-visibility) leaves cells
+# out of the viewport unrendered, and innerText skips them.
+WIDGET_VIEWS_JS = """
+() => {
+  const MIME = 'application/vnd.jupyter.widget-view+json';
+  const nb = window.jupyterapp.shell.currentWidget.content;
+  const out = [];
+  nb.widgets.forEach((cell, index) => {
+    if (cell.model.type !== 'code') return;
+    const area = cell.outputArea;
+    for (let j = 0; j < area.model.length; j++) {
+      if (!area.model.get(j).data[MIME]) continue;
+      const node = area.widgets[j] ? area.widgets[j].node : null;
+      const text = node ? node.textContent : '';
+      out.push({cell: index, rendered: !!(node && node.querySelector('.jupyter-widgets')),
+                text: text.trim().slice(0, 120)});
+    }
+  });
+  return out;
+}
+"""
+
+OUTPUTS_SAY_JS = """
+(text) => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea'))
+               .some((n) => n.textContent.includes(text))
+"""
+
+
 def wait_kernel(page, name, timeout_s=90):
     """Wait for the notebook's kernel; a notebook stored without kernel metadata makes
     Lab ask which kernel to use: take the default it proposes (this env's Python)."""
@@ -89,11 +122,23 @@ def wait_kernel(page, name, timeout_s=90):
     raise TimeoutError(f"{name}: no idle kernel after {timeout_s} s")
 
 
+def wait_views(page, timeout_s=30):
+    """Wait until every widget view of the notebook has rendered (they render
+    asynchronously after the kernel went idle); return what the views show."""
+    deadline = time.monotonic() + timeout_s
+    views = page.evaluate(WIDGET_VIEWS_JS)
+    while unrendered(views) and time.monotonic() < deadline:
+        page.wait_for_timeout(200)
+        views = page.evaluate(WIDGET_VIEWS_JS)
+    page.wait_for_timeout(500)  # figures draw their first frame
+    return page.evaluate(WIDGET_VIEWS_JS)
+
+
 class OpenNotebook:
-    def __init__(self, name, page, console, first_entry, cells, run_error, shots):
+    def __init__(self, name, page, console, first_entry, cells, views, run_error, shots):
         self.name, self.page, self.console = name, page, console
         self.first_entry = first_entry  # the console log is the page's, shared
-        self.cells, self.run_error, self.shots = cells, run_error, shots
+        self.cells, self.views, self.run_error, self.shots = cells, views, run_error, shots
 
     def log(self, line):
         with open(self.shots / "timings.txt", "a", encoding="utf-8") as log:
@@ -153,21 +198,21 @@ def nb(request, lab, lab_page, artifacts):
         run_error = str(exc).splitlines()[0]
     mark("run-all")
     cells = page.evaluate(CELLS_JS)
-    if any(c["widgets"] for c in cells):
-        # widget views render asynchronously after the kernel went idle
-        page.wait_for_function(
-            "() => !document.body.innerText.includes('Loading widget')", timeout=30_000)
-        page.wait_for_timeout(500)
+    views = wait_views(page) if any(c["widgets"] for c in cells) else []
     mark("rendered")
-    opened = OpenNotebook(path.stem, page, console, first_entry, cells, run_error, artifacts)
+    opened = OpenNotebook(path.stem, page, console, first_entry, cells, views, run_error,
+                          artifacts)
     opened.shot("ran")
     yield opened
     mark("checked")
-    console.dump(artifacts / "console.txt", f"lab {path.stem}", first_entry)
+    checked = len(console.entries)
     page.evaluate(CLOSE_JS)
     lab["delete_sessions"]()
+    console.dump(artifacts / "console.txt", f"lab {path.stem}", first_entry)
     with open(artifacts / "timings.txt", "a", encoding="utf-8") as log:
         log.write(f"lab {path.stem}: " + ", ".join(marks) + "\n")
+    late = console.unexpected(checked)  # reported as an error in this notebook's teardown
+    assert not late, "closing the notebook logged JavaScript errors:\n" + "\n".join(late)
 
 
 def test_cells_run_without_errors(nb):
@@ -175,8 +220,8 @@ def test_cells_run_without_errors(nb):
     errors = [f"cell {c['index']} ({c['head']!r}): {e}" for c in nb.cells for e in c["errors"]]
     assert not errors, "error outputs:\n" + "\n".join(errors)
     # Lab shows a failing JavaScript output in the cell, not in the console
-    text = nb.page.locator(".jp-Notebook").inner_text()
-    assert "Javascript Error" not in text, "a JavaScript output failed in the page"
+    assert not nb.page.evaluate(OUTPUTS_SAY_JS, "Javascript Error"), \
+        "a JavaScript output failed in the page"
     unrun = [f"cell {c['index']} ({c['head']!r})" for c in nb.cells
              if not c["empty"] and c["count"] is None]
     assert not unrun, "cells that never ran:\n" + "\n".join(unrun)
@@ -188,12 +233,9 @@ def test_widgets_render(nb, request):
     if not views and not uses_widgets(path):
         pytest.skip("no widgets in this notebook")
     assert views, "the source uses widgets but no cell shows a widget view"
-    rendered = nb.page.locator(".jp-OutputArea-output .jupyter-widgets").count()
-    assert rendered, f"{views} widget view(s) in the outputs, none rendered in the page"
-    text = nb.page.locator(".jp-Notebook").inner_text()
-    for bad in ("Error displaying widget", "Failed to load model class",
-                "Loading widget..."):
-        assert bad not in text, f"the page says {bad!r}"
+    assert len(nb.views) == views, f"{views} widget views in the outputs, {len(nb.views)} in Lab"
+    bad = unrendered(nb.views)
+    assert not bad, "widget views that did not render (after 30 s):\n" + "\n".join(bad)
 
 
 def test_slider_drag_changes_figure(nb):

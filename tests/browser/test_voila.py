@@ -10,7 +10,7 @@ import time
 import pytest
 
 from ._harness import (ConsoleLog, copy_notebooks, first_widget_notebook, press_play,
-                       start_voila, try_sliders)
+                       WIDGET_TROUBLE, start_voila, try_sliders)
 
 NOTEBOOK = first_widget_notebook()
 pytestmark = pytest.mark.skipif(NOTEBOOK is None, reason="no widget notebook yet")
@@ -64,7 +64,7 @@ def test_voila_renders_without_errors(voila_page):
     text = page.locator("body").inner_text()
     assert VOILA_CELL_ERROR not in text, "Voila reports a failing cell"
     assert "Traceback" not in text
-    for bad in ("Error displaying widget", "Failed to load model class"):
+    for bad in WIDGET_TROUBLE:
         assert bad not in text, f"the page says {bad!r}"
     assert page.locator(".jupyter-widgets").count(), "no widget rendered"
 
