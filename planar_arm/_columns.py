@@ -37,6 +37,7 @@ def _divide(a, b):
 FLOATS = SimpleNamespace(cos=_cos, sin=_sin, sqrt=math.sqrt, divide=_divide, maximum=max, minimum=min,
                          where=lambda c, a, b: a if c else b, not_=lambda a: not a, any=bool, all=bool)
 
+
 def _any(mask):
     return mask.any() if isinstance(mask, np.ndarray) else bool(mask)   # the method: no dispatch overhead
 

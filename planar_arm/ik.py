@@ -64,6 +64,7 @@ def _error_columns(t, x):
         e[2] = _wrap(e[2])
     return e
 
+
 def error_function(arm, target, q):
     r"""The IK objective :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2`.
 
@@ -195,6 +196,7 @@ def _newton_columns(J, e, inverse, damping, xp):
     if xp is FLOATS:
         return dq[0].tolist(), bool(singular[0])
     return list(dq.T), singular
+
 
 @dataclass(frozen=True)
 class IKResult:

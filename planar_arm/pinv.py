@@ -29,12 +29,13 @@ __all__ = ["left", "right", "svd", "damped", "inverse", "SVD", "RANK_TOL"]
 
 #: Relative size below which a singular value counts as zero (rank tests and the SVD cut-off).
 RANK_TOL = 1e-10
+_TINY = np.finfo(float).tiny   # the smallest normal float: the floor of the cut-offs, so a zero matrix has rank 0
 
 
 def _rank_deficient(A, k):
     """True where the stacked matrices have fewer than k singular values above the tolerance."""
     s = np.linalg.svd(A, compute_uv=False)
-    return s[..., k - 1] <= RANK_TOL * np.maximum(s[..., 0], np.finfo(float).tiny)
+    return s[..., k - 1] <= RANK_TOL * np.maximum(s[..., 0], _TINY)
 
 
 def left(A):
@@ -162,7 +163,8 @@ def _inverse_columns(A, b, xp=ARRAYS):
          [b_ * f - c * e, c * d - a * f, a * e - b_ * d]]
     det = a * C[0][0] + b_ * C[0][1] + c * C[0][2]
     x = [xp.divide(C[0][s] * b[0] + C[1][s] * b[1] + C[2][s] * b[2], det) for s in range(3)]
-    return x, det, xp.sqrt(dot([v for row in A for v in row], [v for row in A for v in row]))
+    entries = [v for row in A for v in row]
+    return x, det, xp.sqrt(dot(entries, entries))
 
 
 def _svd_columns(A, b, cutoff=RANK_TOL, xp=ARRAYS):
@@ -196,7 +198,7 @@ def _svd_columns(A, b, cutoff=RANK_TOL, xp=ARRAYS):
     z0 = divide(bp, r11)
     z1 = divide(bo - r12 * z0, r22 * r22)
     z_one = divide(r11 * bp + r12 * bo, frob)                             # rank one: A ≈ (r11, r12)ᵀ uᵀ
-    some = s_max > np.finfo(float).tiny
+    some = s_max > _TINY
     return [where(some, where(full, z0 * a + z1 * c, z_one * a), 0.0) for a, c in zip(u, v)]
 
 
@@ -262,7 +264,7 @@ def svd(A, cutoff=RANK_TOL):
     A = as_matrices(A, "A")
     cutoff = non_negative(cutoff, "cutoff")
     U, S, Vt = np.linalg.svd(A, full_matrices=True)
-    keep = S > np.maximum(cutoff * S[..., :1], np.finfo(float).tiny)
+    keep = S > np.maximum(cutoff * S[..., :1], _TINY)
     S_inv = np.divide(1.0, S, out=np.zeros_like(S), where=keep)
     k = S.shape[-1]
     pinv = np.swapaxes(Vt[..., :k, :], -1, -2) @ (S_inv[..., :, None] * np.swapaxes(U[..., :, :k], -1, -2))
