@@ -145,10 +145,6 @@ def _colours(results):
     return colours
 
 
-def _label_of(result):
-    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
-
-
 def _seam_path(x, y_deg):
     """A path (x, angle) drawn on the angle's cylinder: y wrapped to (−180°, 180°], split at the seam.
 
@@ -378,11 +374,11 @@ class FamilyPlot:
                 qd = np.degrees(wrap_angle(r.qs[:, :2]))
                 for i, col in enumerate((1, 0)):
                     self.paths[j][i].set_data(*_seam_path(r.qs[:, 2], qd[:, col]))
-                    self.paths[j][i].set_label(_label_of(r))
+                    self.paths[j][i].set_label(plotting.run_title(r))
                     self.starts[j][i].set_data(r.qs[:1, 2], qd[:1, col])
                     self.ends[j][i].set_data(r.qs[-1:, 2], qd[-1:, col])
                 if self.legend is not None:
-                    self.legend.texts[2 + j].set_text(_label_of(r))
+                    self.legend.texts[2 + j].set_text(plotting.run_title(r))
             if self.k is not None:
                 self.show(self.k)
         return self
@@ -464,7 +460,7 @@ def plot_family(target, results=None, fig=None, l2=None):
         pj, sj, ej, mj = [], [], [], []
         for ax in axes:
             pj.append(ax.plot([], [], color=colour, ls=styles[j % 4], marker="o", ms=4, lw=2,
-                              label=_label_of(r))[0])
+                              label=plotting.run_title(r))[0])
             sj.append(ax.plot([], [], ls="none", marker="s", ms=11, mfc="white", mec=colour, mew=2.5)[0])
             ej.append(ax.plot([], [], ls="none", marker="*", ms=18, color=colour, mec="white", mew=1)[0])
             mj.append(ax.plot([], [], ls="none", marker="o", ms=15, mfc=colour, mec="white", mew=2,
@@ -655,7 +651,7 @@ class BasinPlot:
     @_styled
     def update(self, maps):
         """Show new maps (same count and grid size as at creation) in place."""
-        maps = _maps(maps)
+        maps = _many(maps, BasinMap, "maps")
         if len(maps) != len(self.images):
             raise ValueError(f"maps must hold {len(self.images)} maps (as at creation), got {len(maps)}")
         for ax, im, sol, m in zip(self.axes, self.images, self.solutions, maps):
@@ -669,13 +665,14 @@ class BasinPlot:
         return self
 
 
-def _maps(maps):
-    if isinstance(maps, BasinMap):
-        maps = [maps]
-    maps = list(maps)
-    if not maps or not all(isinstance(m, BasinMap) for m in maps):
-        raise ValueError(f"maps must be a BasinMap or a non-empty sequence of them, got {maps!r}")
-    return maps
+def _many(items, kind, name):
+    """One `kind` or a non-empty sequence of them, as a list."""
+    if isinstance(items, kind):
+        items = [items]
+    items = list(items)
+    if not items or not all(isinstance(i, kind) for i in items):
+        raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, got {items!r}")
+    return items
 
 
 def _basin_values(m, by):
@@ -728,7 +725,7 @@ def plot_basins(maps, by="branch", fig=None, legend="present"):
     >>> p.images[0].get_array().shape
     (10, 10)
     """
-    maps = _maps(maps)
+    maps = _many(maps, BasinMap, "maps")
     choice(by, "by", BASIN_VIEWS)
     choice(legend, "legend", ("present", "all"))
     fig = _figure(fig)
@@ -988,11 +985,7 @@ def plot_sweep(sweeps, fig=None):
     >>> axes[0].get_xscale()
     'log'
     """
-    if isinstance(sweeps, StepSweep):
-        sweeps = [sweeps]
-    sweeps = list(sweeps)
-    if not sweeps or not all(isinstance(s, StepSweep) for s in sweeps):
-        raise ValueError(f"sweeps must be a StepSweep or a non-empty sequence of them, got {sweeps!r}")
+    sweeps = _many(sweeps, StepSweep, "sweeps")
     fig = _figure(fig)
     axes = [_tidy(ax) for ax in np.atleast_1d(fig.subplots(1, len(sweeps), sharey=True))]
     shades_used = set()
@@ -1196,7 +1189,7 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1):
         except ValueError:
             text = "too few points in the window"
         lines.append(ax.plot(e[:-1], e[1:], marker=markers[j % 5], ms=6, lw=1.5,
-                             color=colour, label=f"{_label_of(r)}: {text}")[0])
+                             color=colour, label=f"{plotting.run_title(r)}: {text}")[0])
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(floor, 1e2)
@@ -1338,15 +1331,10 @@ def export_gif(result, arm, path, fps=4, max_frames=40, dpi=100, hold=4):
     dpi = positive(dpi, "dpi")
     path.parent.mkdir(parents=True, exist_ok=True)
     K = max(r.nit for r in results)
-    frames = np.concatenate([plotting.frame_indices(K, max_frames), np.full(hold, K)]).astype(int)
+    frames = plotting.frame_indices(K, max_frames, hold)
 
-    ikf = plotting.IKFigure(arm, [_label_of(r) for r in results], projector=True)
+    ikf = plotting.IKFigure(arm, [plotting.run_title(r) for r in results], projector=True, offscreen=True)
     fig = ikf.figure
-    # The frames are drawn off screen. Under %matplotlib widget the figure comes with an ipympl
-    # canvas, which would send every frame (and any resize) to the browser: draw on Agg instead.
-    shown, _ = fig.canvas, FigureCanvasAgg(fig)
-    if callable(getattr(shown, "close", None)):
-        shown.close()
     fig.set_dpi(dpi)
 
     def caption(k):

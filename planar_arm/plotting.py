@@ -122,11 +122,11 @@ def _is_ipympl():
     return "ipympl" in backend or backend == "widget"
 
 
-def new_figure(figsize=(6, 6), projector=None):
+def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     """A figure that is not managed by pyplot (so a notebook never shows it twice).
 
     Under ipympl (``%matplotlib widget``) its canvas is an ipympl Canvas widget, ready to
-    be put into a widget layout; otherwise an Agg canvas.
+    be put into a widget layout; otherwise, or when `offscreen`, an Agg canvas.
 
     Parameters
     ----------
@@ -134,6 +134,9 @@ def new_figure(figsize=(6, 6), projector=None):
         Width and height in inches, before the style's scale.
     projector : bool, optional
         Projector mode; default the module setting.
+    offscreen : bool, default False
+        An Agg canvas even under ipympl: for frames drawn to a file or to HTML, which an
+        ipympl canvas would also send to the browser one by one.
 
     Returns
     -------
@@ -142,14 +145,13 @@ def new_figure(figsize=(6, 6), projector=None):
     s = style(projector)
     w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
     fig = Figure(figsize=(w * s.scale, h * s.scale), dpi=100)
-    if _is_ipympl():
+    if _is_ipympl() and not offscreen:
         try:
             from ipympl.backend_nbagg import Canvas, FigureManager
             FigureManager(Canvas(fig), 0)
             return fig
         except Exception:  # pragma: no cover - ipympl missing or changed: a still image instead
             pass
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     FigureCanvasAgg(fig)
     return fig
 
@@ -626,8 +628,7 @@ class VelocityArtist:
 
     def update(self, q):
         """Draw J(q) at K(q); returns self."""
-        p = self.arm.position(q, check_limits=False)
-        J = self.arm.jacobian(q, check_limits=False)
+        p, J = self.arm._position_and_jacobian(self.arm.check(q, check_limits=False), pose=False)
         self.J, self.svd = J, pinv.svd(J)
         self.arrows.set_offsets(np.repeat(p[None], self.arm.n, 0))
         self.arrows.set_UVC(J[0], J[1])
@@ -653,6 +654,8 @@ class IKFigure:
     fig : Figure, optional
         Default :func:`new_figure` of a size fitting the panels.
     projector : bool, optional
+    offscreen : bool, default False
+        Passed to :func:`new_figure`: an Agg canvas even under ipympl.
 
     Attributes
     ----------
@@ -670,12 +673,13 @@ class IKFigure:
     k : int
     """
 
-    def __init__(self, arm, titles=("IK",), fig=None, projector=None):
+    def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False):
         s = style(projector)
         n = len(titles)
         self.arm = arm
         side = 3.4 if n == 1 else 3.0  # a panel's size: the race's three panels fit a notebook too
-        self.figure = fig if fig is not None else new_figure((side * (n + 1) + 0.2, side), projector)
+        self.figure = fig if fig is not None else new_figure((side * (n + 1) + 0.2, side), projector,
+                                                             offscreen)
         self.axes = list(self.figure.subplots(1, n + 1, width_ratios=[1] * n + [1.1]))
         self.arm_artists, self.iterates, self.targets, self.labels, self.static = [], [], [], [], []
         for ax, title, color in zip(self.axes, titles, CURVES):
@@ -718,18 +722,25 @@ class IKFigure:
         return self
 
 
-def frame_indices(nit, max_frames=50):
-    """At most `max_frames` iterations out of 0…nit, evenly spread, always with 0 and nit.
+def frame_indices(nit, max_frames=50, hold=0):
+    """At most `max_frames` iterations out of 0…nit, evenly spread, always with 0 and nit,
+    then nit `hold` more times (a pause at the end of a loop).
 
     Examples
     --------
     >>> frame_indices(4)
     array([0, 1, 2, 3, 4])
-    >>> frame_indices(152, 5)
-    array([  0,  38,  76, 114, 152])
+    >>> frame_indices(152, 5, hold=2)
+    array([  0,  38,  76, 114, 152, 152, 152])
     """
     nit, max_frames = count(nit, "nit"), count(max_frames, "max_frames", 2)
-    return np.unique(np.round(np.linspace(0, nit, min(nit + 1, max_frames))).astype(int))
+    frames = np.unique(np.round(np.linspace(0, nit, min(nit + 1, max_frames))).astype(int))
+    return np.concatenate([frames, np.full(count(hold, "hold"), nit)])
+
+
+def run_title(result):
+    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
+    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
 
 
 def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
@@ -761,12 +772,8 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
     if not results or any(r.qs is None for r in results):
         raise ValueError("result has no history: use ik.solve (or solve_batch with history=True)")
     nit = max(r.nit for r in results)
-    frames = np.concatenate([frame_indices(nit, max_frames), [nit] * count(hold, "hold")])
-    titles = [f"{ik.METHOD_NAMES[r.method]}, α = {r.alpha:g}" for r in results]
-    ikf = IKFigure(arm, titles, projector=projector)
-    # Offline frames: an Agg canvas even under %matplotlib widget, where an ipympl canvas
-    # would send every frame to the browser.
-    FigureCanvasAgg(ikf.figure)
+    frames = frame_indices(nit, max_frames, hold)
+    ikf = IKFigure(arm, [run_title(r) for r in results], projector=projector, offscreen=True)
     for i, r in enumerate(results):
         ikf.set_result(r, i)
     # Frames are written with savefig, which the cached StaticBackground does not serve:

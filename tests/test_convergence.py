@@ -418,21 +418,30 @@ def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_lab
         convergence.plot_basins(fast, legend="some")
 
 
-def test_export_gif_draws_off_screen_even_when_the_figure_comes_with_a_widget_canvas(tmp_path, monkeypatch):
+@pytest.mark.filterwarnings("ignore:Passing unrecognized arguments:DeprecationWarning")  # ipympl's toolbar
+def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypatch):
     # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser
-    # would hear about): export_gif must draw on Agg and close that widget.
-    from matplotlib.backend_bases import FigureCanvasBase
+    # would hear about, frame by frame): export_gif and animation must draw on Agg and make none.
+    from ipympl.backend_nbagg import Canvas
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from planar_arm import plotting
-    closed = []
+    made = []
+    init = Canvas.__init__
 
-    class Shown(FigureCanvasBase):
-        def close(self):
-            closed.append(True)
+    def counted(self, *args, **kwargs):
+        made.append(self)
+        init(self, *args, **kwargs)
 
-    real = plotting.new_figure
-    monkeypatch.setattr(plotting, "new_figure", lambda *a, **k: Shown(real(*a, **k)).figure)
-    path = convergence.export_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.gif", max_frames=3, dpi=40)
-    assert closed == [True]
+    monkeypatch.setattr(Canvas, "__init__", counted)
+    monkeypatch.setattr(plotting, "_is_ipympl", lambda: True)
+    assert isinstance(plotting.new_figure().canvas, Canvas) and len(made) == 1   # the setting bites
+    made.clear()
+    run = ik.newton(ARM, T, Q0)
+    path = convergence.export_gif(run, ARM, tmp_path / "a.gif", max_frames=3, dpi=40)
+    anim = plotting.animation(run, ARM, max_frames=3)
+    assert "<img" in anim.to_jshtml()
+    assert made == []
+    assert type(anim.ik_figure.figure.canvas) is FigureCanvasAgg
     with Image.open(path) as im:
         assert im.n_frames >= 3
 
