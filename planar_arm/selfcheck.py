@@ -129,9 +129,14 @@ def _difference(a, b, angle):
     return np.where(angle, (d + 180.0) % 360.0 - 180.0, d)
 
 
+def _written(a):
+    """Per entry of a float array: how many decimals it was written with."""
+    return np.vectorize(_decimals, otypes=[int])(a) if a.size else np.zeros(a.shape, int)
+
+
 def _tolerance(answer, expected, min_decimals):
     """Per entry: half a unit of the last decimal written (at least `min_decimals`), and a small relative floor."""
-    written = np.vectorize(_decimals, otypes=[int])(answer) if answer.size else np.zeros(answer.shape, int)
+    written = _written(answer)
     decimals = np.minimum(np.maximum(written, min_decimals), 12)
     return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * np.abs(expected)) * (1 + 1e-9) + 1e-12, written
 
@@ -141,8 +146,7 @@ def _close(a, b, angle, scale, min_decimals=1):
     with, at least `min_decimals`) or carry rounded intermediates (a relative 1e-4); `b` is the exact
     value of the slip."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    written = np.vectorize(_decimals, otypes=[int])(a) if a.size else np.zeros(a.shape, int)
-    written = np.clip(written, min_decimals, 12)
+    written = np.clip(_written(a), min_decimals, 12)
     tol = np.maximum(0.75 * 10.0 ** -written, np.maximum(1e-4 * np.abs(b), 1e-6 * scale)) + 1e-9
     return np.abs(_difference(a, b, angle)) <= tol
 
@@ -209,9 +213,15 @@ def _near(exp, a, angle):
     return np.where(angle, exp + 360.0 * np.round((a - exp) / 360.0), exp)
 
 
+def _scale(x):
+    """The size of an expected value, at least 1: what 'small' is measured against."""
+    return max(1.0, float(np.max(np.abs(x)))) if x.size else 1.0
+
+
 def _judge(answer, p):
     exp = np.asarray(p.expected, float)
-    exp = _clean(exp, max(1.0, float(np.max(np.abs(exp)))) if exp.size else 1.0)
+    scale = _scale(exp)
+    exp = _clean(exp, scale)
     a, problem = _read(answer)
     if a is None:
         return CheckResult(False, p.what, (problem, f"expected shape {exp.shape}: {p.shape_help}"), ("unreadable",),
@@ -229,9 +239,8 @@ def _judge(answer, p):
                             "dividing by zero, e.g. inverting a singular matrix. Every entry here is a finite number.",),
                            ("nan",), exp, a)
     if a.shape != exp.shape:
-        return _judge_shape(a, p, exp)
+        return _judge_shape(a, p, exp, scale)
     angle = np.zeros(exp.shape, bool) if p.angle is None else p.angle
-    scale = max(1.0, float(np.max(np.abs(exp)))) if exp.size else 1.0
     tol, written = _tolerance(a, exp, p.min_decimals)
     for value, note in [(exp, p.note_ok)] + p.accepted:
         diff = np.abs(_difference(a, value, angle))
@@ -305,8 +314,7 @@ def _entry_lines(a, exp, wrong, p, candidates, angle, scale, with_hints=True):
     return lines
 
 
-def _judge_shape(a, p, exp):
-    scale = max(1.0, float(np.max(np.abs(exp)))) if exp.size else 1.0
+def _judge_shape(a, p, exp, scale):
     for c in p.shape_candidates:
         if c.value.shape == a.shape and np.all(_close(a, c.value, False, scale)):
             return CheckResult(False, p.what, (c.explanation, f"expected shape {exp.shape}: {p.shape_help}"),
@@ -558,24 +566,26 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
                                              "wide J, JᵀJ (3×3) is singular; the Gram matrix to invert is JJᵀ (2×2)."))
 
 
-def _step_problem(what, q_deg0, dq, alpha, candidates, min_decimals=2):
+def _sheet_start():
+    """The sheet's start q0 (radians, and degrees as printed), J(q0) and e = t − K(q0) for its target t."""
+    q0 = sheet.q0()
+    return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(np.array(sheet.TARGET), ARM.position(q0))
+
+
+def _step_problem(what, q0, dq, alpha, candidates, min_decimals=2):
     """The judged q(1) = q0 + α·Δq in degrees (angles modulo 360), plus the clipped variant if it leaves the limits."""
-    q0 = ARM.from_degrees(q_deg0)
     q1 = q0 + alpha * dq
     exp = ARM.to_degrees(q1)
     accepted, note = [], "angles are compared modulo 360°"
-    if not np.array_equal(ARM.clip(q1), q1):
-        accepted.append((ARM.to_degrees(ARM.clip(q1)),
+    clipped = ARM.clip(q1)
+    if not np.array_equal(clipped, q1):
+        accepted.append((ARM.to_degrees(clipped),
                          f"clipped into the limits l2 ∈ [5, 10], as the package's solver does (unclipped: "
                          f"{_fmt_array(exp)})"))
         note = f"unclipped, l2 = {_fmt(exp[2])} leaves [5, 10], and the package's solver clips it to the limit"
     return _Problem(what, exp, np.array(["α1 (°)", "α2 (°)", "l2"], dtype=object),
                     None, candidates, [], "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers",
                     min_decimals=min_decimals, angle=ARM.revolute_mask.copy(), accepted=accepted, note_ok=note)
-
-
-def _in_degrees(q):
-    return ARM.to_degrees(q)
 
 
 def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
@@ -591,12 +601,8 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     >>> check_newton_step([88.671, 359.409, 8.8]).slips
     ('step_sign',)
     """
-    q0 = sheet.q0()
-    t = np.array(sheet.TARGET)
-    J = ARM.jacobian(q0)
-    e = ik.error(t, ARM.position(q0))
+    q0, q0_deg, J, e = _sheet_start()
     dq = pinv.right(J) @ e
-    q0_deg = np.asarray(sheet.Q0_DEG)
     step_sign = q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)
     candidates = [
         _Candidate("sheet", "that is the worked solution's printed q(1), which holds two slips: "
@@ -606,19 +612,19 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
                    "·180/π first (Δq = J⁺e has its angles in radians).", q0_deg + alpha * dq,
                    "a radian step added to degrees"),
         _Candidate("step_sign", "the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = 1·e_y = −8, so l2 "
-                   "shrinks to 8 − 0.8 = 7.2 (the target lies below the tip).", _in_degrees(step_sign),
+                   "shrinks to 8 − 0.8 = 7.2 (the target lies below the tip).", ARM.to_degrees(step_sign),
                    "Δl2 has the wrong sign"),
         _Candidate("error_sign", "the step goes the wrong way: the error is e = t − K(q), target minus where the "
-                   "tip is; K(q) − t steps away from the target.", _in_degrees(q0 - alpha * dq), "wrong sign of e"),
+                   "tip is; K(q) − t steps away from the target.", ARM.to_degrees(q0 - alpha * dq), "wrong sign of e"),
         _Candidate("no_alpha", f"that is the full step, α = 1: q(1) = q0 + α·Δq with α = {alpha:g}.",
-                   _in_degrees(q0 + dq)),
+                   ARM.to_degrees(q0 + dq)),
         _Candidate("gradient", "that is a gradient-descent step (Jᵀe); Newton's step uses the pseudo-inverse, "
-                   "Δq = J⁺e.", _in_degrees(q0 + alpha * J.T @ e)),
+                   "Δq = J⁺e.", ARM.to_degrees(q0 + alpha * J.T @ e)),
         _Candidate("per_degree", "the step was computed with J per degree. The pseudo-inverse picks the smallest "
                    "step, and 'smallest' depends on the units: work in radians and convert Δq at the end.",
                    q0_deg + alpha * pinv.svd(_per_degree(J)).pinv @ e),
     ]
-    return _judge(answer_q1_deg, _step_problem(f"Newton's q(1) with α = {alpha:g}", sheet.Q0_DEG, dq, alpha,
+    return _judge(answer_q1_deg, _step_problem(f"Newton's q(1) with α = {alpha:g}", q0, dq, alpha,
                                                candidates))
 
 
@@ -634,7 +640,6 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
     """
     q_deg, q = _q(q_deg)
     t = np.asarray(target, float)
-    J = ARM.jacobian(q)
     e = ik.error(t, ARM.position(q))
     exp = ik.gradient(ARM, t, q)
     raw = _raw(q_deg)
@@ -648,7 +653,7 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
         _Candidate("degrees_as_radians", _radians_hint(q_deg),
                    ik.gradient(ARM, t, raw), "degrees used as radians"),
         _Candidate("per_degree", "the angle entries are per degree (factor π/180): the gradient is with respect to "
-                   "the angles in radians.", exp * np.where(ARM.revolute_mask, 1 / _DEG, 1.0),
+                   "the angles in radians.", _per_degree(exp),
                    "per degree instead of per radian"),
     ]
     shape_candidates = [
@@ -677,23 +682,19 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     >>> check_gradient_step([89.1, -0.4, 7.92]).slips
     ('radians_into_degrees',)
     """
-    q0 = sheet.q0()
-    t = np.array(sheet.TARGET)
-    J = ARM.jacobian(q0)
-    e = ik.error(t, ARM.position(q0))
+    q0, q0_deg, J, e = _sheet_start()
     g = J.T @ e                                   # −∇E
-    q0_deg = np.asarray(sheet.Q0_DEG)
     candidates = [
         _Candidate("radians_into_degrees", "the step in radians was added to angles in degrees: convert Δα with "
                    "·180/π first (−0.9 rad = −51.57°).", q0_deg + alpha * g, "a radian step added to degrees"),
         _Candidate("uphill", "that step goes uphill, along +∇E: descent subtracts the gradient, "
-                   "q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", _in_degrees(q0 - alpha * g), "uphill (sign of ∇E)"),
+                   "q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", ARM.to_degrees(q0 - alpha * g), "uphill (sign of ∇E)"),
         _Candidate("no_alpha", f"that is the full step, α = 1: q(1) = q0 + α·Jᵀe with α = {alpha:g}.",
-                   _in_degrees(q0 + g)),
+                   ARM.to_degrees(q0 + g)),
         _Candidate("newton", "that is a Newton step (J⁺e); gradient descent uses the transpose, Δq = Jᵀe.",
-                   _in_degrees(q0 + alpha * pinv.right(J) @ e)),
+                   ARM.to_degrees(q0 + alpha * pinv.right(J) @ e)),
         _Candidate("per_degree", "the step was computed with J per degree; work in radians and convert Δq "
                    "at the end.", q0_deg + alpha * _per_degree(J).T @ e),
     ]
-    return _judge(answer_q1_deg, _step_problem(f"gradient descent's q(1) with α = {alpha:g}", sheet.Q0_DEG, g,
+    return _judge(answer_q1_deg, _step_problem(f"gradient descent's q(1) with α = {alpha:g}", q0, g,
                                                alpha, candidates))

@@ -31,6 +31,7 @@ Examples
 'out_of_reach'
 """
 
+import contextlib
 import html
 import io
 import math
@@ -176,6 +177,11 @@ class _Explorer(widgets.VBox):
         self.sliders[key] = s
         return s
 
+    def _method_dropdown(self, method):
+        """Newton or gradient descent (the value is a key of ik.METHOD_NAMES)."""
+        return widgets.Dropdown(options=[(v, k) for k, v in ik.METHOD_NAMES.items()], value=method,
+                                description="method", style=self._desc(), layout=self._layout())
+
     def _joint_sliders(self, q_deg, continuous, what="q0_deg"):
         """One slider per joint, in degrees for angles; `q_deg` is validated against the limits."""
         try:
@@ -205,6 +211,15 @@ class _Explorer(widgets.VBox):
     def _watch(self, controls, handler):
         for c in controls:
             c.observe(lambda change: self._safely(handler), "value")
+
+    @contextlib.contextmanager
+    def _quiet(self):
+        """Set controls from code without their handlers running (:meth:`_safely` skips them)."""
+        self._busy = True
+        try:
+            yield
+        finally:
+            self._busy = False
 
     def _safely(self, fn, *args):
         """Run an event handler; on any failure say why and keep the last drawing."""
@@ -520,14 +535,11 @@ class _IKBase(_Explorer):
         self._draw_runs(results)
         self.results = results
         n = max(r.nit for r in results)
-        self._busy = True
-        try:
+        with self._quiet():
             for w in (self.play, self.sliders["k"]):
                 w.max = max(n, 1)  # a slider needs max > min; k stays 0 when n = 0
                 w.value = n
             self.play.interval = int(np.clip(6000 / max(n, 1), 50, 250))  # a run plays in ≈ 6 s
-        finally:
-            self._busy = False
         kinds = ["ok" if r.success else "warn" for r in results]
         self._say(self._report(results), "ok" if all(k == "ok" for k in kinds) else "warn")
         self._show(n)
@@ -622,12 +634,11 @@ class IKExplorer(_IKBase):
         choice(inverse, "inverse", [v for _, v in INVERSE_OPTIONS])
         super().__init__(arm, pose, target, q0_deg, max_iter, projector)
         alpha = self._default_alpha(method) if alpha is None else alpha
-        self.method = widgets.Dropdown(options=[(v, k) for k, v in ik.METHOD_NAMES.items()], value=method,
-                                       description="method", style=self._desc(), layout=self._layout())
+        self.method = self._method_dropdown(method)
         self.inverse = widgets.Dropdown(options=INVERSE_OPTIONS, value=inverse, description="J⁺ by",
                                         style=self._desc(), layout=self._layout())
         alpha_slider = self._alpha_slider("alpha", "step α", alpha)
-        self.method.observe(lambda change: self._safely(self._method_changed), "value")
+        self._watch([self.method], self._method_changed)
         self._watch([*self._target_sliders, *self._start_sliders, alpha_slider,
                      self.sliders["max_iter"], self.inverse], self.solve)
         self.inverse.disabled = method != "newton"
@@ -641,12 +652,9 @@ class IKExplorer(_IKBase):
         return sheet.ALPHA_NEWTON if method == "newton" else sheet.ALPHA_GRADIENT
 
     def _method_changed(self):
-        self._busy = True
-        try:
+        with self._quiet():
             self.sliders["alpha"].value = self._default_alpha(self.method.value)
             self.inverse.disabled = self.method.value != "newton"
-        finally:
-            self._busy = False
         self.solve()
 
     def _runs(self):
@@ -918,8 +926,7 @@ class BasinExplorer(_Explorer):
         self.max_iter = count(max_iter, "max_iter", 1)
         alpha = self._default_alpha(method) if alpha is None else positive(alpha, "alpha")
         lo, hi = arm.joints[2].limits
-        self.method = widgets.Dropdown(options=[(v, k) for k, v in ik.METHOD_NAMES.items()], value=method,
-                                       description="method", style=self._desc(), layout=self._layout())
+        self.method = self._method_dropdown(method)
         alpha_slider = self._slider("alpha", "step α", alpha, *self.ALPHA_RANGES[method], None, False, ".3g",
                                     log=True)
         l2_slider = self._slider("l2", "start l2", float(as_finite(l2, "l2")), lo, hi, 0.05, False, ".2f")
@@ -932,7 +939,7 @@ class BasinExplorer(_Explorer):
         fig = _lab_figure((10.0, 6.0), self.style)
         self.basin_plot = convergence.plot_basins(self.map, by, fig=fig, legend="all")
         self._finish_figure(fig)
-        self.method.observe(lambda change: self._safely(self._method_changed), "value")
+        self._watch([self.method], self._method_changed)
         self._watch([alpha_slider, l2_slider], self.update)
         self._watch([self.colour_by], self._recolour)
         self._assemble([self._heading("solver"), self.method, alpha_slider,
@@ -961,13 +968,10 @@ class BasinExplorer(_Explorer):
 
     def _method_changed(self):
         s, (lo, hi) = self.sliders["alpha"], self.ALPHA_RANGES[self.method.value]
-        self._busy = True
-        try:                            # widen first, so that min <= max holds at every step
+        with self._quiet():             # widen first, so that min <= max holds at every step
             s.min, s.max = min(s.min, math.log10(lo)), max(s.max, math.log10(hi))
             s.value = self._default_alpha(self.method.value)
             s.min, s.max = math.log10(lo), math.log10(hi)
-        finally:
-            self._busy = False
         self.update()
 
     def _recolour(self):
