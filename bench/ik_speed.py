@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from planar_arm import convergence, ik, sheet
+from planar_arm import ik, sheet
 
 ARM = sheet.ARM
 TOL = 1e-6       # ‖e‖ < TOL, the package's default
@@ -88,11 +88,6 @@ def main(argv=None):
     batch, b = _seconds(lambda: ik.solve_batch(ARM, target, starts), args.runs, min)
     print(f"batched Newton, {args.grid}×{args.grid} = {starts[..., 0].size} starts: {batch:.3f} s "
           f"(best of {args.runs}); {b.message}")
-
-    for method in ("newton", "gradient"):
-        seconds, m = _seconds(lambda: convergence.basin_map(ARM, target, n=args.grid, method=method), 1, min)
-        print(f"basin map ({method}, {args.grid}×{args.grid} starts at l2 = 8): {seconds:.3f} s; "
-              + ", ".join(f"{k} {v}" for k, v in m.counts.items()))
 
     ets = rtb_arm()
     loop = speedup = float("nan")

@@ -227,8 +227,7 @@ def build_one(path: str, timeout: int) -> dict:
     from nbclient import NotebookClient
     from nbconvert import HTMLExporter
 
-    os.environ.update(STATIC_ENV)
-    os.environ.pop("MPLBACKEND", None)
+    os.environ.pop("MPLBACKEND", None)   # the kernel inherits this process's environment (+ STATIC_ENV)
     src = Path(path)
     name = src.stem
     start = time.perf_counter()
@@ -298,12 +297,11 @@ def build(notebooks: list[Path], out: Path, jobs: int = 2, timeout: int = 600,
             failed.append(res)
             continue
         (out / res["page"]).write_text(res.pop("html"), encoding="utf-8")
+        mathjax_url = res.pop("mathjax_url")          # the same for every page
         shutil.copyfile(src, out / "ipynb" / f"{res['name']}.ipynb")
         built.append(res)
     if built:
-        write_index(out, built, title, built[0].pop("mathjax_url"))
-        for res in built:
-            res.pop("mathjax_url", None)
+        write_index(out, built, title, mathjax_url)
     (out / "site.json").write_text(
         json.dumps({"notebooks": built, "failed": failed}, indent=2), encoding="utf-8")
     return built, failed
