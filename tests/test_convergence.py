@@ -422,6 +422,9 @@ def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_lab
 def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypatch):
     # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser
     # would hear about, frame by frame): export_gif and animation must draw on Agg and make none.
+    import matplotlib
+    # importing ipympl's backend makes it matplotlib's backend: put the old one back afterwards
+    monkeypatch.setitem(matplotlib.rcParams, "backend", matplotlib.rcParams["backend"])
     from ipympl.backend_nbagg import Canvas
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from planar_arm import plotting
@@ -448,7 +451,6 @@ def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypat
 
 def test_export_of_a_live_widget_figure_keeps_its_axes(tmp_path):
     """Widget figures cache their static parts; the exported copy must draw them itself."""
-    from PIL import Image
     from planar_arm import widgets
     path = convergence.export(widgets.ik_explorer().ik_figure.figure, tmp_path / "w.png", size=(1280, 720))
     pixels = np.asarray(Image.open(path).convert("L"))
