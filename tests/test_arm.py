@@ -5,20 +5,12 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from planar_arm import PS05_ARM, Arm, closed_form, deg, link, prismatic, revolute
+from planar_arm.numdiff import central_differences
 from planar_arm.transforms import rot, trans
 
 from conftest import random_q
 
 ARM = PS05_ARM
-
-
-def central_differences(f, q, h=1e-6):
-    cols = []
-    for i in range(q.shape[-1]):
-        dq = np.zeros_like(q)
-        dq[..., i] = h
-        cols.append((f(q + dq) - f(q - dq)) / (2 * h))
-    return np.stack(cols, axis=-1)
 
 
 def test_sheet_start_points_straight_up():

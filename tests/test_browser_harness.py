@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from browser._harness import CONSOLE_ALLOW, unrendered
+from browser._harness import allowed_because, unrendered
 
 LAB = "http://127.0.0.1:38401/static/lab/jlab_core.8811dd2733d03721.js?v=8811dd2733d03721"
 # As chromium logged it on CI, after a notebook was closed.
@@ -16,17 +16,13 @@ FOCUS_ON_CLOSED = (
     f"    at {LAB}:13664:204052  [{LAB}]")
 
 
-def allowed(entry: str) -> bool:
-    return any(pattern.search(entry) for pattern, _why in CONSOLE_ALLOW)
-
-
 @pytest.mark.parametrize("entry", [
     FOCUS_ON_CLOSED,
     "console.error: Failed to load resource: net::ERR_FAILED  "
     "[https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml-full.js]",
 ])
 def test_known_harmless_messages_pass(entry):
-    assert allowed(entry)
+    assert allowed_because(entry) is not None
 
 
 @pytest.mark.parametrize("entry", [
@@ -42,7 +38,7 @@ def test_known_harmless_messages_pass(entry):
     "pageerror: ReferenceError: planarArm is not defined",
 ])
 def test_everything_else_fails(entry):
-    assert not allowed(entry)
+    assert allowed_because(entry) is None
 
 
 def test_unrendered_names_each_view_that_is_not_drawn():

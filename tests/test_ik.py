@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from planar_arm import PS05_ARM, deg, ik, sheet
+from planar_arm.numdiff import central_differences
 
 from conftest import random_q
 
@@ -59,10 +60,7 @@ def test_gradient_descent_first_step_matches_the_sheet():
 def test_gradient_is_minus_j_transpose_e_and_matches_finite_differences(rng):
     q = random_q(rng, 50)
     for target in (T, np.array([5.0, 10.0, 0.7])):
-        h = 1e-6
-        fd = np.stack([(ik.error_function(ARM, target, q + h * np.eye(3)[i])
-                        - ik.error_function(ARM, target, q - h * np.eye(3)[i])) / (2 * h)
-                       for i in range(3)], axis=-1)
+        fd = central_differences(lambda x: ik.error_function(ARM, target, x), q)
         assert_allclose(ik.gradient(ARM, target, q), fd, atol=1e-5)
     assert_allclose(ik.gradient(ARM, T, Q0), [90, 40, 8], atol=1e-12)
     assert_allclose(ik.error_function(ARM, T, Q0), 44.5)

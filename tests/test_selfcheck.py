@@ -8,7 +8,6 @@ from planar_arm import PS05_ARM, ik, pinv, sheet
 from planar_arm.selfcheck import (CheckResult, check_gradient, check_gradient_step, check_jacobian,
                                   check_newton_step, check_pinv, check_pose_jacobian, check_position)
 
-Q0 = (90, 0, 8)
 CONFIGS = [(90, 0, 8), (30, 45, 7), (-120, 150, 5), (10, -80, 10)]
 
 

@@ -7,15 +7,15 @@ from numpy.testing import assert_allclose
 
 from planar_arm import PS05_ARM, closed_form, ik, pinv
 from planar_arm import symbolic as S
+from planar_arm.numdiff import central_differences
+
+from conftest import random_q
 
 
 @pytest.fixture
-def qs():
+def qs(rng):
     """40 random configurations within the limits, seeded."""
-    rng = np.random.default_rng(0)
-    n = 40
-    return np.column_stack([rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n),
-                            rng.uniform(5, 10, n)])
+    return random_q(rng, 40)
 
 
 def test_chain_product_is_the_packages_end_frame(qs):
@@ -63,10 +63,7 @@ def test_jacobian_is_DK():
 
 
 def test_jacobian_matches_central_differences(qs):
-    h = 1e-6
-    steps = h * np.eye(3)
-    fd = np.stack([(PS05_ARM.position(qs + d, check_limits=False) - PS05_ARM.position(qs - d, check_limits=False))
-                   / (2 * h) for d in steps], axis=-1)
+    fd = central_differences(lambda q: PS05_ARM.position(q, check_limits=False), qs)
     assert_allclose(S.jacobian(qs), fd, atol=1e-7)
 
 
@@ -119,9 +116,7 @@ def test_gradient_equals_the_chain_rule_form_and_the_package(qs):
 
 @pytest.mark.parametrize("t", [(5, 10), (0, -7.5)])
 def test_gradient_matches_finite_differences_of_E(qs, t):
-    h = 1e-6
-    E = S.numeric(S.E(t))
-    fd = np.stack([(E(qs + d) - E(qs - d)) / (2 * h) for d in h * np.eye(3)], axis=-1)
+    fd = central_differences(S.numeric(S.E(t)), qs)
     assert_allclose(S.gradient(qs, t), fd, rtol=1e-6, atol=1e-5)
 
 

@@ -9,10 +9,10 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 from PIL import Image
 
-from planar_arm import PS05_ARM, ik, plotting, sheet, widgets
+from planar_arm import PS05_ARM, closed_form, convergence, ik, plotting, sheet, widgets
 
 ARM = PS05_ARM
 Q0 = ARM.from_degrees(sheet.Q0_DEG)
@@ -330,7 +330,6 @@ def test_save_gif_writes_the_frames(tmp_path):
 
 def test_static_mode_shows_an_offline_animation(monkeypatch):
     """For the static site (PLANAR_ARM_STATIC=1) the IK widgets display a jshtml player."""
-    from planar_arm import widgets
     race = widgets.race()
     assert "application/vnd.jupyter.widget-view+json" in race._repr_mimebundle_()
     monkeypatch.setenv("PLANAR_ARM_STATIC", "1")
@@ -340,7 +339,6 @@ def test_static_mode_shows_an_offline_animation(monkeypatch):
     assert 10 < len(frames) <= 30
     assert len(bundle["text/html"]) < 3_000_000
     # every frame is drawn whole: the y tick labels at the left edge are there
-    from PIL import Image
     for key in ("0", str(len(frames) - 1)):
         png = Image.open(io.BytesIO(base64.b64decode(frames[key].replace("\\n", "")))).convert("L")
         left = np.asarray(png)[:, : png.width // 12]
@@ -349,8 +347,6 @@ def test_static_mode_shows_an_offline_animation(monkeypatch):
 
 
 # ---- the convergence lab: the family and basin explorers ------------------------------
-from planar_arm import closed_form, convergence  # noqa: E402
-from numpy.testing import assert_array_equal  # noqa: E402
 
 
 def drawn_paths(w):

@@ -55,6 +55,18 @@ CONSOLE_ALLOW = [
 ]
 
 
+def allowed_because(entry: str) -> str | None:
+    """Why a console entry is harmless (see CONSOLE_ALLOW), or None when it is an error."""
+    return next((why for pattern, why in CONSOLE_ALLOW if pattern.search(entry)), None)
+
+
+def log_timing(line: str) -> None:
+    """Append a line to the run's timings.txt, beside the screenshots."""
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    with open(ARTIFACTS / "timings.txt", "a", encoding="utf-8") as log:
+        log.write(line + "\n")
+
+
 # What a widget view shows while (or instead of) rendering.
 WIDGET_TROUBLE = ("Loading widget", "Error displaying widget", "Failed to load model class")
 
@@ -136,19 +148,26 @@ class Server:
         self.proc = subprocess.Popen(argv, env=env, cwd=cwd, stdout=self._log,
                                      stderr=subprocess.STDOUT, start_new_session=True)
 
-    def wait_http(self, url: str, timeout: float = 90.0) -> None:
+    def wait_until(self, ready, name: str, what: str, timeout: float) -> None:
+        """Poll ``ready()`` until it is true; the server (`name`) must not exit meanwhile,
+        and `what` must be up within `timeout` seconds."""
         deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
+        while not ready():
             if self.proc.poll() is not None:
-                raise RuntimeError(f"server exited with {self.proc.returncode}:\n{self.log()}")
+                raise RuntimeError(f"{name} exited with {self.proc.returncode}:\n{self.log()}")
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"{what} not up after {timeout:g} s:\n{self.log()}")
+            time.sleep(0.25)
+
+    def wait_http(self, url: str, timeout: float = 90.0) -> None:
+        def answers():
             try:
                 with urllib.request.urlopen(url, timeout=5) as r:
-                    if r.status == 200:
-                        return
+                    return r.status == 200
             except OSError:
-                pass
-            time.sleep(0.25)
-        raise TimeoutError(f"{url} not up after {timeout} s:\n{self.log()}")
+                return False
+
+        self.wait_until(answers, "server", url, timeout)
 
     def log(self) -> str:
         self._log.flush()
@@ -202,13 +221,7 @@ def start_voila(notebook: Path, home: Path, log: Path) -> tuple[Server, str]:
     server = Server(argv, server_env(home), log, cwd=notebook.parent)
     base = f"http://127.0.0.1:{port}"
     # Voila's "/" starts a kernel and runs the notebook: wait for its banner instead.
-    deadline = time.monotonic() + 60
-    while "running at" not in server.log():
-        if server.proc.poll() is not None:
-            raise RuntimeError(f"voila exited with {server.proc.returncode}:\n{server.log()}")
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"voila not up after 60 s:\n{server.log()}")
-        time.sleep(0.25)
+    server.wait_until(lambda: "running at" in server.log(), "voila", "voila", 60)
     return server, base
 
 
@@ -249,12 +262,11 @@ class ConsoleLog:
         with open(path, "a", encoding="utf-8") as log:
             log.write(f"== {title}\n")
             for e in self.entries[since:]:
-                why = next((why for pat, why in CONSOLE_ALLOW if pat.search(e)), None)
+                why = allowed_because(e)
                 log.write(f"  {'allowed (' + why + ')' if why else 'ERROR'}: {e}\n")
 
     def unexpected(self, since: int = 0) -> list[str]:
-        return [e for e in self.entries[since:]
-                if not any(pat.search(e) for pat, _why in CONSOLE_ALLOW)]
+        return [e for e in self.entries[since:] if allowed_because(e) is None]
 
 
 FINGERPRINT_JS = """
@@ -380,25 +392,25 @@ def press_play(page, play, shot, watch_ms: int = 8000) -> dict:
     before_fig = wait_stable(page, scope) if has_fig else []
     shot("play-before", scope)
     samples = [scope.evaluate(read_js)]
-    play.query_selector("button").click()
+    button = play.query_selector("button")
+    button.click()
     advanced = False
     deadline = time.monotonic() + watch_ms / 1000
     while time.monotonic() < deadline and not advanced:
         page.wait_for_timeout(100)
         samples.append(scope.evaluate(read_js))
-        advanced = _advanced(samples)
+        advanced = _advanced(samples[-2:])       # the earlier pairs were looked at already
     # watch a little longer so the figure shows a later iterate, then stop the animation
     page.wait_for_timeout(500)
     samples.append(scope.evaluate(read_js))
     fig_changed = has_fig and fingerprint(scope) != before_fig
     shot("play-after", scope)
     try:
-        if play.query_selector("button"):
-            play.query_selector("button").click()  # pause
-    except Exception:
+        button.click()  # pause
+    except Exception:   # detached meanwhile
         pass
     first, last = samples[0], samples[-1]
-    return {"advanced": advanced or _advanced(samples), "figure_changed": fig_changed,
+    return {"advanced": advanced or _advanced(samples[-2:]), "figure_changed": fig_changed,
             "has_figure": has_fig, "readouts": f"{first} -> {last}"}
 
 

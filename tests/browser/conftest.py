@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, copy_notebooks, delete_sessions,
-                       start_lab)
+from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, VIEWPORT, copy_notebooks,
+                       delete_sessions, start_lab)
 
 HERE = Path(__file__).resolve().parent
 BUDGET_S = 180  # the whole browser run must stay under 3 minutes
@@ -107,7 +107,7 @@ def lab(tmp_path_factory, artifacts):
     root = copy_notebooks(tmp_path_factory.mktemp("lab-root"))
     server, base, token = start_lab(root, home, artifacts / "jupyterlab.log")
     try:
-        yield {"base": base, "token": token, "root": root,
+        yield {"base": base, "token": token,
                "delete_sessions": lambda: delete_sessions(base, token)}
     finally:
         server.stop()
@@ -117,8 +117,6 @@ def lab(tmp_path_factory, artifacts):
 def new_context(browser):
     """Fresh browser contexts that may talk to this machine only (the pages must not
     need the network)."""
-    from ._harness import VIEWPORT
-
     made = []
 
     def make():

@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from ._harness import (ConsoleLog, needs_play, notebooks, press_play, try_sliders, unrendered,
-                       uses_widgets)
+from ._harness import (ConsoleLog, log_timing, needs_play, notebooks, press_play, try_sliders,
+                       unrendered, uses_widgets)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -135,14 +135,13 @@ def wait_views(page, timeout_s=30):
 
 
 class OpenNotebook:
-    def __init__(self, name, page, console, first_entry, cells, views, run_error, shots):
-        self.name, self.page, self.console = name, page, console
+    def __init__(self, path, page, console, first_entry, cells, views, run_error, shots):
+        self.path, self.name, self.page, self.console = path, path.stem, page, console
         self.first_entry = first_entry  # the console log is the page's, shared
         self.cells, self.views, self.run_error, self.shots = cells, views, run_error, shots
 
     def log(self, line):
-        with open(self.shots / "timings.txt", "a", encoding="utf-8") as log:
-            log.write(f"  {self.name} {line}\n")
+        log_timing(f"  {self.name} {line}")
 
     def console_errors(self):
         return self.console.unexpected(self.first_entry)
@@ -160,7 +159,7 @@ class OpenNotebook:
 
 
 @pytest.fixture(scope="module")
-def lab_page(lab, new_context, artifacts):
+def lab_page(lab, new_context):
     """One Lab page for every notebook of the run: Lab boots once (the costly part)."""
     ctx = new_context()
     page = ctx.new_page()
@@ -200,8 +199,7 @@ def nb(request, lab, lab_page, artifacts):
     cells = page.evaluate(CELLS_JS)
     views = wait_views(page) if any(c["widgets"] for c in cells) else []
     mark("rendered")
-    opened = OpenNotebook(path.stem, page, console, first_entry, cells, views, run_error,
-                          artifacts)
+    opened = OpenNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
     opened.shot("ran")
     yield opened
     mark("checked")
@@ -209,8 +207,7 @@ def nb(request, lab, lab_page, artifacts):
     page.evaluate(CLOSE_JS)
     lab["delete_sessions"]()
     console.dump(artifacts / "console.txt", f"lab {path.stem}", first_entry)
-    with open(artifacts / "timings.txt", "a", encoding="utf-8") as log:
-        log.write(f"lab {path.stem}: " + ", ".join(marks) + "\n")
+    log_timing(f"lab {path.stem}: " + ", ".join(marks))
     late = console.unexpected(checked)  # reported as an error in this notebook's teardown
     assert not late, "closing the notebook logged JavaScript errors:\n" + "\n".join(late)
 
@@ -227,10 +224,9 @@ def test_cells_run_without_errors(nb):
     assert not unrun, "cells that never ran:\n" + "\n".join(unrun)
 
 
-def test_widgets_render(nb, request):
-    path = request.node.callspec.params["nb"]
+def test_widgets_render(nb):
     views = sum(c["widgets"] for c in nb.cells)
-    if not views and not uses_widgets(path):
+    if not views and not uses_widgets(nb.path):
         pytest.skip("no widgets in this notebook")
     assert views, "the source uses widgets but no cell shows a widget view"
     assert len(nb.views) == views, f"{views} widget views in the outputs, {len(nb.views)} in Lab"
@@ -257,11 +253,10 @@ def test_slider_drag_changes_figure(nb):
     assert checked, "sliders were found, but none has a figure in its output"
 
 
-def test_play_advances_counter(nb, request):
-    path = request.node.callspec.params["nb"]
+def test_play_advances_counter(nb):
     plays = nb.page.locator(".jupyter-widgets.widget-play")
     if plays.count() == 0:
-        if needs_play(path):
+        if needs_play(nb.path):
             pytest.fail("the notebook builds an animation, but no Play button rendered")
         pytest.skip("no Play button in this notebook")
     for k in range(plays.count()):

@@ -25,7 +25,7 @@ import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from ._harness import REPO, ConsoleLog, needs_play, notebooks
+from ._harness import REPO, ConsoleLog, log_timing, needs_play, notebooks
 
 BUILD = REPO / "tools" / "build_site.py"
 NOTE_CLASS = "planar-arm-kernel-note"
@@ -96,10 +96,9 @@ def site(artifacts):
     output = build["log"].read()
     build["log"].close()
     (artifacts / "build_site.log").write_text(output, encoding="utf-8")
-    with open(artifacts / "timings.txt", "a", encoding="utf-8") as log:
-        last = output.strip().splitlines()[-1] if output.strip() else "no output"
-        log.write(f"site build of {len(build['sources'])} notebook(s) in the background, "
-                  f"awaited {took:.1f}s after its start: {last}\n")
+    last = output.strip().splitlines()[-1] if output.strip() else "no output"
+    log_timing(f"site build of {len(build['sources'])} notebook(s) in the background, "
+               f"awaited {took:.1f}s after its start: {last}")
     assert code == 0, f"build_site failed:\n{output}"
     out = build["work"] / "html"
     manifest = json.loads((out / "site.json").read_text(encoding="utf-8"))

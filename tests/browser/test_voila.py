@@ -10,7 +10,7 @@ import time
 import pytest
 
 from ._harness import (ConsoleLog, copy_notebooks, first_widget_notebook, press_play,
-                       WIDGET_TROUBLE, start_voila, try_sliders)
+                       WIDGET_TROUBLE, log_timing, start_voila, try_sliders)
 
 NOTEBOOK = first_widget_notebook()
 pytestmark = pytest.mark.skipif(NOTEBOOK is None, reason="no widget notebook yet")
@@ -42,8 +42,7 @@ def voila_page(tmp_path_factory, new_context, artifacts):
         finally:
             page.screenshot(path=str(artifacts / f"voila-{NOTEBOOK.stem}-loaded.png"),
                             full_page=True)
-        with open(artifacts / "timings.txt", "a", encoding="utf-8") as log:
-            log.write(f"voila {NOTEBOOK.stem}: rendered {time.monotonic() - t0:.1f}s\n")
+        log_timing(f"voila {NOTEBOOK.stem}: rendered {time.monotonic() - t0:.1f}s")
         yield page, console
         console.dump(artifacts / "console.txt", f"voila {NOTEBOOK.stem}")
         ctx.close()
