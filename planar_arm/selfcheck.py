@@ -153,8 +153,6 @@ class Problem:
         What entries beyond 10⁶ times the expected size usually mean here (empty: not checked).
     test : callable, optional
         The answer -> a sentence with a test the student can run on it.
-    scale : float
-        The size of `expected`, at least 1: what "small" is measured against (computed).
     """
 
     what: str
@@ -169,15 +167,17 @@ class Problem:
     note: str = ""
     huge_note: str = ""
     test: object = None
-    scale: float = field(init=False)
 
     def __post_init__(self):
-        expected = np.asarray(self.expected, float)
-        self.scale = max(1.0, float(np.max(np.abs(expected)))) if expected.size else 1.0
-        self.expected = _clean(expected, self.scale)
+        self.expected = _clean(self.expected, _size(self.expected))
         self.names = np.array(self.names, dtype=object)
         self.formulas = None if self.formulas is None else np.array(self.formulas, dtype=object)
         self.angle = np.zeros(self.expected.shape, bool) if self.angle is None else self.angle
+
+    @property
+    def scale(self):
+        """The size of `expected`, at least 1: what "small" is measured against."""
+        return _size(self.expected)
 
     @property
     def shape_text(self):
@@ -204,6 +204,11 @@ def _fmt_array(a):
 def _q_text(q_deg):
     a1, a2, l2 = (float(v) for v in q_deg)
     return f"({a1:g}°, {a2:g}°, {l2:g})"
+
+
+def _size(x):
+    x = np.asarray(x, float)
+    return max(1.0, float(np.max(np.abs(x)))) if x.size else 1.0
 
 
 def _clean(x, scale):

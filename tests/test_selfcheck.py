@@ -278,4 +278,76 @@ def test_result_text_and_html():
     assert repr(wrong) == str(wrong)
     html = wrong._repr_html_()
     assert "Not yet" in html and "<li>" in html and "∂x/∂α2" in html
-    assert "<script" not in check_position("<script>").message or "&lt;script" in check_position("<script>")._repr_html_()
+    script = check_position("<script>")
+    assert "<script" not in script.message or "&lt;script" in script._repr_html_()
+
+
+# ---- whole messages, word for word ----------------------------------------------------------------
+# What a student reads is the behaviour: these texts were produced before selfcheck was rewritten
+# as problems-as-data with one judge, and a refactoring must leave them unchanged.
+
+P0 = pinv.right(PS05_ARM.jacobian(sheet.q0()))
+MESSAGES = [
+    (check_jacobian, [[-18, 8, 0], [0, 0, 1]], {},
+     "✘ Not yet: J(q) at q = (90°, 0°, 8)\n"
+     "  • ∂x/∂α2: you have 8, the right value is -8 = −l2·sin(α1+α2) "
+     "(the sign is flipped; d/dα cos α = −sin α)."),
+    (check_position, [0, 18, 1], {},
+     "✘ Not yet: K(q) at q = (90°, 0°, 8)\n"
+     "  • that is the homogeneous vector (x, y, 1): K(q) is its first two entries.\n"
+     "  • expected shape (2,): K(q) = (x_e, y_e), two numbers"),
+    (check_pinv, [[-0.05, 0], [-0.02, 0], [0, 1]], {},
+     "✘ Not yet: J⁺(q) at q = (90°, 0°, 8)\n"
+     "  • rounded correctly, but too coarsely: give at least 4 decimals (the right value is "
+     "[[-0.0463918, 0], [-0.0206186, 0], [0, 1]])."),
+    (check_pinv, 1e9 * P0, {},
+     "✘ Not yet: J⁺(q) at q = (90°, 0°, 8)\n"
+     "  • some entries are huge (up to 1e+09): that is what inverting a (nearly) singular matrix gives. "
+     "For this wide J, JᵀJ (3×3) is singular; the Gram matrix to invert is JJᵀ (2×2).\n"
+     "  • [α1, e_x]: you have -4.63918e+07, the right value is -0.0463918.\n"
+     "  • [α1, e_y]: you have 2.84068e-09, the right value is 0.\n"
+     "  • [α2, e_x]: you have -2.06186e+07, the right value is -0.0206186.\n"
+     "  • [α2, e_y]: you have 1.26252e-09, the right value is 0.\n"
+     "  • [l2, e_x]: you have 6.12323e-08, the right value is 0.\n"
+     "  • [l2, e_y]: you have 1e+09, the right value is 1.\n"
+     "  • a test you can run yourself: J·(your J⁺) = [[1e+09, 0], [0, 1e+09]]; for the right J⁺ it is "
+     "the 2×2 identity (JJ⁺ = I, the right inverse's defining property)."),
+    (check_pose_jacobian, PS05_ARM.jacobian(q((10, 90, 6)), pose=True), {"q_deg": (10, 90, 6)},
+     "✔ Right: pose Jacobian at q = (10°, 90°, 6)\n"
+     "  • it agrees with the exact value [[-7.64533, -5.90885, -0.173648], [8.80619, -1.04189, 0.984808], "
+     "[1, 1, 0]] at the precision you wrote; det = 10·cos α2 = 0: singular here (α2 = ±90°), so J⁻¹ does "
+     "not exist."),
+    (check_newton_step, [88.67, -0.59, 0.0], {"alpha": 1.0},
+     "✘ Not yet: Newton's q(1) with α = 1\n"
+     "  • α1 (°): you have 88.67, the right value is 76.7097 "
+     "(the worked solution's printed value (a slip)).\n"
+     "  • α2 (°): you have -0.59, the right value is -5.90678."),
+    (check_newton_step, [76.71, 354.093, 5], {"alpha": 1.0},
+     "✔ Right: Newton's q(1) with α = 1\n"
+     "  • it agrees with the exact value [76.7097, 354.093, 5] at the precision you wrote; clipped into the "
+     "limits l2 ∈ [5, 10], as the package's solver does (unclipped: [76.7097, -5.90678, 0])."),
+    (check_gradient, [90, 40, np.nan], {},
+     "✘ Not yet: ∇E(q) at q = (90°, 0°, 8), t = (5, 10)\n"
+     "  • the answer contains NaN at ∂E/∂l2. NaN comes from 0/0 or from an undefined value (e.g. np.nan, "
+     "or arccos of a number outside [−1, 1]); inf from dividing by zero, e.g. inverting a singular matrix. "
+     "Every entry here is a finite number."),
+    (check_gradient_step, "eighteen", {},
+     "✘ Not yet: gradient descent's q(1) with α = 0.01\n"
+     "  • could not read the answer as numbers: it is a str (could not convert string to float: 'eighteen')\n"
+     "  • expected shape (3,): q(1) = (α1 in degrees, α2 in degrees, l2), three numbers"),
+]
+
+
+@pytest.mark.parametrize("check, answer, kwargs, message", MESSAGES,
+                         ids=[f"{c.__name__}-{i}" for i, (c, *_) in enumerate(MESSAGES)])
+def test_messages_read_word_for_word(check, answer, kwargs, message):
+    assert check(answer, **kwargs).message == message
+
+
+def test_html_escapes_and_colours():
+    html = check_newton_step([76.71, -5.907, 5], alpha=1.0)._repr_html_()
+    assert html == ('<div style="border-left: 4px solid #2e7d32; padding: 4px 10px; margin: 4px 0">'
+                    '<b style="color: #2e7d32">✔ Right: Newton&#x27;s q(1) with α = 1</b>'
+                    '<ul style="margin: 4px 0"><li>it agrees with the exact value [76.7097, -5.90678, 5] '
+                    'at the precision you wrote; clipped into the limits l2 ∈ [5, 10], as the '
+                    'package&#x27;s solver does (unclipped: [76.7097, -5.90678, 0]).</li></ul></div>')
