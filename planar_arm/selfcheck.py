@@ -106,8 +106,8 @@ class Mistake:
     key : str
         Short name, reported in :attr:`CheckResult.slips`, e.g. ``"sign"``.
     value : ndarray
-        What the slip gives. Of the answer's shape it explains a wrong answer; of another
-        shape it explains a wrong shape.
+        What the slip gives. Of the right value's shape it explains a wrong answer; of
+        another shape, an answer of that shape.
     hint : str
         The sentence said when the whole answer is this slip.
     label : str
@@ -480,8 +480,9 @@ def check_position(answer, q_deg=sheet.Q0_DEG):
                 "that is the homogeneous vector (x, y, 1): K(q) is its first two entries."),
         Mistake("pose", ARM.pose(q), "that is the pose (x, y, θ): the position K(q) is only (x, y)."),
     ]
-    return _judge(answer, Problem(f"K(q) at q = {_q_text(q_deg)}", K, ["x_e", "y_e"],
-                                  "K(q) = (x_e, y_e), two numbers", mistakes, formulas=_K_FORMULAS))
+    return _judge(answer, Problem(
+        f"K(q) at q = {_q_text(q_deg)}", K, ["x_e", "y_e"], "K(q) = (x_e, y_e), two numbers", mistakes,
+        formulas=_K_FORMULAS))
 
 
 def check_jacobian(answer, q_deg=sheet.Q0_DEG):
@@ -522,9 +523,10 @@ def check_jacobian(answer, q_deg=sheet.Q0_DEG):
         Mistake("homogeneous", np.vstack([J, np.zeros(3)]), "the third row comes from the homogeneous 1 (its "
                 "derivative is 0): drop it, J has the rows x and y only."),
     ]
-    return _judge(answer, Problem(f"J(q) at q = {_q_text(q_deg)}", J, _derivatives("xy"), "J = ∂K/∂q is 2×3, "
-                                  "one row per output (x, y), one column per joint (α1, α2, l2)", mistakes,
-                                  formulas=_J_FORMULAS))
+    return _judge(answer, Problem(
+        f"J(q) at q = {_q_text(q_deg)}", J, _derivatives("xy"),
+        "J = ∂K/∂q is 2×3, one row per output (x, y), one column per joint (α1, α2, l2)", mistakes,
+        formulas=_J_FORMULAS))
 
 
 def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
@@ -561,9 +563,9 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
                 "that is the position Jacobian (2×3); the pose adds the row ∂θ/∂q = (1, 1, 0)."),
     ]
     formulas = _J_FORMULAS + [["∂(α1 + α2)/∂α1", "∂(α1 + α2)/∂α2", "∂(α1 + α2)/∂l2"]]
-    return _judge(answer, Problem(f"pose Jacobian at q = {_q_text(q_deg)}", pose_J, _derivatives("xyθ"),
-                                  "∂(x, y, θ)/∂q is 3×3: rows x, y, θ; columns α1, α2, l2", mistakes,
-                                  formulas=formulas, note=note))
+    return _judge(answer, Problem(
+        f"pose Jacobian at q = {_q_text(q_deg)}", pose_J, _derivatives("xyθ"),
+        "∂(x, y, θ)/∂q is 3×3: rows x, y, θ; columns α1, α2, l2", mistakes, formulas=formulas, note=note))
 
 
 def check_pinv(answer, q_deg=sheet.Q0_DEG):
@@ -614,12 +616,12 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
         return (f"a test you can run yourself: J·(your J⁺) = {_fmt_array(_clean(J @ a, 1.0).round(4))}; "
                 "for the right J⁺ it is the 2×2 identity (JJ⁺ = I, the right inverse's defining property).")
 
-    names = [[f"[{r}, e_{c}]" for c in "xy"] for r in _JOINTS]
-    return _judge(answer, Problem(f"J⁺(q) at q = {_q_text(q_deg)}", P, names, "J⁺ = Jᵀ(JJᵀ)⁻¹ is 3×2: one "
-                                  "row per joint (α1, α2, l2), one column per error component (x, y)",
-                                  mistakes, min_decimals=4, test=test, huge_note="that is what inverting a "
-                                  "(nearly) singular matrix gives. For this wide J, JᵀJ (3×3) is singular; "
-                                  "the Gram matrix to invert is JJᵀ (2×2)."))
+    return _judge(answer, Problem(
+        f"J⁺(q) at q = {_q_text(q_deg)}", P, [[f"[{r}, e_{c}]" for c in "xy"] for r in _JOINTS],
+        "J⁺ = Jᵀ(JJᵀ)⁻¹ is 3×2: one row per joint (α1, α2, l2), one column per error component (x, y)",
+        mistakes, min_decimals=4, test=test,
+        huge_note="that is what inverting a (nearly) singular matrix gives. For this wide J, JᵀJ (3×3) is "
+                  "singular; the Gram matrix to invert is JJᵀ (2×2)."))
 
 
 def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
@@ -652,10 +654,10 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
         Mistake("value", ik.error_function(ARM, t, q),
                 "that is E(q) itself, a number; its gradient has one entry per joint."),
     ]
-    return _judge(answer, Problem(f"∇E(q) at q = {_q_text(q_deg)}, t = ({t[0]:g}, {t[1]:g})", g,
-                                  [f"∂E/∂{j}" for j in _JOINTS], "∇E has one entry per joint: (∂E/∂α1, "
-                                  "∂E/∂α2, ∂E/∂l2)", mistakes,
-                                  formulas=[f"−(column {j} of J)·(t − K)" for j in _JOINTS]))
+    return _judge(answer, Problem(
+        f"∇E(q) at q = {_q_text(q_deg)}, t = ({t[0]:g}, {t[1]:g})", g, [f"∂E/∂{j}" for j in _JOINTS],
+        "∇E has one entry per joint: (∂E/∂α1, ∂E/∂α2, ∂E/∂l2)", mistakes,
+        formulas=[f"−(column {j} of J)·(t − K)" for j in _JOINTS]))
 
 
 def _sheet_start():
@@ -676,9 +678,9 @@ def _step_problem(what, dq, alpha, mistakes):
                          f"solver does (unclipped: {_fmt_array(exp)})"))
         note = (f"unclipped, l2 = {_fmt(exp[2])} leaves [5, 10], and the package's solver clips it to the "
                 "limit")
-    return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"], "q(1) = (α1 in degrees, α2 in degrees, l2), three "
-                   "numbers", mistakes, min_decimals=2, angle=ARM.revolute_mask.copy(), accepted=accepted,
-                   note=note)
+    return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
+                   "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers", mistakes,
+                   min_decimals=2, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)
 
 
 def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
@@ -747,5 +749,5 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
         Mistake("per_degree", q0_deg + alpha * _per_degree(J).T @ e,
                 "the step was computed with J per degree; work in radians and convert Δq at the end."),
     ]
-    return _judge(answer_q1_deg, _step_problem(f"gradient descent's q(1) with α = {alpha:g}", g, alpha,
-                                               mistakes))
+    what = f"gradient descent's q(1) with α = {alpha:g}"
+    return _judge(answer_q1_deg, _step_problem(what, g, alpha, mistakes))
