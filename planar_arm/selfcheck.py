@@ -30,6 +30,7 @@ True
 
 import html
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -568,6 +569,12 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
         "∂(x, y, θ)/∂q is 3×3: rows x, y, θ; columns α1, α2, l2", mistakes, formulas=formulas, note=note))
 
 
+def _right_inverse_test(J, a):
+    """The test a student can run on an answer `a` for J⁺: J·a must be the 2×2 identity."""
+    return (f"a test you can run yourself: J·(your J⁺) = {_fmt_array(_clean(J @ a, 1.0).round(4))}; "
+            "for the right J⁺ it is the 2×2 identity (JJ⁺ = I, the right inverse's defining property).")
+
+
 def check_pinv(answer, q_deg=sheet.Q0_DEG):
     r"""Check the pseudo-inverse J⁺(q) = Jᵀ(JJᵀ)⁻¹ (3×2) at `q_deg`.
 
@@ -611,15 +618,10 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
     ]
     if not np.allclose(q_deg, sheet.Q0_DEG):       # the sheet's slipped digits are those at its start only
         mistakes.pop(0)
-
-    def test(a):
-        return (f"a test you can run yourself: J·(your J⁺) = {_fmt_array(_clean(J @ a, 1.0).round(4))}; "
-                "for the right J⁺ it is the 2×2 identity (JJ⁺ = I, the right inverse's defining property).")
-
     return _judge(answer, Problem(
         f"J⁺(q) at q = {_q_text(q_deg)}", P, [[f"[{r}, e_{c}]" for c in "xy"] for r in _JOINTS],
         "J⁺ = Jᵀ(JJᵀ)⁻¹ is 3×2: one row per joint (α1, α2, l2), one column per error component (x, y)",
-        mistakes, min_decimals=4, test=test,
+        mistakes, min_decimals=4, test=partial(_right_inverse_test, J),
         huge_note="that is what inverting a (nearly) singular matrix gives. For this wide J, JᵀJ (3×3) is "
                   "singular; the Gram matrix to invert is JJᵀ (2×2)."))
 
