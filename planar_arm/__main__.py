@@ -192,34 +192,33 @@ def _ik(args):
     thetas = np.degrees(poses[:, 2])
     trace = [{"k": k, "q": qs[k], "position": poses[k, :2], "theta": thetas[k], "error": r.errors[k],
               "dq": None if np.isnan(r.dqs[k]).any() else r.dqs[k]} for k in range(r.nit + 1)]
-    return {"method": r.method, "success": r.success, "status": r.status, "message": r.message,
+    return {"result": r, "method": r.method, "success": r.success, "status": r.status, "message": r.message,
             "iterations": r.nit, "q": qs[-1], "position": poses[-1, :2], "theta": thetas[-1],
             "error": r.error, "target": args.target, "target_theta": args.theta,
             "alpha": r.alpha, "tol": r.tol, "inverse": r.inverse, "limits": r.limits, "trace": trace}
 
 
 def _show_ik(d):
-    name = ik.METHOD_NAMES[d["method"]]
-    how = f" with J⁺ = {_FORMULA[d['inverse']]} ({d['inverse']})" if d["inverse"] else " (Δq = Jᵀe)"
-    pose = d["target_theta"] is not None
-    head = ["k", *_labels(unit=True), "x", "y", *(["θ [°]"] if pose else []), "‖e‖"]
+    r = d["result"]
+    name = ik.METHOD_NAMES[r.method]
+    how = f" with J⁺ = {_FORMULA[r.inverse]} ({r.inverse})" if r.inverse else " (Δq = Jᵀe)"
+    head = ["k", *_labels(unit=True), "x", "y", *(["θ [°]"] if r.pose else []), "‖e‖"]
 
-    def row(s):
-        return [str(s["k"]), *(_num(v, 3) if r else _num(v, 4) for v, r in zip(s["q"], ARM.revolute_mask)),
-                _num(s["position"][0], 4), _num(s["position"][1], 4),
-                *([_num(s["theta"], 3)] if pose else []), f"{s['error']:.3g}"]
+    def cells(row):
+        q = [_num(v, 3 if revolute else 4) for v, revolute in zip(row.q, ARM.revolute_mask)]
+        x = [_num(v, 4) for v in row.x[:2]] + ([_num(row.x[2], 3)] if r.pose else [])
+        return [str(row.k), *q, *x, f"{row.error:.3g}"]
 
-    trace = d["trace"]
-    shown = [row(s) for s in trace]
+    shown = [cells(row) for row in ik.history_rows(r)]
     first, last = _HEAD
-    if len(trace) > first + last + 1:
+    if len(shown) > first + last + 1:
         shown = shown[:first] + [["⋮"]] + shown[-last:]
-    target = ", ".join([*map(_num, d["target"]), *([f"{_num(d['target_theta'])}°"] if pose else [])])
+    target = ", ".join([*map(_num, d["target"]), *([f"{_num(d['target_theta'])}°"] if r.pose else [])])
     return "\n".join([
-        f"{name}{how}, α = {_num(d['alpha'])}, tol = {d['tol']:g}, limits: {d['limits']}",
-        f"from q0 = {_q_text(trace[0]['q'])} to t = ({target})",
+        f"{name}{how}, α = {_num(r.alpha)}, tol = {r.tol:g}, limits: {r.limits}",
+        f"from q0 = {_q_text(d['trace'][0]['q'])} to t = ({target})",
         _grid([head] + shown),
-        d["message"]])
+        r.message])
 
 
 def _sheet(args):
@@ -349,8 +348,7 @@ def main(argv=None):
     except ValueError as problem:
         _emit("error: " + " ".join(str(problem).splitlines()), sys.stderr)
         return 2
-    _emit(_dumps(data) if args.json
-          else args.show(data), sys.stdout)
+    _emit(_dumps({k: v for k, v in data.items() if k != "result"}) if args.json else args.show(data), sys.stdout)
     return 0 if data.get("success", True) else 1
 
 

@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
-from ._columns import ARRAYS, stack
 from ._validate import as_finite, as_vectors
 
 __all__ = ["Element", "revolute", "prismatic", "link", "Arm", "PS05_ARM"]
@@ -123,16 +122,12 @@ class Arm:
         self.revolute_mask = np.array([j.kind == "revolute" for j in self.joints])
         self.reach = sum(e.length for e in elements) + sum(
             j.limits[1] for j in self.joints if j.kind == "prismatic")
-        # Which entry of q drives each element (-1 for fixed links).
+        # The limits moved inside by a hair (±inf where there are none), for limit_side.
+        slack = np.where(np.isfinite(self.limits), 1e-9 * (1 + np.abs(self.limits)), 0.0)
+        self._lower_inside, self._upper_inside = (self.limits + slack * [1, -1]).T
+        # Which entry of q drives each element (-1 for a fixed link), for the walk along the chain.
         index = iter(range(self.n))
-        self._q_index = np.array([next(index) if e.is_joint else -1 for e in elements])
-        # The walk's plan: per element (turns?, its q entry or -1, fixed length); then which
-        # elements are the revolute joints (pivots) and the prismatic ones (sliders), with their q entry.
-        self._plan = tuple((e.kind == "revolute", int(i), e.length) for e, i in zip(elements, self._q_index))
-        self._pivots = tuple((k, i) for k, (turns, i, _) in enumerate(self._plan) if turns)
-        self._sliders = tuple((k, i) for k, (turns, i, _) in enumerate(self._plan) if not turns and i >= 0)
-        self._rotates = np.array([e.kind == "revolute" for e in elements])
-        self._fixed_length = np.array([e.length for e in elements])
+        self._q_index = [next(index) if e.is_joint else -1 for e in elements]
 
     def __repr__(self):
         return "Arm(" + " ".join(self.factor_labels()) + ")"
@@ -208,77 +203,44 @@ class Arm:
         return np.clip(q, self.limits[:, 0], self.limits[:, 1])
 
     def at_limit(self, q, tol=1e-9):
-        """Boolean array (..., n): which joints sit on a limit."""
+        """Boolean array (..., n): which joints sit on a limit (within tol·(1 + |limit|))."""
         lo, hi = self.limits[:, 0], self.limits[:, 1]
         with np.errstate(invalid="ignore"):
             return (np.isfinite(lo) & (np.abs(q - lo) <= tol * (1 + np.abs(lo)))) | (
                 np.isfinite(hi) & (np.abs(q - hi) <= tol * (1 + np.abs(hi))))
 
-    # ---- the chain -------------------------------------------------------------
+    def limit_side(self, q):
+        """Which limit each joint is on or beyond (within 1e-9·(1 + |limit|)): −1 the lower,
+        +1 the upper, 0 neither; int array (..., n)."""
+        return (q >= self._upper_inside).astype(int) - (q <= self._lower_inside)
+
+    # ---- the chain ---------------------------------------------------------------------
     def _values(self, q):
         """Each element's value: its joint's q entry, or its fixed length. Shape (..., m)."""
-        return np.where(self._q_index >= 0, q[..., np.maximum(self._q_index, 0)], self._fixed_length)
+        index = np.array(self._q_index)
+        return np.where(index >= 0, q[..., np.maximum(index, 0)], [e.length for e in self.elements])
 
-    def _chain(self, q):
-        """Heading after every element, (..., m), and every frame's origin, (..., m + 1, 2)."""
-        phi, x, y = self._headings_and_points(q)
-        points = np.zeros(q.shape[:-1] + (len(self.elements) + 1, 2))
-        points[..., 1:, 0], points[..., 1:, 1] = x, y
-        return phi, points
+    def _walk(self, q):
+        r"""Walk along the chain at a checked q (..., n), one element after the other.
 
-    def _walk(self, qc, xp=ARRAYS):
-        """Walk the chain on joint columns ``qc`` (n columns: floats, or arrays of one shape).
-
-        Returns, for each element, the tuple (φ, cos φ, sin φ, x, y) after it: the heading,
-        and the origin of the frame that follows it. Cosine and sine are filled in at the
-        elements that translate (links and prismatic joints; None at revolute joints), and
-        computed once per heading. ``xp`` is :data:`~planar_arm._columns.FLOATS` or ``ARRAYS``.
+        A revolute element turns the heading :math:`\varphi` by its angle; a link or a
+        prismatic joint moves the origin by its length along :math:`(\cos\varphi, \sin\varphi)`.
+        Returns, for each element, ``(φ, cos φ, sin φ, x, y)`` after it: the heading and the
+        origin of the frame that follows (cos and sin are None at revolute elements, and
+        computed once per heading). Each entry is a number or an array of shape (...).
         """
-        heading, c, s, px, py = 0.0, 1.0, 0.0, 0.0, 0.0
+        heading, c, s, x, y = 0.0, 1.0, 0.0, 0.0, 0.0
         after = []
-        for turns, i, length in self._plan:
-            value = qc[i] if i >= 0 else length
-            if turns:
-                heading, c = heading + value, None
-                after.append((heading, None, None, px, py))
-                continue
-            if c is None:
-                c, s = xp.cos(heading), xp.sin(heading)
-            px, py = px + value * c, py + value * s
-            after.append((heading, c, s, px, py))
+        for element, i in zip(self.elements, self._q_index):
+            value = q[..., i] if i >= 0 else element.length
+            if element.kind == "revolute":
+                heading, c, s = heading + value, None, None
+            else:
+                if c is None:
+                    c, s = np.cos(heading), np.sin(heading)
+                x, y = x + value * c, y + value * s
+            after.append((heading, c, s, x, y))
         return after
-
-    def _headings_and_points(self, q):
-        """φ_i (heading after element i) and the origin (x_i, y_i) after element i, each (..., m)."""
-        phi, x, y = (np.empty(q.shape[:-1] + (len(self.elements),)) for _ in range(3))
-        for k, (heading, _, _, px, py) in enumerate(self._walk(np.moveaxis(q, -1, 0))):
-            phi[..., k], x[..., k], y[..., k] = heading, px, py
-        return phi, x, y
-
-    def _kinematics(self, qc, pose=False, jacobian=True, xp=ARRAYS):
-        """K(q) (or the pose) and J on joint columns ``qc``, as in :meth:`_walk`.
-
-        Returns ``x``, a tuple of m columns, and ``J``, a list of m rows of n columns
-        (``J[i][j]`` = ∂x_i/∂q_j; the constant entries of the pose row are numbers), or None
-        with ``jacobian=False``.
-        """
-        after = self._walk(qc, xp)
-        heading, _, _, ex, ey = after[-1]
-        x = (ex, ey, heading) if pose else (ex, ey)
-        if not jacobian:
-            return x, None
-        J = [[None] * self.n for _ in x]
-        for k, i in self._pivots:
-            # A revolute element does not translate: the origin after it is its pivot.
-            _, _, _, px, py = after[k]
-            J[0][i], J[1][i] = py - ey, ex - px
-        for k, i in self._sliders:
-            # A prismatic joint pushes along its own heading.
-            _, c, s, _, _ = after[k]
-            J[0][i], J[1][i] = c, s
-        if pose:
-            J[2] = [1.0 if turns else 0.0 for turns in self.revolute_mask]
-        return x, J
 
     def elementary(self, q, check_limits=True):
         r"""The chain's factors at `q`, e.g. :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`.
@@ -294,7 +256,8 @@ class Arm:
         """
         q = self.check(q, check_limits)
         v = self._values(q)
-        return np.where(self._rotates[:, None, None], transforms.rot(v), transforms.trans(v))
+        turns = np.array([e.kind == "revolute" for e in self.elements])
+        return np.where(turns[:, None, None], transforms.rot(v), transforms.trans(v))
 
     def frames(self, q, check_limits=True):
         r"""Every frame in world coordinates: :math:`F_0 = I, F_k = A_1 \cdots A_k`.
@@ -326,7 +289,11 @@ class Arm:
 
     def points(self, q, check_limits=True):
         """The origins of all frames F0…Fm (for drawing), shape (..., m + 1, 2)."""
-        return self._chain(self.check(q, check_limits))[1]
+        q = self.check(q, check_limits)
+        points = np.zeros(q.shape[:-1] + (len(self.elements) + 1, 2))
+        for k, (_, _, _, x, y) in enumerate(self._walk(q), start=1):
+            points[..., k, 0], points[..., k, 1] = x, y
+        return points
 
     def position(self, q, check_limits=True):
         r"""Forward kinematics :math:`K(q) = (x_e, y_e)`.
@@ -344,7 +311,7 @@ class Arm:
         >>> PS05_ARM.position(deg(90, 0, 8)).round(12) + 0.0
         array([ 0., 18.])
         """
-        return self._chain(self.check(q, check_limits))[1][..., -1, :]
+        return self.kinematics(q, check_limits=check_limits, jacobian=False)
 
     def pose(self, q, check_limits=True):
         r"""Pose forward kinematics :math:`(x_e, y_e, \theta_e)`, θ the sum of the joint angles.
@@ -360,16 +327,12 @@ class Arm:
         >>> PS05_ARM.pose(deg(90, 0, 8)).round(6) + 0.0
         array([ 0.      , 18.      ,  1.570796])
         """
-        phi, points = self._chain(self.check(q, check_limits))
-        return np.concatenate([points[..., -1, :], phi[..., -1:]], axis=-1)
+        return self.kinematics(q, pose=True, check_limits=check_limits, jacobian=False)
 
     def jacobian(self, q, pose=False, check_limits=True):
         r"""Jacobian :math:`J = \partial K / \partial q` (2×n), or of the pose (3×n) with ``pose=True``.
 
-        A revolute joint at :math:`p_i` moves the end-effector with velocity
-        :math:`\hat z \times (p_e - p_i) = (-(y_e - y_i),\; x_e - x_i)` and turns it at rate 1;
-        a prismatic joint moves it along its own axis :math:`(\cos\varphi_i, \sin\varphi_i)`
-        and does not turn it.
+        See :meth:`kinematics` for how each column arises.
 
         Parameters
         ----------
@@ -387,15 +350,64 @@ class Arm:
         array([[-18.,  -8.,   0.],
                [  0.,   0.,   1.]])
         """
-        return self._position_and_jacobian(self.check(q, check_limits), pose)[1]
+        return self.kinematics(q, pose, check_limits)[1]
 
-    def _position_and_jacobian(self, q, pose):
-        """K(q) (or the pose), shape (..., m), and J, shape (..., m, n), in one pass; `q` already checked."""
-        x, J = self._kinematics(np.moveaxis(q, -1, 0), pose)
+    def kinematics(self, q, pose=False, check_limits=True, validate=True, jacobian=True):
+        r"""K(q) and J(q) together, in one walk along the chain: what a solver needs each step.
+
+        A revolute joint at :math:`p_i` moves the end-effector with velocity
+        :math:`\hat z \times (p_e - p_i) = (-(y_e - y_i),\; x_e - x_i)` and turns it at rate 1;
+        a prismatic joint moves it along its own axis :math:`(\cos\varphi_i, \sin\varphi_i)`
+        and does not turn it.
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+        pose : bool
+            The pose (x, y, θ) and its 3×n Jacobian instead of the position and its 2×n one.
+        check_limits : bool
+            Refuse a q outside the joint limits.
+        validate : bool, default True
+            Check q (:meth:`check`). ``False`` skips every check, for a q the caller has
+            already checked: a float ndarray of shape (..., n), as the IK loop's iterates are.
+        jacobian : bool, default True
+            ``False`` returns x alone (what :meth:`position` and :meth:`pose` do).
+
+        Returns
+        -------
+        x : ndarray, shape (..., 2) or (..., 3)
+            K(q), or the pose with ``pose=True`` (θ not wrapped).
+        J : ndarray, shape (..., 2, n) or (..., 3, n)
+
+        Examples
+        --------
+        >>> x, J = PS05_ARM.kinematics(deg(90, 0, 8))
+        >>> x.round(12) + 0.0, J.round(12) + 0.0
+        (array([ 0., 18.]), array([[-18.,  -8.,   0.],
+               [  0.,   0.,   1.]]))
+        """
+        if validate:
+            q = self.check(q, check_limits)
+        after = self._walk(q)
+        heading, _, _, ex, ey = after[-1]
         shape = q.shape[:-1]
-        x = np.broadcast_to(stack(x), (len(x),) + shape)
-        J = np.broadcast_to(stack([c for row in J for c in row]), (len(J) * self.n,) + shape)
-        return np.moveaxis(x, 0, -1), np.moveaxis(J, 0, -1).reshape(shape + (-1, self.n))
+        x = np.empty(shape + (3 if pose else 2,))
+        x[..., 0], x[..., 1] = ex, ey
+        if pose:
+            x[..., 2] = heading
+        if not jacobian:
+            return x
+        J = np.empty(shape + (x.shape[-1], self.n))
+        for i, k in enumerate(k for k, e in enumerate(self.elements) if e.is_joint):
+            if self.revolute_mask[i]:                        # ẑ × (p_e − p_i), p_i the pivot
+                _, _, _, px, py = after[k]
+                J[..., 0, i], J[..., 1, i] = py - ey, ex - px
+            else:                                            # along the joint's own axis
+                _, c, s, _, _ = after[k]
+                J[..., 0, i], J[..., 1, i] = c, s
+        if pose:
+            J[..., 2, :] = self.revolute_mask
+        return x, J
 
 
 def _ps05_arm():

@@ -3,34 +3,33 @@ r"""Numerical inverse kinematics: Newton's method and gradient descent, one loop
 Both iterate :math:`q_{k+1} = q_k + \alpha\,\Delta q_k` with the error
 :math:`e_k = t - K(q_k)` and
 
-* Newton:            :math:`\Delta q = J(q_k)^{+} e_k` (or :math:`J^{-1} e_k` when J is square),
-* gradient descent:  :math:`\Delta q = J(q_k)^T e_k = -\nabla E(q_k)`, with
+* Newton:            :math:`\Delta q = J(q_k)^{+} e_k` (:func:`newton_step`; :math:`J^{-1} e_k`
+  when J is square),
+* gradient descent:  :math:`\Delta q = J(q_k)^T e_k = -\nabla E(q_k)` (:func:`gradient_step`), with
   :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2`.
 
 A target of length 2 is a position (x, y); of length 3 a full pose (x, y, θ), whose
-angle error is wrapped to (−π, π]. The loop owns stopping, joint limits, divergence
-and the history; each method is a one-line step function. Not converging is a result
-(``success=False`` and a status), never an exception.
+angle error is wrapped to (−π, π]. Not converging is a result (``success=False`` and a
+status), never an exception.
 
-The loop is written once over *columns* (:mod:`planar_arm._columns`): for a single start
-(:func:`solve`, :func:`newton`, :func:`gradient_descent`, with the whole history) it runs
-on Python floats, a few µs an iteration; for many (:func:`solve_batch`, basin-of-attraction
-maps) on arrays over the starts still running.
+Read in this order: the two steps; :func:`solve`, whose loop :func:`_iterate` computes the
+error, tests when to stop, takes the step ``q = q + alpha * dq`` and applies the joint-limit
+policy :func:`respect_limits`; then the fast path, :func:`solve_batch`, the same loop over
+arrays of many starts at once for basin-of-attraction maps.
 """
 
-import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from . import pinv
-from ._columns import ARRAYS, FLOATS, dot, stack
 from ._validate import as_finite, as_vectors, choice, count, positive
-from .transforms import _wrap, wrap_angle
+from .transforms import wrap_angle
 
-__all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch",
-           "newton_step", "gradient_step", "error", "error_function", "gradient",
-           "wrap_angle", "METHODS", "METHOD_NAMES", "INVERSES", "LIMITS", "STATUSES"]
+__all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch", "newton_step",
+           "gradient_step", "respect_limits", "error", "error_function", "gradient", "history_rows",
+           "HistoryRow", "wrap_angle", "METHODS", "METHOD_NAMES", "INVERSES", "LIMITS", "STATUSES"]
 
 METHODS = ("newton", "gradient")
 #: How each method is named in tables, titles and status lines.
@@ -40,10 +39,13 @@ LIMITS = ("clip", "ignore")
 #: Every status a run can end with.
 STATUSES = ("converged", "diverged", "max_iter", "out_of_reach", "limit", "stalled", "singular")
 
-_DIVERGED = 1e6       # ‖e‖ above (1 + ‖e0‖) times this, or |q| above it, counts as divergence
-_STALL = 1e-12        # an applied step below this (relative to 1 + |q|) means the run stalled
+DIVERGED = 1e6
+"""‖e‖ above (1 + ‖e0‖) times this, or a joint value above it, counts as divergence."""
+STALL = 1e-12
+"""A step that moves no joint by more than this (relative to 1 + |q_j|) means the run stalled."""
 
 
+# ---- the error and the two steps ---------------------------------------------------------------
 def error(target, x):
     r"""The error :math:`e = t - K(q)`; for a pose the angle part is wrapped to (−π, π].
 
@@ -53,16 +55,51 @@ def error(target, x):
     x : array_like, shape (..., m)
         K(q): a position (m = 2) or a pose (m = 3).
     """
-    t, x = np.broadcast_arrays(np.asarray(target, float), np.asarray(x, float))
-    return np.moveaxis(stack(_error_columns(np.moveaxis(t, -1, 0), np.moveaxis(x, -1, 0))), 0, -1)
-
-
-def _error_columns(t, x):
-    """:func:`error` on columns (:mod:`planar_arm._columns`): t and x sequences of m columns."""
-    e = [a - b for a, b in zip(t, x)]
-    if len(e) == 3:
-        e[2] = _wrap(e[2])
+    e = np.subtract(target, x, dtype=float)
+    if e.shape[-1] == 3:
+        e[..., 2] = wrap_angle(e[..., 2])
     return e
+
+
+def newton_step(J, e, inverse="right", damping=0.1):
+    r"""Newton's step :math:`\Delta q = J^{+} e`, ``inverse`` picking :math:`J^{+}`.
+
+    Parameters
+    ----------
+    J : ndarray, shape (..., m, n)
+    e : ndarray, shape (..., m)
+    inverse : {"right", "svd", "damped", "inv"}
+        See :func:`planar_arm.pinv.pseudo_inverse`.
+    damping : float
+        λ for ``inverse="damped"``.
+
+    Returns
+    -------
+    dq : ndarray, shape (..., n)
+        NaN where the chosen inverse does not exist (a singular J for "right" or "inv").
+
+    Examples
+    --------
+    >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
+    array([-0.231959, -0.103093, -8.      ])
+    """
+    return _times(pinv.pseudo_inverse(np.asarray(J, float), inverse, damping), e)
+
+
+def gradient_step(J, e):
+    r"""Gradient descent's step :math:`\Delta q = J^T e = -\nabla E(q)`, shape (..., n).
+
+    Examples
+    --------
+    >>> gradient_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0]))
+    array([-90., -40.,  -8.])
+    """
+    return _times(np.swapaxes(J, -1, -2), e)
+
+
+def _times(M, v):
+    """The matrix-vector product M v for stacks: M (..., a, b), v (..., b) → (..., a)."""
+    return np.sum(M * np.asarray(v, float)[..., None, :], axis=-1)
 
 
 def error_function(arm, target, q):
@@ -84,10 +121,8 @@ def error_function(arm, target, q):
     >>> error_function(PS05_ARM, [5, 10], deg(90, 0, 8)).round(9)
     np.float64(44.5)
     """
-    t = _target(arm, target)
-    q = arm.check(q, check_limits=False)
-    x, _ = arm._position_and_jacobian(q, pose=t.size == 3)
-    e = error(t, x)
+    t = _target(target)
+    e = error(t, arm.kinematics(q, pose=t.size == 3, check_limits=False)[0])
     return 0.5 * np.sum(e * e, axis=-1)
 
 
@@ -100,104 +135,12 @@ def gradient(arm, target, q):
     >>> gradient(PS05_ARM, [5, 10], deg(90, 0, 8)).round(9) + 0.0
     array([90., 40.,  8.])
     """
-    t = _target(arm, target)
-    q = arm.check(q, check_limits=False)
-    x, J = arm._position_and_jacobian(q, pose=t.size == 3)
+    t = _target(target)
+    x, J = arm.kinematics(q, pose=t.size == 3, check_limits=False)
     return -gradient_step(J, error(t, x))
 
 
-def newton_step(J, e, inverse="right", damping=0.1):
-    r"""Newton's step :math:`\Delta q = J^{+} e` (``inverse`` picks the pseudo-inverse).
-
-    Parameters
-    ----------
-    J : ndarray, shape (..., m, n)
-    e : ndarray, shape (..., m)
-    inverse : {"right", "svd", "damped", "inv"}
-    damping : float
-        λ for ``inverse="damped"``.
-
-    Returns
-    -------
-    dq : ndarray, shape (..., n)
-        NaN where the chosen inverse does not exist (a singular J for "right" or "inv").
-
-    Examples
-    --------
-    >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
-    array([-0.231959, -0.103093, -8.      ])
-    """
-    J, e, shape = _as_columns(J, e)
-    with np.errstate(all="ignore"):
-        dq, singular = _newton_columns(J, e, inverse, damping, ARRAYS)
-    return _as_rows(np.where(singular, np.nan, stack(dq)), shape)
-
-
-def gradient_step(J, e):
-    r"""Gradient descent's step :math:`\Delta q = J^T e = -\nabla E(q)`, shape (..., n)."""
-    J, e, shape = _as_columns(J, e)
-    return _as_rows(stack(_gradient_columns(J, e)), shape)
-
-
-def _as_columns(J, e):
-    """Stacked J (..., m, n) and e (..., m) as columns over the flattened stack, and the stack's shape."""
-    J, e = np.asarray(J, float), np.asarray(e, float)
-    m, n = J.shape[-2:]
-    shape = np.broadcast_shapes(J.shape[:-2], e.shape[:-1])
-    J = np.moveaxis(np.broadcast_to(J, shape + (m, n)).reshape(-1, m, n), 0, -1)   # (m, n, B)
-    return J, np.broadcast_to(e, shape + (m,)).reshape(-1, m).T, shape
-
-
-def _as_rows(dq, shape):
-    """dq from columns (n, B) back to the stack's shape (..., n)."""
-    return dq.T.reshape(shape + dq.shape[:1])
-
-
-def _gradient_columns(J, e):
-    """:math:`J^T e` on columns: J rows of n columns, e m columns → n columns."""
-    return [dot(column, e) for column in zip(*J)]
-
-
-def _newton_columns(J, e, inverse, damping, xp):
-    """Newton's step on columns, and which Jacobians the inverse cannot invert.
-
-    J is m rows of n columns and e m columns (:mod:`planar_arm._columns`); returns the
-    step (n columns) and the mask. Two-row and square 3×3 Jacobians take the closed forms
-    of :mod:`planar_arm.pinv`; others are stacked into matrices for numpy's linear algebra
-    (only where J is finite and invertible).
-    """
-    m = len(J)
-    if inverse == "inv" and m == 3 == len(J[0]):
-        dq, det, frob = pinv._inverse_columns(J, e, xp)
-        return dq, abs(det) <= pinv.RANK_TOL * frob**3
-    if m == 2 and inverse != "inv":
-        if inverse == "svd":
-            return pinv._svd_columns(J, e, xp=xp), False
-        dq, det, trace = pinv._right_columns(J, e, damping**2 if inverse == "damped" else 0.0, xp)
-        if inverse == "damped":
-            return dq, False
-        return dq, abs(det) <= pinv.RANK_TOL**2 * trace * trace
-    n = len(J[0])
-    Jr = np.moveaxis(stack([c for row in J for c in row]).reshape(m, n, -1), -1, 0)   # (B, m, n)
-    er = stack(e).reshape(m, -1).T
-    singular = _singular(Jr, inverse)
-    ok = ~singular & np.all(np.isfinite(Jr), axis=(-2, -1)) & np.all(np.isfinite(er), axis=-1)
-    dq = np.full((len(Jr), n), np.nan)
-    Jo = Jr[ok]
-    if inverse == "right":
-        J_pinv = pinv._right_unchecked(Jo)
-    elif inverse == "inv":
-        J_pinv = np.linalg.inv(Jo)
-    elif inverse == "svd":
-        J_pinv = pinv.svd(Jo).pinv
-    else:
-        J_pinv = pinv._right_unchecked(Jo, damping**2)
-    dq[ok] = (J_pinv @ er[ok][..., None])[..., 0]
-    if xp is FLOATS:
-        return dq[0].tolist(), bool(singular[0])
-    return list(dq.T), singular
-
-
+# ---- the result and its table ------------------------------------------------------------------
 @dataclass(frozen=True)
 class IKResult:
     r"""The outcome of an IK run, with its whole history. One type for every solver.
@@ -227,13 +170,14 @@ class IKResult:
     errors : ndarray, shape (nit + 1,)
         :math:`\lVert t - K(q_k) \rVert`.
     dqs : ndarray, shape (nit + 1, n)
-        The step :math:`\Delta q_k` computed at :math:`q_k`, before α (radians and
-        lengths, as on the sheet); NaN where none was computed (the last iterate). With
-        ``limits="clip"``, a joint sitting on its limit that the step would push further
-        out is frozen and the step solved again without it.
+        The step :math:`\Delta q_k` taken at :math:`q_k`, before α (radians and lengths, as
+        on the sheet); NaN where none was taken (the last iterate). With ``limits="clip"``
+        it is the step after :func:`respect_limits`.
     method, inverse : str
     alpha, tol : float
     target : ndarray, shape (m,)
+    limits : str
+    arm : Arm
     """
 
     q: np.ndarray
@@ -254,6 +198,11 @@ class IKResult:
     limits: str = "clip"
     arm: object = field(default=None, repr=False, compare=False)
 
+    @property
+    def pose(self):
+        """True for a full-pose (x, y, θ) target."""
+        return self.target.shape[-1] == 3
+
     def table(self, rows=None, decimals=3):
         """The history as a text table: k, q_k (angles in degrees), K(q_k) and ‖e_k‖.
 
@@ -271,294 +220,107 @@ class IKResult:
            0 |    90.000     0.000     8.000 |     0.000    18.000 |  9.433981
            1 |    88.671    -0.591     7.200 |     0.473    17.193 |  8.499157
         """
-        if self.qs is None:
-            raise ValueError("table needs a run with history (solve, newton, gradient_descent)")
+        width = decimals + 6
+
+        def cells(values):
+            return " ".join(f"{v:{width}.{decimals}f}" for v in np.round(values, decimals) + 0.0)
+
         q_names = [j.label + (" (°)" if j.kind == "revolute" else "") for j in self.arm.joints]
         x_names = ["x", "y", "θ (°)"][: self.target.size]
-        width = decimals + 6
-        head = f"{'k':>4} | " + " ".join(f"{c:>{width}}" for c in q_names) + " | " + \
-            " ".join(f"{c:>{width}}" for c in x_names) + f" | {'‖e‖':>{width}}"
-        lines = [head]
-        x = self.positions.copy()
-        if self.pose:
-            x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
-        q = self.arm.to_degrees(self.qs)
-        for k in range(self.nit + 1) if rows is None else rows:
-            cells = [f"{v:{width}.{decimals}f}" for v in np.round(q[k], decimals) + 0.0]
-            xs = [f"{v:{width}.{decimals}f}" for v in np.round(x[k], decimals) + 0.0]
-            lines.append(f"{k:>4} | " + " ".join(cells) + " | " + " ".join(xs)
-                         + f" | {self.errors[k]:{width}.{decimals + 3}f}")
+        lines = [f"{'k':>4} | " + " ".join(f"{c:>{width}}" for c in q_names) + " | "
+                 + " ".join(f"{c:>{width}}" for c in x_names) + f" | {'‖e‖':>{width}}"]
+        for row in history_rows(self, rows):
+            lines.append(f"{row.k:>4} | {cells(row.q)} | {cells(row.x)} | {row.error:{width}.{decimals + 3}f}")
         return "\n".join(lines)
 
-    @property
-    def pose(self):
-        """True for a full-pose (x, y, θ) target."""
-        return self.target.shape[-1] == 3
+
+class HistoryRow(NamedTuple):
+    """One iterate of a run, as every table shows it (angles in degrees).
+
+    Attributes
+    ----------
+    k : int
+    q : ndarray, shape (n,)
+        :math:`q_k`.
+    x : ndarray, shape (m,)
+        :math:`K(q_k)`; for a pose target θ is wrapped to (−180°, 180°].
+    error : float
+        :math:`\\lVert e_k \\rVert`.
+    dq : ndarray, shape (n,), or None
+        The step :math:`\\Delta q_k` (before α); None after the last iterate.
+    """
+
+    k: int
+    q: np.ndarray
+    x: np.ndarray
+    error: float
+    dq: np.ndarray | None
 
 
-def _target(arm, target):
+def history_rows(result, rows=None):
+    """The rows of every IK table (:meth:`IKResult.table`, the command line's, the explorers'):
+    one :class:`HistoryRow` per iterate, angles in degrees.
+
+    Parameters
+    ----------
+    result : IKResult
+        From a single-start solve, with its history.
+    rows : iterable of int, optional
+        Which iterates; default all (0 … nit).
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg
+    >>> row = history_rows(newton(PS05_ARM, [5, 10], deg(90, 0, 8)), [0])[0]
+    >>> row.k, row.q, row.x.round(12) + 0.0, float(row.error)
+    (0, array([90.,  0.,  8.]), array([ 0., 18.]), 9.433981132056603)
+    """
+    if result.qs is None or np.ndim(result.q) != 1:
+        raise ValueError("the table needs a single-start run with its history (solve, newton, gradient_descent)")
+    arm = result.arm
+    x = result.positions.copy()
+    if result.pose:
+        x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
+    q, dq = (np.where(arm.revolute_mask, np.degrees(v), v) for v in (result.qs, result.dqs))
+    steps = [None if np.isnan(d).any() else d for d in dq]
+    return [HistoryRow(k, q[k], x[k], result.errors[k], steps[k])
+            for k in (range(result.nit + 1) if rows is None else rows)]
+
+
+# ---- checking the options ----------------------------------------------------------------------
+def _target(target):
     t = as_finite(target, "target")
     if t.shape not in ((2,), (3,)):
         raise ValueError(f"target must be (x, y) or (x, y, θ), shape (2,) or (3,), got {t.shape}")
     return t
 
 
-def _options(arm, t, method, alpha, tol, max_iter, inverse, damping, limits):
+def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits):
+    """The target and the options checked, with the defaults filled in."""
+    t = _target(target)
+    alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
+    max_iter = 500 if max_iter is None else max_iter
     choice(method, "method", METHODS)
     choice(limits, "limits", LIMITS)
-    alpha = positive(alpha, "alpha")
-    tol = positive(tol, "tol")
-    max_iter = count(max_iter, "max_iter")
-    if method == "newton":
-        m = t.size
-        if inverse is None:
-            inverse = "inv" if m == arm.n else "right"
-        choice(inverse, "inverse", INVERSES)
-        if inverse == "inv" and m != arm.n:
-            raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
-                             f"use 'right', 'svd' or 'damped'")
-        if inverse == "right" and m > arm.n:
-            raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
-        damping = positive(damping, "damping")
-    else:
-        inverse = None
-    return alpha, tol, max_iter, inverse, damping
+    alpha, tol, max_iter = positive(alpha, "alpha"), positive(tol, "tol"), count(max_iter, "max_iter")
+    if method == "gradient":
+        return t, alpha, tol, max_iter, None, damping
+    m = t.size
+    inverse = ("inv" if m == arm.n else "right") if inverse is None else inverse
+    choice(inverse, "inverse", INVERSES)
+    if inverse == "inv" and m != arm.n:
+        raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
+                         f"use 'right', 'svd' or 'damped'")
+    if inverse == "right" and m > arm.n:
+        raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
+    return t, alpha, tol, max_iter, inverse, positive(damping, "damping")
 
 
-def _singular(J, inverse):
-    """Stacked Jacobians (..., m, n) that the chosen inverse cannot invert, shape (...)."""
-    if inverse == "inv":
-        n = J.shape[-1]
-        return np.abs(np.linalg.det(J)) <= pinv.RANK_TOL * np.linalg.norm(J, axis=(-2, -1)) ** n
-    if inverse == "right":
-        G = J @ np.swapaxes(J, -1, -2)
-        return np.abs(np.linalg.det(G)) <= pinv.RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** G.shape[-1]
-    return np.zeros(J.shape[:-2], bool)
+def _starts(arm, q0, name, limits):
+    return arm.check(as_vectors(q0, name, arm.n), check_limits=limits == "clip")
 
 
-def _aim(arm, t):
-    """Where Newton aims: t itself, or for a position beyond the reach the closest point of the reach disc."""
-    r = np.hypot(t[0], t[1])
-    if r <= arm.reach:
-        return t
-    aim = t.copy()
-    aim[:2] *= arm.reach * (1 - 1e-9) / r
-    return aim
-
-
-def _distance(arm, target, q, pose, xp):
-    """‖t − K(q)‖ on columns: target m numbers, q n columns."""
-    e = _error_columns(target, arm._kinematics(q, pose, jacobian=False, xp=xp)[0])
-    return xp.sqrt(dot(e, e))
-
-
-_CODE = {s: i for i, s in enumerate(STATUSES)}
-
-
-def _loop(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits, history):
-    """The one loop, over B starts at once; only the runs still going are computed.
-
-    Parameters are checked by the callers; q0 has shape (B, n). Returns the final
-    ``q`` (B, n), status ``code``, ``nit`` and ``error`` (arrays over B), and the history
-    (arrays (B, K + 1, ...)) when asked.
-
-    The state is a list of n joint columns (:mod:`planar_arm._columns`): Python floats
-    for a single start, arrays over the runs still going for many. Runs that end leave
-    the columns at the end of their iteration.
-    """
-    B, n = q0.shape
-    xp = FLOATS if B == 1 else ARRAYS
-    pose, newton, clip = t.size == 3, method == "newton", limits == "clip"
-    tc = t.tolist()
-    aim = _aim(arm, t).tolist() if newton else tc
-    far = aim != tc
-    # Each joint's limits, and the same moved in by a hair (to tell which joints sit on
-    # theirs); limits are enforced on the joints that have any. Angles without limits are
-    # kept in (−π, π] so the printed degrees stay readable.
-    lo, hi = arm.limits.T.tolist()
-    inner = [(a + 1e-9 * (1 + abs(a)) if math.isfinite(a) else a, b - 1e-9 * (1 + abs(b)) if math.isfinite(b) else b)
-             for a, b in zip(lo, hi)]
-    limited = [j for j in range(n) if clip and np.isfinite(arm.limits[j]).any()]
-    wrap = [j for j in range(n) if arm.revolute_mask[j] and np.isinf(arm.limits[j]).all()]
-
-    q = q0[0].tolist() if xp is FLOATS else list(q0.T.copy())
-    q_end, code, nit, err_end = q0.copy(), np.full(B, -1), np.zeros(B, int), np.zeros(B)
-    idx = np.arange(B)
-    records = []      # with history: (idx, q, x, ‖e‖, Δq) of the runs going, per iteration
-    with np.errstate(all="ignore"):
-        for k in range(max_iter + 1):
-            x, J = arm._kinematics(q, pose, xp=xp)
-            e = _error_columns(tc, x)
-            err = xp.sqrt(dot(e, e))
-            if k == 0:
-                bound = _DIVERGED * (1 + err)
-            size = _largest(q, xp)
-            # Go on while above tol, within bounds (NaN fails both), under the cap and invertible.
-            go = (err >= tol) & (err <= bound) & (size <= _DIVERGED) & (k < max_iter)
-            singular = False
-            if newton:
-                ea = _error_columns(aim, x) if far else e
-                dq, singular = _newton_columns(J, ea, inverse, damping, xp)
-                go = go & xp.not_(singular)
-                if limited:
-                    dq = _respect_limits(arm, aim, q, J, ea, dq, alpha, limited, (lo, hi), inner, pose, xp)
-            else:
-                dq = _gradient_columns(J, e)
-            q_new = _take_step(q, dq, alpha, limited, (lo, hi), xp)
-            stalled = go & (_largest([(a - b) / (1 + abs(b)) for a, b in zip(q_new, q)], xp) < _STALL)
-            for j in wrap:
-                q_new[j] = _wrap(q_new[j])
-            if history:
-                records.append((idx, q, x, err, [xp.where(go, d, np.nan) for d in dq]))
-            keep = go & xp.not_(stalled)
-            if xp.all(keep):
-                q = q_new
-                continue
-            ending = _ending(err, tol, bound, size, singular, k == max_iter, xp)
-            if xp is FLOATS:
-                q_end[0], code[0], nit[0], err_end[0] = q, ending, k, err
-                break
-            end = ~keep
-            i = idx[end]
-            q_end[i], code[i], nit[i], err_end[i] = stack(q).T[end], ending[end], k, err[end]
-            q, idx, bound = [c[keep] for c in q_new], idx[keep], bound[keep]
-            if idx.size == 0:
-                break
-    # Name why the runs that ended without converging stopped, where a better reason is known.
-    ended = (code == _CODE["stalled"]) | (code == _CODE["max_iter"])
-    if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
-        code[ended] = _CODE["out_of_reach"]
-    elif clip:
-        code[(code == _CODE["stalled"]) & np.any(arm.at_limit(q_end), -1)] = _CODE["limit"]
-    final = {"q": q_end, "code": code, "nit": nit, "error": err_end}
-    return final, _history(records, B) if history else dict.fromkeys(_HISTORY)
-
-
-_HISTORY = ("qs", "positions", "errors", "dqs")
-
-
-def _take_step(q, dq, alpha, limited, limits, xp):
-    """q + α·Δq with the limited joints clipped into their limits; n columns."""
-    new = [a + alpha * d for a, d in zip(q, dq)]
-    for j in limited:
-        new[j] = xp.minimum(xp.maximum(new[j], limits[0][j]), limits[1][j])
-    return new
-
-
-def _largest(columns, xp):
-    """max_j |c_j| over a sequence of columns."""
-    if xp is FLOATS:
-        return max(map(abs, columns))
-    size = abs(columns[0])
-    for c in columns[1:]:
-        size = np.maximum(size, abs(c))
-    return size
-
-
-def _ending(err, tol, bound, size, singular, capped, xp):
-    """Why runs stop: the status code of each, by precedence diverged > converged >
-    max_iter > singular > stalled (what is left once the others are ruled out)."""
-    code = xp.where(singular, _CODE["singular"], _CODE["stalled"])
-    code = xp.where(capped, _CODE["max_iter"], code)
-    code = xp.where(err < tol, _CODE["converged"], code)
-    return xp.where((err <= bound) & (size <= _DIVERGED), code, _CODE["diverged"])
-
-
-def _history(records, B):
-    """The loop's records as whole arrays (B, K + 1, ...): runs that stopped repeat their
-    last q, K(q) and ‖e‖, and have NaN steps."""
-    if B == 1:                                # one start, on floats
-        return {key: np.array([r[j] for r in records], float)[None] for j, key in enumerate(_HISTORY, start=1)}
-    every = records[-1][0].size == B          # no run stopped before the last iteration
-    hist = {}
-    for j, key in enumerate(_HISTORY, start=1):
-        rows = [stack(r[j]) if j != 3 else r[j] for r in records]
-        if not every:
-            for k, (idx, *_) in enumerate(records):
-                if idx.size < B:              # fill in the runs that have stopped
-                    full = np.full(rows[k].shape[:-1] + (B,), np.nan) if key == "dqs" else rows[k - 1].copy()
-                    full[..., idx] = rows[k]
-                    rows[k] = full
-        hist[key] = np.moveaxis(np.stack(rows), -1, 0)
-    return hist
-
-
-def _respect_limits(arm, aim, q, J, e, dq, alpha, limited, limits, inner, pose, xp):
-    """Newton's step where it pushes a joint that sits on its limit further out.
-
-    Two ways to respect the limit: clip the step, or freeze the joint and solve the step
-    again without it. Where a joint is blocked, take whichever lands nearer the aim.
-    On columns (:mod:`planar_arm._columns`); returns the step.
-    """
-    blocked = [((q[j] <= inner[j][0]) & (dq[j] < 0)) | ((q[j] >= inner[j][1]) & (dq[j] > 0)) for j in limited]
-    hit = blocked[0]
-    for b in blocked[1:]:
-        hit = hit | b
-    if not xp.any(hit):
-        return dq
-    rows = None if xp is FLOATS or hit.all() else np.flatnonzero(hit)   # else: the runs that are blocked
-    if rows is not None:
-        q, e, dq_all, dq = [c[rows] for c in q], [c[rows] for c in e], dq, [c[rows] for c in dq]
-        J = [[c[rows] if np.ndim(c) else c for c in row] for row in J]
-        blocked = [b[rows] for b in blocked]
-    # J with the blocked joints' columns zeroed
-    free = dict(zip(limited, map(xp.not_, blocked)))
-    Jf = [[c * free[j] if j in free else c for j, c in enumerate(row)] for row in J]
-    # The right formula where what is left of J has full row rank, else the SVD route.
-    resolved, singular = _newton_columns(Jf, e, "right" if len(J) == 2 else "svd", 0.0, xp)
-    if xp.any(singular):
-        resolved = [xp.where(singular, s, r) for s, r in zip(pinv._svd_columns(Jf, e, xp=xp), resolved)]
-
-    clipped, freed = (_take_step(q, step, alpha, limited, limits, xp) for step in (dq, resolved))
-    if xp is FLOATS:
-        better = _distance(arm, aim, freed, pose, xp) < _distance(arm, aim, clipped, pose, xp)
-    else:                   # both candidates in one kinematics call
-        d = _distance(arm, aim, [np.concatenate(pair) for pair in zip(clipped, freed)], pose, xp)
-        better = d[len(d) // 2:] < d[:len(d) // 2]
-    chosen = [xp.where(better, r, s) for r, s in zip(resolved, dq)]
-    if rows is None:
-        return chosen
-    for d, c in zip(dq_all, chosen):
-        d[rows] = c
-    return dq_all
-
-
-def _at_limits(arm, q):
-    """'l2 = 5' for every joint sitting on a limit, joined by commas."""
-    shown = arm.to_degrees(q)
-    return ", ".join(f"{j.name} = {v:g}" + ("°" if j.kind == "revolute" else "")
-                     for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
-
-
-def _message(arm, status, nit, err, tol, q, max_iter, t):
-    if status == "converged":
-        return f"converged in {nit} iterations (‖e‖ = {err:.2g} < tol {tol:g})"
-    if status == "diverged":
-        return (f"diverged after {nit} iterations: the error grew without bound — "
-                "try a smaller step size α")
-    if status == "max_iter":
-        stuck = _at_limits(arm, q)
-        return (f"iteration cap reached: {max_iter} iterations, ‖e‖ = {err:.3g} is still above tol {tol:g}"
-                + (f" ({stuck} sits on its limit)" if stuck else ""))
-    if status == "out_of_reach":
-        r = np.hypot(t[0], t[1])
-        return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
-                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
-    if status == "limit":
-        return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
-                f"‖e‖ = {err:.3g} after {nit} iterations")
-    if status == "singular":
-        return (f"singular Jacobian after {nit} iterations: its inverse does not exist here — "
-                "use inverse='svd' or 'damped'")
-    return f"stalled after {nit} iterations: ‖e‖ = {err:.3g} stopped decreasing (a local minimum of E)"
-
-
-def _defaults(method, alpha, max_iter):
-    """The step size and iteration cap a method uses when none is given."""
-    alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
-    return alpha, (500 if max_iter is None else max_iter)
-
-
+# ---- one start: the sheet's loop ---------------------------------------------------------------
 def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
           inverse=None, damping=0.1, limits="clip"):
     r"""Solve IK from one start, keeping the whole history.
@@ -583,8 +345,8 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     damping : float, default 0.1
         λ for ``inverse="damped"``.
     limits : {"clip", "ignore"}
-        "clip" keeps every joint in its limits after each step (l2 in [5, 10]);
-        "ignore" lets plain Newton go where it wants.
+        "clip" keeps every joint in its limits after each step (l2 in [5, 10]), with
+        :func:`respect_limits` for Newton; "ignore" lets plain Newton go where it wants.
 
     Returns
     -------
@@ -597,22 +359,141 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     >>> r.success, round(float(r.q[2]), 2)
     (True, 1.18)
     """
-    t = _target(arm, target)
-    alpha, max_iter = _defaults(method, alpha, max_iter)
-    alpha, tol, max_iter, inverse, damping = _options(arm, t, method, alpha, tol, max_iter,
-                                                      inverse, damping, limits)
-    q0 = arm.check(as_vectors(q0, "q0", arm.n), check_limits=limits == "clip")
+    t, alpha, tol, max_iter, inverse, damping = _options(arm, target, method, alpha, tol, max_iter,
+                                                         inverse, damping, limits)
+    q0 = _starts(arm, q0, "q0", limits)
     if q0.ndim != 1:
         raise ValueError(f"q0 must have shape ({arm.n},) — use solve_batch for many starts, got {q0.shape}")
-    final, hist = _loop(arm, t, q0[None], method, alpha, tol, max_iter, inverse, damping, limits, True)
-    status = STATUSES[final["code"][0]]
-    nit = int(final["nit"][0])
-    h = {key: v[0, : nit + 1] for key, v in hist.items()}
-    q = final["q"][0]
+    status, history = _iterate(arm, t, q0, method, alpha, tol, max_iter, inverse, damping, limits)
+    qs, positions, errors, dqs = (np.array(h, float) for h in history)
+    q, nit = qs[-1], len(qs) - 1
+    status = str(_why_stopped(arm, t, status, q, limits))
     return IKResult(q=q, success=status == "converged", status=status,
-                    message=_message(arm, status, nit, h["errors"][-1], tol, q, max_iter, t),
-                    nit=nit, error=float(final["error"][0]), arm=arm, method=method, inverse=inverse, alpha=alpha, tol=tol, target=t,
-                    limits=limits, **h)
+                    message=_message(arm, status, nit, errors[-1], tol, q, max_iter, t), nit=nit,
+                    error=float(errors[-1]), qs=qs, positions=positions, errors=errors, dqs=dqs,
+                    method=method, inverse=inverse, alpha=alpha, tol=tol, target=t, limits=limits, arm=arm)
+
+
+def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
+    """The loop of :func:`solve` from a checked start q: its status, and the history as lists
+    (iterates q_k, K(q_k), ‖e_k‖, steps Δq_k)."""
+    pose, clip = t.size == 3, limits == "clip"
+    aim = _aim(arm, t) if method == "newton" else t
+    free_angles = _free_angles(arm)
+    history = qs, positions, errors, dqs = [], [], [], []
+    for k in range(max_iter + 1):
+        x, J = arm.kinematics(q, pose, validate=False)
+        e = error(t, x)
+        err = np.sqrt(np.sum(e * e))
+        if k == 0:
+            bound = DIVERGED * (1 + err)
+        for h, value in zip(history, (q, x, err, np.full(arm.n, np.nan))):
+            h.append(value)
+        if not (err <= bound and np.max(np.abs(q)) <= DIVERGED):
+            return "diverged", history
+        if err < tol:
+            return "converged", history
+        if k == max_iter:
+            return "max_iter", history
+        if method == "newton":
+            e_aim = error(aim, x)
+            dq = newton_step(J, e_aim, inverse, damping)
+            if np.isnan(dq).any():
+                return "singular", history
+            if clip:
+                dq = respect_limits(arm, aim, q, J, e_aim, dq, alpha)
+        else:
+            dq = gradient_step(J, e)
+        dqs[-1] = dq
+        q_k = q
+        q = q + alpha * dq
+        if clip:
+            q = arm.clip(q)
+        if np.max(np.abs(q - q_k) / (1 + np.abs(q_k))) < STALL:
+            return "stalled", history
+        q[free_angles] = wrap_angle(q[free_angles])
+
+
+def _free_angles(arm):
+    """The revolute joints without limits: the loops keep them in (−π, π], so degrees stay readable."""
+    return arm.revolute_mask & np.all(np.isinf(arm.limits), axis=-1)
+
+
+def _aim(arm, t):
+    """Where Newton aims: t itself, or for a position beyond the reach the closest point of the reach disc."""
+    r = np.hypot(t[0], t[1])
+    if r <= arm.reach:
+        return t
+    aim = t.copy()
+    aim[:2] *= arm.reach * (1 - 1e-9) / r
+    return aim
+
+
+def respect_limits(arm, target, q, J, e, dq, alpha):
+    r"""The joint-limit policy: Newton's step Δq at q where it pushes a joint on its limit further out.
+
+    There are two ways to respect such a limit: clip (take the step, then clip q into the
+    limits), or freeze the joint (zero its column of J) and solve the step again without it.
+    Where some joint is blocked, the step whose clipped result lands nearer the target is
+    kept; everywhere else Δq comes back unchanged.
+
+    Parameters
+    ----------
+    arm : Arm
+    target : ndarray, shape (m,)
+        What Newton aims at.
+    q : ndarray, shape (..., n)
+        The iterate, within the limits.
+    J : ndarray, shape (..., m, n)
+        J(q).
+    e : ndarray, shape (..., m)
+        target − K(q).
+    dq : ndarray, shape (..., n)
+        Newton's step at q.
+    alpha : float
+
+    Returns
+    -------
+    dq : ndarray, shape (..., n)
+
+    Examples
+    --------
+    At l2 = 5, its lower limit, Newton's full step toward t = (−5, 12) would shorten l2
+    further; freezing l2 and solving for the two angles lands nearer than clipping:
+
+    >>> from planar_arm import PS05_ARM, deg
+    >>> q, t = deg(0, -90, 5), np.array([-5.0, 12.0])
+    >>> x, J = PS05_ARM.kinematics(q)
+    >>> dq = newton_step(J, t - x)
+    >>> dq.round(4), respect_limits(PS05_ARM, t, q, J, t - x, dq, alpha=1.0).round(4) + 0.0
+    (array([ 1.6373, -4.6373, -0.6275]), array([ 1.7, -4.7,  0. ]))
+    """
+    blocked = arm.limit_side(q) * dq > 0                  # on a limit, and the step points outward
+    if not blocked.any():
+        return dq
+    frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns
+    resolved = newton_step(frozen, e, "right" if J.shape[-2] == 2 else "svd")
+    if np.isnan(resolved).any():                         # what is left of J lost rank: the SVD route
+        resolved = np.where(np.isnan(resolved), newton_step(frozen, e, "svd"), resolved)
+    clipped, freed = _distance(arm, target, arm.clip(q + alpha * np.stack([dq, resolved])))
+    return np.where((np.any(blocked, axis=-1) & (freed < clipped))[..., None], resolved, dq)
+
+
+def _distance(arm, target, q):
+    """‖target − K(q)‖ for checked q (..., n)."""
+    e = error(target, arm.kinematics(q, target.size == 3, validate=False)[0])
+    return np.sqrt(np.sum(e * e, axis=-1))
+
+
+def _why_stopped(arm, t, status, q, limits):
+    """The status, renamed where a better reason is known for a run that ended without
+    converging: the target out of reach, or a joint stuck on its limit. Statuses (...), q (..., n)."""
+    ended = (status == "stalled") | (status == "max_iter")
+    if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
+        return np.where(ended, "out_of_reach", status)
+    if limits == "clip":
+        return np.where((status == "stalled") & np.any(arm.at_limit(q), axis=-1), "limit", status)
+    return np.asarray(status)
 
 
 def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, damping=0.1,
@@ -646,9 +527,14 @@ def gradient_descent(arm, target, q0, alpha=0.01, tol=1e-6, max_iter=500, limits
     return solve(arm, target, q0, "gradient", alpha, tol, max_iter, None, 0.1, limits)
 
 
+# ---- many starts: the fast path ----------------------------------------------------------------
 def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_iter=None,
                 inverse=None, damping=0.1, limits="clip", history=False):
-    r"""Solve IK from many starts at once, vectorised (for basin-of-attraction maps).
+    r"""Solve IK from many starts at once: the fast path, for basin-of-attraction maps.
+
+    The loop of :func:`solve`, run on arrays with the starts along the leading axis; each
+    iteration computes only the runs still going. Every start ends as :func:`solve` would
+    end it (the tests check it start by start: status, iteration count and q).
 
     Parameters
     ----------
@@ -673,18 +559,129 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     >>> solve_batch(PS05_ARM, [5, 10], starts).success
     array([ True,  True,  True])
     """
-    t = _target(arm, target)
-    alpha, max_iter = _defaults(method, alpha, max_iter)
-    alpha, tol, max_iter, inverse, damping = _options(arm, t, method, alpha, tol, max_iter,
-                                                      inverse, damping, limits)
-    q0s = arm.check(as_vectors(q0s, "q0s", arm.n), check_limits=limits == "clip")
+    t, alpha, tol, max_iter, inverse, damping = _options(arm, target, method, alpha, tol, max_iter,
+                                                         inverse, damping, limits)
+    q0s = _starts(arm, q0s, "q0s", limits)
     shape = q0s.shape[:-1]
-    final, hist = _loop(arm, t, q0s.reshape(-1, arm.n), method, alpha, tol, max_iter, inverse,
-                        damping, limits, history)
-    status = np.array(STATUSES)[final["code"]].reshape(shape)
+    with np.errstate(all="ignore"):         # runs that diverge overflow; they are labelled, not warned about
+        end, records = _iterate_many(arm, t, q0s.reshape(-1, arm.n), method, alpha, tol, max_iter,
+                                     inverse, damping, limits, history)
+    status = _why_stopped(arm, t, end["status"], end["q"], limits).reshape(shape)
     counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
-    h = {key: (None if v is None else v.reshape(shape + v.shape[1:])) for key, v in hist.items()}
-    return IKResult(q=final["q"].reshape(shape + (arm.n,)), success=status == "converged",
-                    status=status, message=", ".join(f"{v} {k}" for k, v in counts.items()),
-                    nit=final["nit"].reshape(shape), method=method, inverse=inverse, alpha=alpha,
-                    tol=tol, target=t, limits=limits, error=final["error"].reshape(shape), arm=arm, **h)
+    h = _history_arrays(records, len(end["q"])) if history else dict.fromkeys(_HISTORY)
+    h = {key: (None if v is None else v.reshape(shape + v.shape[1:])) for key, v in h.items()}
+    return IKResult(q=end["q"].reshape(shape + (arm.n,)), success=status == "converged", status=status,
+                    message=", ".join(f"{v} {k}" for k, v in counts.items()), nit=end["nit"].reshape(shape),
+                    error=end["error"].reshape(shape), method=method, inverse=inverse, alpha=alpha, tol=tol,
+                    target=t, limits=limits, arm=arm, **h)
+
+
+def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits, history):
+    """:func:`_iterate` for the starts q (B, n) at once. Returns the end of every run (its q,
+    status, nit and error, arrays over B) and, with `history`, one record per iteration:
+    (which runs were going, their q_k, K(q_k), ‖e_k‖ and Δq_k)."""
+    B = len(q)
+    pose, clip = t.size == 3, limits == "clip"
+    aim = _aim(arm, t) if method == "newton" else t
+    free_angles = _free_angles(arm)
+    end = {"q": q.copy(), "status": np.full(B, "", dtype="<U12"), "nit": np.zeros(B, int), "error": np.zeros(B)}
+    going, records = np.arange(B), []
+    for k in range(max_iter + 1):
+        x, J = arm.kinematics(q, pose, validate=False)
+        e = error(t, x)
+        err = np.sqrt(np.sum(e * e, axis=-1))
+        if k == 0:
+            bound = DIVERGED * (1 + err)
+        status = np.where(err < tol, "converged", "max_iter" if k == max_iter else "")
+        status = np.where((err <= bound) & (np.max(np.abs(q), axis=-1) <= DIVERGED), status, "diverged")
+        if method == "newton":
+            e_aim = error(aim, x)
+            dq = _newton_steps(J, e_aim, inverse, damping)
+            status = np.where((status == "") & np.isnan(dq).any(axis=-1), "singular", status)
+            if clip:                            # respect_limits only where a joint is blocked
+                i = (status == "") & np.any(arm.limit_side(q) * dq > 0, axis=-1)
+                dq[i] = respect_limits(arm, aim, q[i], J[i], e_aim[i], dq[i], alpha)
+        else:
+            dq = gradient_step(J, e)
+        dq[status != ""] = np.nan
+        q_next = q + alpha * dq
+        if clip:
+            q_next = arm.clip(q_next)
+        moved = np.max(np.abs(q_next - q) / (1 + np.abs(q)), axis=-1)
+        status = np.where((status == "") & (moved < STALL), "stalled", status)
+        q_next[:, free_angles] = wrap_angle(q_next[:, free_angles])
+        if history:
+            records.append((going, q, x, err, dq))
+        ended = status != ""
+        i = going[ended]
+        end["q"][i], end["status"][i], end["nit"][i], end["error"][i] = q[ended], status[ended], k, err[ended]
+        q, going, bound = q_next[~ended], going[~ended], bound[~ended]
+        if not going.size:
+            return end, records
+
+
+def _newton_steps(J, e, inverse, damping):
+    r""":func:`newton_step` for many starts, J (B, m, n). The fast path: for two-row J and the
+    right or damped inverse, :math:`J^T (JJ^T + \lambda^2 I)^{-1} e` with the 2×2 inverse
+    written out, :math:`\operatorname{adj}(G)/\det G` (LAPACK costs ~10× more a small matrix);
+    NaN where G = JJᵀ fails the rank test of :func:`planar_arm.pinv.pseudo_inverse`."""
+    if J.shape[-2] != 2 or inverse not in ("right", "damped"):
+        return newton_step(J, e, inverse, damping)
+    lam2 = damping**2 if inverse == "damped" else 0.0
+    r0, r1 = J[:, 0], J[:, 1]
+    g00, g01, g11 = np.sum(r0 * r0, -1) + lam2, np.sum(r0 * r1, -1), np.sum(r1 * r1, -1) + lam2
+    det = g00 * g11 - g01 * g01
+    u0, u1 = g11 * e[:, 0] - g01 * e[:, 1], g00 * e[:, 1] - g01 * e[:, 0]       # adj(G) e
+    dq = (r0 * u0[:, None] + r1 * u1[:, None]) / det[:, None]
+    if inverse == "right":
+        dq[~(np.abs(det) > pinv.RANK_TOL**2 * (g00 + g11) ** 2)] = np.nan
+    return dq
+
+
+_HISTORY = ("qs", "positions", "errors", "dqs")
+
+
+def _history_arrays(records, B):
+    """The fast path's records as whole arrays (B, K + 1, ...): runs that stopped repeat their
+    last q, K(q) and ‖e‖, and have NaN steps."""
+    arrays = {}
+    for j, key in enumerate(_HISTORY, start=1):
+        first = records[0][j]
+        a = np.empty((len(records),) + first.shape)
+        for k, record in enumerate(records):
+            if k:
+                a[k] = np.nan if key == "dqs" else a[k - 1]
+            a[k][record[0]] = record[j]
+        arrays[key] = np.moveaxis(a, 0, 1)
+    return arrays
+
+
+# ---- the messages ------------------------------------------------------------------------------
+def _at_limits(arm, q):
+    """'l2 = 5' for every joint sitting on a limit, joined by commas."""
+    shown = arm.to_degrees(q)
+    return ", ".join(f"{j.name} = {v:g}" + ("°" if j.kind == "revolute" else "")
+                     for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
+
+
+def _message(arm, status, nit, err, tol, q, max_iter, t):
+    if status == "converged":
+        return f"converged in {nit} iterations (‖e‖ = {err:.2g} < tol {tol:g})"
+    if status == "diverged":
+        return (f"diverged after {nit} iterations: the error grew without bound — "
+                "try a smaller step size α")
+    if status == "max_iter":
+        stuck = _at_limits(arm, q)
+        return (f"iteration cap reached: {max_iter} iterations, ‖e‖ = {err:.3g} is still above tol {tol:g}"
+                + (f" ({stuck} sits on its limit)" if stuck else ""))
+    if status == "out_of_reach":
+        r = np.hypot(t[0], t[1])
+        return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
+                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
+    if status == "limit":
+        return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
+                f"‖e‖ = {err:.3g} after {nit} iterations")
+    if status == "singular":
+        return (f"singular Jacobian after {nit} iterations: its inverse does not exist here — "
+                "use inverse='svd' or 'damped'")
+    return f"stalled after {nit} iterations: ‖e‖ = {err:.3g} stopped decreasing (a local minimum of E)"

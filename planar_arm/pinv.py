@@ -22,10 +22,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._columns import ARRAYS, dot
 from ._validate import as_matrices, non_negative, positive
 
-__all__ = ["left", "right", "svd", "damped", "inverse", "SVD", "RANK_TOL"]
+__all__ = ["left", "right", "svd", "damped", "inverse", "pseudo_inverse", "SVD", "RANK_TOL"]
 
 #: Relative size below which a singular value counts as zero (rank tests and the SVD cut-off).
 RANK_TOL = 1e-10
@@ -107,99 +106,13 @@ def right(A):
     if np.any(_rank_deficient(A, m)):
         raise ValueError(f"right pseudo-inverse needs linearly independent rows, "
                          f"but A ({m}×{n}) has rank < {m}: AAᵀ is singular — use svd or damped")
-    return _right_unchecked(A)
+    return _right(A)
 
 
-def _right_unchecked(A, lam2=0.0):
-    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` without the rank test; ``lam2`` = λ² (0 for the right formula).
-
-    For two rows, the adjugate route of :func:`_right_columns` applied to the unit vectors.
-    """
-    m, n = A.shape[-2:]
-    if m == 2:
-        rows = np.moveaxis(A.reshape(-1, 2, n), 0, -1)                     # (2, n, B): rows of columns
-        columns = [_right_columns(rows, unit, lam2)[0] for unit in ((1.0, 0.0), (0.0, 1.0))]
-        return np.moveaxis(np.array(columns), -1, 0).swapaxes(-1, -2).reshape(A.shape[:-2] + (n, 2))
-    return np.swapaxes(np.linalg.solve(A @ np.swapaxes(A, -1, -2) + lam2 * np.eye(m), A), -1, -2)
-
-
-def _right_columns(A, b, lam2=0.0, xp=ARRAYS):
-    r"""Apply the right pseudo-inverse, :math:`x = A^T(AA^T + \lambda^2 I)^{-1} b`, to 2×n matrices.
-
-    The solvers' column layout (:mod:`planar_arm._columns`): ``A`` is two rows of n
-    columns, ``b`` two columns. The 2×2 Gram matrix is inverted by its adjugate.
-    ``lam2`` = λ² gives damped least squares; 0 the right formula.
-
-    Returns
-    -------
-    x : list of n columns
-    det, trace : column
-        Of :math:`AA^T + \lambda^2 I`: the caller's rank test.
-    """
-    r0, r1 = A
-    g00, g01, g11 = dot(r0, r0), dot(r0, r1), dot(r1, r1)
-    if lam2:
-        g00, g11 = g00 + lam2, g11 + lam2
-    det = g00 * g11 - g01 * g01
-    # x = Aᵀ adj(G) b / det
-    u0, u1 = g11 * b[0] - g01 * b[1], g00 * b[1] - g01 * b[0]
-    return [xp.divide(a0 * u0 + a1 * u1, det) for a0, a1 in zip(r0, r1)], det, g00 + g11
-
-
-def _inverse_columns(A, b, xp=ARRAYS):
-    r"""Apply the inverse of a 3×3 matrix, :math:`x = A^{-1} b = \operatorname{adj}(A)\,b / \det A`
-    (Cramer's rule), in the column layout of :func:`_right_columns`.
-
-    Returns
-    -------
-    x : list of 3 columns
-    det, frob : column
-        det A and ‖A‖_F (the caller's rank test).
-    """
-    (a, b_, c), (d, e, f), (g, h, i) = A
-    # cofactors C[r][s] of A; A⁻¹[s][r] = C[r][s] / det
-    C = [[e * i - f * h, f * g - d * i, d * h - e * g],
-         [c * h - b_ * i, a * i - c * g, b_ * g - a * h],
-         [b_ * f - c * e, c * d - a * f, a * e - b_ * d]]
-    det = a * C[0][0] + b_ * C[0][1] + c * C[0][2]
-    x = [xp.divide(C[0][s] * b[0] + C[1][s] * b[1] + C[2][s] * b[2], det) for s in range(3)]
-    entries = [v for row in A for v in row]
-    return x, det, xp.sqrt(dot(entries, entries))
-
-
-def _svd_columns(A, b, cutoff=RANK_TOL, xp=ARRAYS):
-    r"""Apply the SVD pseudo-inverse :math:`x = A^+ b` (singular values ≤ cutoff·σ_max cut off) to 2×n matrices.
-
-    The same column layout as :func:`_right_columns`, but stable for every rank: the
-    rows are orthogonalised (:math:`A^T = QR`, the longer row first), σ_max and σ_min
-    are those of the 2×2 factor R, and where σ_min is cut off x is the minimum-norm
-    solution of the rank-one part. Equal to :func:`svd`'s ``pinv @ b`` to rounding,
-    without a LAPACK call per matrix.
-
-    Returns
-    -------
-    x : list of n columns
-    """
-    where, divide = xp.where, xp.divide
-    n0, n1 = dot(A[0], A[0]), dot(A[1], A[1])
-    swap = n1 > n0
-    p = [where(swap, a1, a0) for a0, a1 in zip(*A)]                       # the longer row first
-    o = [where(swap, a0, a1) for a0, a1 in zip(*A)]
-    bp, bo = where(swap, b[1], b[0]), where(swap, b[0], b[1])
-    r11 = xp.sqrt(xp.maximum(n0, n1))
-    u = [divide(c, r11) for c in p]
-    r12 = dot(u, o)
-    v = [c - r12 * d for c, d in zip(o, u)]
-    r22 = xp.sqrt(dot(v, v))
-    # σ_max² + σ_min² = ‖R‖_F², σ_max·σ_min = |det R| = r11·r22
-    frob = r11 * r11 + r12 * r12 + r22 * r22
-    s_max = xp.sqrt(0.5 * (frob + xp.sqrt(xp.maximum(frob * frob - 4 * (r11 * r22) ** 2, 0.0))))
-    full = r11 * r22 > cutoff * s_max * s_max                             # σ_min > cutoff·σ_max
-    z0 = divide(bp, r11)
-    z1 = divide(bo - r12 * z0, r22 * r22)
-    z_one = divide(r11 * bp + r12 * bo, frob)                             # rank one: A ≈ (r11, r12)ᵀ uᵀ
-    some = s_max > _TINY
-    return [where(some, where(full, z0 * a + z1 * c, z_one * a), 0.0) for a, c in zip(u, v)]
+def _right(A, lam2=0.0):
+    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` as written, without checks; ``lam2`` = λ² (0: the right formula)."""
+    At = np.swapaxes(A, -1, -2)
+    return At @ np.linalg.inv(A @ At + lam2 * np.eye(A.shape[-2]))
 
 
 class SVD(NamedTuple):
@@ -261,8 +174,11 @@ def svd(A, cutoff=RANK_TOL):
            [-0.02062,  0.     ],
            [ 0.     ,  1.     ]])
     """
-    A = as_matrices(A, "A")
-    cutoff = non_negative(cutoff, "cutoff")
+    return _svd(as_matrices(A, "A"), non_negative(cutoff, "cutoff"))
+
+
+def _svd(A, cutoff=RANK_TOL):
+    """:func:`svd` without checks."""
     U, S, Vt = np.linalg.svd(A, full_matrices=True)
     keep = S > np.maximum(cutoff * S[..., :1], _TINY)
     S_inv = np.divide(1.0, S, out=np.zeros_like(S), where=keep)
@@ -296,7 +212,7 @@ def damped(A, damping=0.1):
     """
     A = as_matrices(A, "A")
     lam = positive(damping, "damping")
-    return _right_unchecked(A, lam**2)
+    return _right(A, lam**2)
 
 
 def inverse(A):
@@ -316,3 +232,51 @@ def inverse(A):
     if np.any(_rank_deficient(A, n)):
         raise ValueError(f"inverse: A ({m}×{n}) is singular — use svd or damped")
     return np.linalg.inv(A)
+
+
+def pseudo_inverse(A, method="right", damping=0.1):
+    r"""The solvers' entry: :math:`A^+` by `method` for a stack of matrices, some of which may have none.
+
+    Nothing is checked (A must be a float array, shape (..., m, n)), and nothing is raised:
+    where the chosen inverse does not exist the result is NaN. It does not exist where
+    :math:`\lvert\det AA^T\rvert \le \varepsilon^2 \lVert A \rVert_F^{2m}` for ``"right"``
+    (dependent rows) and where :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}`
+    for ``"inv"`` (a singular square A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` always exist.
+
+    Parameters
+    ----------
+    A : ndarray, shape (..., m, n)
+    method : {"right", "svd", "damped", "inv"}
+        :func:`right`, :func:`svd`, :func:`damped` or :func:`inverse`.
+    damping : float
+        λ for ``"damped"``.
+
+    Returns
+    -------
+    A_pinv : ndarray, shape (..., n, m)
+
+    Examples
+    --------
+    >>> pseudo_inverse(np.array([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]]))
+    array([[nan, nan],
+           [nan, nan],
+           [nan, nan]])
+    """
+    if method == "svd":
+        return _svd(A).pinv
+    if method == "damped":
+        return _right(A, damping**2)
+    if method == "right":
+        At = np.swapaxes(A, -1, -2)
+        G = A @ At
+        return At @ _inverse_or_nan(G, RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** G.shape[-1])
+    return _inverse_or_nan(A, RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1])
+
+
+def _inverse_or_nan(M, smallest):
+    """M⁻¹ for a stack of square matrices; NaN where |det M| ≤ `smallest` (NaN or inf entries too)."""
+    singular = ~(np.abs(np.linalg.det(M)) > smallest)
+    if not singular.any():
+        return np.linalg.inv(M)
+    singular = singular[..., None, None]
+    return np.where(singular, np.nan, np.linalg.inv(np.where(singular, np.eye(M.shape[-1]), M)))

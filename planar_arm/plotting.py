@@ -628,7 +628,7 @@ class VelocityArtist:
 
     def update(self, q):
         """Draw J(q) at K(q); returns self."""
-        p, J = self.arm._position_and_jacobian(self.arm.check(q, check_limits=False), pose=False)
+        p, J = self.arm.kinematics(q, check_limits=False)
         self.J, self.svd = J, pinv.svd(J)
         self.arrows.set_offsets(np.repeat(p[None], self.arm.n, 0))
         self.arrows.set_UVC(J[0], J[1])

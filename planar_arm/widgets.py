@@ -578,19 +578,15 @@ class _IKBase(_Explorer):
         head = []
         foot = []
         for r in self.results:
-            j = min(k, r.nit)
-            q = self.arm.to_degrees(r.qs[j])
-            dq = r.dqs[j]
-            dq = self.arm.to_degrees(dq) if np.all(np.isfinite(dq)) else [None] * len(q)
+            row = ik.history_rows(r, [min(k, r.nit)])[0]
+            j = row.k
             name = ik.METHOD_NAMES[r.method] if len(self.results) > 1 else ""
             head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
-            for row, a, b in zip(rows, q, dq):
-                row += [_number(a), "—" if b is None else _number(b)]
-            x = [_number(v) for v in r.positions[j][:2]]
-            if r.pose:
-                x.append(f"{_number(np.degrees(r.positions[j][2]))}°")
+            for cells, a, b in zip(rows, row.q, [None] * len(row.q) if row.dq is None else row.dq):
+                cells += [_number(a), "—" if b is None else _number(b)]
+            x = [_number(v) for v in row.x[:2]] + ([f"{_number(row.x[2])}°"] if r.pose else [])
             foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
-                        f", ‖e<sub>{j}</sub>‖ = {r.errors[j]:.3g}")
+                        f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
         cell = "padding:1px 9px;text-align:right"
         out = [f"<div style='font-size:{f}'><table style='border-collapse:collapse'><tr><th></th>"]
         out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]

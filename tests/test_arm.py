@@ -53,6 +53,27 @@ def test_jacobian_at_the_sheet_start():
                     atol=1e-12)
 
 
+def test_kinematics_is_position_and_jacobian_in_one_call(rng):
+    q = random_q(rng, 50).reshape(5, 10, 3)
+    for pose, K in ((False, ARM.position), (True, ARM.pose)):
+        x, J = ARM.kinematics(q, pose=pose)
+        assert_allclose(x, K(q), atol=1e-12)
+        assert_allclose(J, ARM.jacobian(q, pose=pose), atol=1e-12)
+        x1, J1 = ARM.kinematics(q[2, 3], pose=pose, validate=False)      # a checked q: no checks again
+        assert_allclose(x1, x[2, 3], atol=1e-12)
+        assert_allclose(J1, J[2, 3], atol=1e-12)
+    with pytest.raises(ValueError, match="l2 = 12 is outside its limits"):
+        ARM.kinematics([0.0, 0.0, 12.0])
+    assert_allclose(ARM.kinematics([0.0, 0.0, 12.0], check_limits=False)[0], [22, 0], atol=1e-12)
+
+
+def test_limit_side_says_which_limit_a_joint_is_on():
+    q = np.array([[0.0, 3.0, 5.0], [1e9, -1e9, 10.0], [0.0, 0.0, 7.5], [0.0, 0.0, 5.0 + 1e-12]])
+    assert ARM.limit_side(q).tolist() == [[0, 0, -1], [0, 0, 1], [0, 0, 0], [0, 0, -1]]
+    assert ARM.at_limit(q).tolist() == [[False, False, True], [False, False, True],
+                                        [False, False, False], [False, False, True]]
+
+
 def test_position_jacobian_always_has_rank_two(rng):
     q = random_q(rng, 500)
     J = ARM.jacobian(q)

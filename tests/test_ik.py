@@ -188,12 +188,13 @@ def test_bad_input_names_the_argument(kwargs, message):
     dict(method="newton", inverse="damped", alpha=0.5),
     dict(method="newton", limits="ignore", alpha=0.5),
     dict(method="gradient", alpha=0.005, max_iter=80),
-    dict(method="newton", target=(30.0, 5.0), alpha=0.5),
+    dict(method="gradient", alpha=0.01, limits="ignore"),
     dict(method="newton", target=(6.0, 8.0, 0.3)),
     dict(method="newton", target=(6.0, 8.0, 0.3), inverse="svd", alpha=0.5),
 ])
-def test_one_start_on_floats_follows_the_same_path_as_many_on_arrays(rng, options):
-    """solve() runs on Python floats, solve_batch() on arrays: the same iterates, step by step."""
+def test_the_fast_path_ends_every_start_as_solve_does(rng, options):
+    """solve_batch (many starts at once, the fast path) against solve, start by start: the same
+    status, iteration count and iterates."""
     options = dict(options)
     target = np.array(options.pop("target", T))
     starts = random_q(rng, 12)
@@ -201,15 +202,75 @@ def test_one_start_on_floats_follows_the_same_path_as_many_on_arrays(rng, option
     for i, q0 in enumerate(starts):
         s = ik.solve(ARM, target, q0, **options)
         assert (s.status, s.nit) == (b.status[i], b.nit[i])
+        assert_allclose(s.q, b.q[i], atol=1e-9)
         k = s.nit + 1
         assert_allclose(s.qs, b.qs[i, :k], atol=1e-8)
         assert_allclose(s.positions, b.positions[i, :k], atol=1e-8)
         assert_allclose(s.errors, b.errors[i, :k], atol=1e-8)
         assert_allclose(s.dqs, b.dqs[i, :k], atol=1e-8)
-        assert_allclose(s.q, b.q[i], atol=1e-8)
         # runs that stopped early repeat their last iterate, with no step
         assert_allclose(b.qs[i, k:], np.broadcast_to(s.q, b.qs[i, k:].shape), atol=1e-8)
         assert np.isnan(b.dqs[i, k:]).all()
+
+
+def test_the_fast_path_ends_out_of_reach_runs_at_the_same_closest_point(rng):
+    """Beyond the reach the runs end where their steps stall, at the stretched arm with l2 on its
+    limit and J restricted to the two angles nearly singular: there the step at which they
+    fall below the stall threshold is set by rounding, so the status and where they end are compared."""
+    target = np.array([30.0, 5.0])
+    starts = random_q(rng, 12)
+    b = ik.solve_batch(ARM, target, starts, alpha=0.5)
+    closest = 20 * target / np.linalg.norm(target)
+    for i, q0 in enumerate(starts):
+        s = ik.solve(ARM, target, q0, alpha=0.5)
+        assert s.status == b.status[i] == "out_of_reach"
+        assert_allclose(ARM.position(s.q), closest, atol=1e-6)
+        assert_allclose(ARM.position(b.q[i]), closest, atol=1e-6)
+
+
+def test_respect_limits_keeps_the_step_that_lands_nearer():
+    q, t = deg(0, -90, 5), np.array([-5.0, 12.0])    # l2 on its lower limit; Newton would shorten it
+    x, J = ARM.kinematics(q)
+    dq = ik.newton_step(J, t - x)
+    assert dq[2] < 0
+    chosen = ik.respect_limits(ARM, t, q, J, t - x, dq, alpha=1.0)
+    frozen = np.append(np.linalg.pinv(J[:, :2]) @ (t - x), 0.0)    # l2 frozen: the two angles alone
+    assert_allclose(chosen, frozen, atol=1e-12)
+    distance = [np.linalg.norm(t - ARM.position(ARM.clip(q + d))) for d in (frozen, dq)]
+    assert distance[0] < distance[1]
+    # where the clipped step lands nearer, it is kept
+    q, t = deg(0, -90, 5), np.array([5.0, 10.0])
+    x, J = ARM.kinematics(q)
+    dq = ik.newton_step(J, t - x)
+    assert ARM.limit_side(q)[2] * dq[2] > 0
+    assert_allclose(ik.respect_limits(ARM, t, q, J, t - x, dq, alpha=1.0), dq)
+
+
+def test_respect_limits_leaves_free_joints_and_inward_steps_alone(rng):
+    q = random_q(rng, 30)
+    q[:, 2] = np.where(np.arange(30) % 2, 5.0, 10.0)                     # every l2 on a limit
+    x, J = ARM.kinematics(q)
+    dq = ik.newton_step(J, T - x)
+    inward = np.where(q[:, 2] == 5.0, 1.0, -1.0) * np.abs(dq[:, 2])
+    dq_in = np.column_stack([dq[:, :2], inward])
+    assert_allclose(ik.respect_limits(ARM, T, q, J, T - x, dq_in, 0.5), dq_in)
+    q_mid = q.copy()
+    q_mid[:, 2] = 7.0
+    assert_allclose(ik.respect_limits(ARM, T, q_mid, J, T - x, dq, 0.5), dq)
+
+
+def test_history_rows_are_the_tables_rows_in_degrees():
+    r = ik.newton(ARM, T, Q0, alpha=0.1)
+    rows = ik.history_rows(r)
+    assert [row.k for row in rows] == list(range(r.nit + 1))
+    assert_allclose(rows[1].q, ARM.to_degrees(r.qs[1]))
+    assert_allclose(rows[0].dq, [np.degrees(-90 / 388), np.degrees(-40 / 388), -8], atol=1e-12)
+    assert rows[-1].dq is None and rows[-1].error == r.error
+    assert_allclose(rows[7].x, r.positions[7])
+    pose = ik.newton(ARM, [5.0, 10.0, np.radians(170)], deg(120, 90, 8))
+    assert ik.history_rows(pose, [0])[0].x[2] == pytest.approx(-150)     # θ0 = 210°, wrapped
+    with pytest.raises(ValueError, match="single-start run with its history"):
+        ik.history_rows(ik.solve_batch(ARM, T, Q0[None]))
 
 
 def test_newton_step_is_nan_where_the_inverse_does_not_exist():

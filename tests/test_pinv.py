@@ -123,53 +123,26 @@ def test_damping_must_be_positive(damping):
         pinv.damped(J0, damping)
 
 
-def _matrices_of_every_rank(rng, n):
-    """Stacked 2×n matrices: random (rank 2), nearly and exactly rank 1, a zero row, zero."""
-    A = rng.normal(size=(60, 2, n))
-    A[10:20, 1] = A[10:20, 0] * rng.normal(size=(10, 1))                 # rank 1
-    A[20:30, 1] = 2 * A[20:30, 0] + 1e-13 * rng.normal(size=(10, n))    # rank 1 below the cutoff
-    A[30:35, 0] = 0.0                                                     # a zero row
-    A[35:40] = 0.0                                                        # zero
-    A[40:50, :, -1] = 0.0                                                 # a frozen (zeroed) joint
-    return A
-
-
-@pytest.mark.parametrize("n", [2, 3, 5])
-def test_svd_on_columns_equals_the_svd_pseudo_inverse(rng, n):
-    """The closed form the solvers use, against LAPACK's SVD, on arrays and on floats."""
-    from planar_arm._columns import ARRAYS, FLOATS
-    A, b = _matrices_of_every_rank(rng, n), rng.normal(size=(60, 2))
-    expected = (pinv.svd(A).pinv @ b[..., None])[..., 0]
-    with np.errstate(all="ignore"):
-        columns = pinv._svd_columns(np.moveaxis(A, 0, -1), b.T, xp=ARRAYS)
-    assert_allclose(np.array(columns).T, expected, atol=1e-9)
-    for Ai, bi, xi in zip(A, b, expected):
-        assert_allclose(pinv._svd_columns(Ai.tolist(), bi.tolist(), xp=FLOATS), xi, atol=1e-9)
-
-
-def test_right_and_damped_on_columns_equal_the_matrix_formulas(rng):
-    from planar_arm._columns import FLOATS
-    A, b = rng.normal(size=(20, 2, 3)), rng.normal(size=(20, 2))
-    for lam2, reference in ((0.0, pinv.right(A)), (0.09, pinv.damped(A, 0.3))):
-        for Ai, bi, Pi in zip(A, b, reference):
-            x, det, trace = pinv._right_columns(Ai.tolist(), bi.tolist(), lam2, FLOATS)
-            assert_allclose(x, Pi @ bi, atol=1e-12)
-            G = Ai @ Ai.T + lam2 * np.eye(2)
-            assert_allclose((det, trace), (np.linalg.det(G), np.trace(G)), rtol=1e-12)
-    # a singular Gram matrix divides by zero: IEEE results on floats too, never ZeroDivisionError
-    x, det, _ = pinv._right_columns([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]], [1.0, 0.0], 0.0, FLOATS)
-    assert det == 0.0 and all(np.isinf(v) or np.isnan(v) for v in x)
-
-
-def test_inverse_on_columns_is_cramers_rule(rng):
-    from planar_arm._columns import ARRAYS, FLOATS
-    A, b = rng.normal(size=(30, 3, 3)), rng.normal(size=(30, 3))
-    A[0] = [[1, 2, 3], [2, 4, 6], [0, 1, 1]]                           # singular
-    with np.errstate(divide="ignore", invalid="ignore"):                 # the singular one
-        x, det, frob = pinv._inverse_columns(np.moveaxis(A, 0, -1), b.T, ARRAYS)
-    assert_allclose(det, np.linalg.det(A), atol=1e-12)
-    assert_allclose(frob, np.linalg.norm(A, axis=(-2, -1)))
-    assert_allclose(np.array(x).T[1:], np.linalg.solve(A[1:], b[1:, :, None])[..., 0], atol=1e-9)
-    xf, detf, _ = pinv._inverse_columns(A[1].tolist(), b[1].tolist(), FLOATS)
-    assert_allclose(xf, np.linalg.solve(A[1], b[1]), atol=1e-12)
-    assert abs(detf - np.linalg.det(A[1])) < 1e-12
+def test_pseudo_inverse_is_each_route_and_nan_where_it_does_not_exist(rng):
+    """The solvers' entry: no checks, no errors; NaN where the chosen inverse does not exist."""
+    A = rng.normal(size=(20, 2, 3))
+    A[5] = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0]]                            # dependent rows
+    A[6, 0] = 0.0                                                         # a zero row
+    A[7] = 0.0
+    A[8, :, 2] = 0.0                                                      # a frozen joint: still rank 2
+    ok = np.ones(20, bool)
+    ok[5:8] = False
+    P = pinv.pseudo_inverse(A)
+    assert np.isnan(P[~ok]).all() and np.isfinite(P[ok]).all()
+    assert_allclose(P[ok], np.linalg.pinv(A[ok]), atol=1e-12)
+    assert_allclose(A[ok] @ P[ok], np.broadcast_to(np.eye(2), (17, 2, 2)), atol=1e-12)
+    assert_allclose(pinv.pseudo_inverse(A, "svd"), np.linalg.pinv(A), atol=1e-10)
+    D = pinv.pseudo_inverse(A, "damped", damping=0.3)
+    assert_allclose(D, np.swapaxes(A, 1, 2) @ np.linalg.inv(A @ np.swapaxes(A, 1, 2) + 0.09 * np.eye(2)),
+                    atol=1e-12)
+    S = rng.normal(size=(10, 3, 3))
+    S[0] = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 1.0, 1.0]]            # singular
+    S[1] = PS05_ARM.jacobian(deg(30, 90, 7), pose=True)                   # det = 10 cos 90° ≈ 6e-16
+    Si = pinv.pseudo_inverse(S, "inv")
+    assert np.isnan(Si[:2]).all()
+    assert_allclose(Si[2:] @ S[2:], np.broadcast_to(np.eye(3), (8, 3, 3)), atol=1e-9)
