@@ -289,7 +289,14 @@ def _parser():
     p.add_argument("--damping", type=float, metavar="LAMBDA",
                    help=f"λ for --method damped (default {_default(pinv.damped, 'damping'):g})")
 
-    p = command("ik", _ik, _show_ik, "numerical IK by Newton's method or gradient descent, with the trace")
+    _ik_options(command("ik", _ik, _show_ik, "numerical IK by Newton's method or gradient descent, with the trace"))
+    command("sheet", _sheet, _show_sheet,
+            "the sheet's printed numbers beside the computed ones, slips marked")
+    return parser
+
+
+def _ik_options(p):
+    """The ik command's options; every default is the package's."""
     p.add_argument("--method", choices=ik.METHODS, default="newton", help="default: newton")
     p.add_argument("--target", nargs=2, type=float, metavar=("X", "Y"), default=list(sheet.TARGET),
                    help="the target position (default: the sheet's %(default)s)")
@@ -299,7 +306,8 @@ def _parser():
     p.add_argument("--alpha", type=float, metavar="A",
                    help=f"step size (default {_default(ik.newton, 'alpha'):g} for Newton, "
                         f"{_default(ik.gradient_descent, 'alpha'):g} for gradient descent)")
-    p.add_argument("--tol", type=float, metavar="T", help=f"stop when ‖e‖ < T (default {_default(ik.solve, 'tol'):g})")
+    p.add_argument("--tol", type=float, metavar="T",
+                   help=f"stop when ‖e‖ < T (default {_default(ik.solve, 'tol'):g})")
     p.add_argument("--max-iter", type=int, metavar="N",
                    help=f"at most N steps (default {_default(ik.newton, 'max_iter')})")
     p.add_argument("--limits", choices=ik.LIMITS, default="clip",
@@ -308,8 +316,6 @@ def _parser():
                    help="Newton's inverse (default: right for a position, inv for a pose)")
     p.add_argument("--damping", type=float, metavar="LAMBDA",
                    help=f"λ for --inverse damped (default {_default(ik.solve, 'damping'):g})")
-    command("sheet", _sheet, _show_sheet, "the sheet's printed numbers beside the computed ones, slips marked")
-    return parser
 
 
 def _emit(text, stream):
@@ -348,7 +354,10 @@ def main(argv=None):
     except ValueError as problem:
         _emit("error: " + " ".join(str(problem).splitlines()), sys.stderr)
         return 2
-    _emit(_dumps({k: v for k, v in data.items() if k != "result"}) if args.json else args.show(data), sys.stdout)
+    if args.json:                   # the JSON holds everything but the IKResult behind the ik table
+        _emit(_dumps({k: v for k, v in data.items() if k != "result"}), sys.stdout)
+    else:
+        _emit(args.show(data), sys.stdout)
     return 0 if data.get("success", True) else 1
 
 

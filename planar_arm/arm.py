@@ -128,6 +128,7 @@ class Arm:
         # Which entry of q drives each element (-1 for a fixed link), for the walk along the chain.
         index = iter(range(self.n))
         self._q_index = [next(index) if e.is_joint else -1 for e in elements]
+        self._joint_elements = [k for k, e in enumerate(elements) if e.is_joint]
 
     def __repr__(self):
         return "Arm(" + " ".join(self.factor_labels()) + ")"
@@ -157,7 +158,8 @@ class Arm:
                 labels.append(("R" if e.kind == "revolute" else "T") + f"({e.label}{limits})")
             else:
                 unit = "°" if e.kind == "revolute" else ""
-                labels.append(("R" if e.kind == "revolute" else "T") + f"({e.label} = {number(next(shown))}{unit})")
+                factor = "R" if e.kind == "revolute" else "T"
+                labels.append(f"{factor}({e.label} = {number(next(shown))}{unit})")
         return labels
 
     # ---- units at the surface -------------------------------------------------
@@ -200,7 +202,7 @@ class Arm:
 
     def clip(self, q):
         """`q` with every joint clipped into its limits."""
-        return np.clip(q, self.limits[:, 0], self.limits[:, 1])
+        return np.minimum(np.maximum(q, self.limits[:, 0]), self.limits[:, 1])
 
     def at_limit(self, q, tol=1e-9):
         """Boolean array (..., n): which joints sit on a limit (within tol·(1 + |limit|))."""
@@ -390,24 +392,32 @@ class Arm:
             q = self.check(q, check_limits)
         after = self._walk(q)
         heading, _, _, ex, ey = after[-1]
-        shape = q.shape[:-1]
-        x = np.empty(shape + (3 if pose else 2,))
-        x[..., 0], x[..., 1] = ex, ey
+        # Filled entry by entry with the stack's axes last (each entry's values contiguous),
+        # then viewed with them first.
+        x = np.empty((3 if pose else 2,) + q.shape[:-1])
+        x[0], x[1] = ex, ey
         if pose:
-            x[..., 2] = heading
+            x[2] = heading
+        stack = tuple(range(1, q.ndim))
         if not jacobian:
-            return x
-        J = np.empty(shape + (x.shape[-1], self.n))
-        for i, k in enumerate(k for k, e in enumerate(self.elements) if e.is_joint):
+            return x.transpose(stack + (0,))
+        J = self._jacobian_entries(after, len(x), q.shape[:-1])
+        return x.transpose(stack + (0,)), J.transpose(tuple(a + 1 for a in stack) + (0, 1))
+
+    def _jacobian_entries(self, after, m, shape):
+        """J from the walk (see :meth:`kinematics`), with the stack's axes last: shape (m, n, ...)."""
+        _, _, _, ex, ey = after[-1]
+        J = np.empty((m, self.n) + shape)
+        for i, k in enumerate(self._joint_elements):
             if self.revolute_mask[i]:                        # ẑ × (p_e − p_i), p_i the pivot
                 _, _, _, px, py = after[k]
-                J[..., 0, i], J[..., 1, i] = py - ey, ex - px
+                J[0, i], J[1, i] = py - ey, ex - px
             else:                                            # along the joint's own axis
                 _, c, s, _, _ = after[k]
-                J[..., 0, i], J[..., 1, i] = c, s
-        if pose:
-            J[..., 2, :] = self.revolute_mask
-        return x, J
+                J[0, i], J[1, i] = c, s
+        if m == 3:                                           # dθ/dq: 1 for a revolute joint
+            J[2] = self.revolute_mask.reshape((self.n,) + (1,) * len(shape))
+        return J
 
 
 def _ps05_arm():

@@ -99,7 +99,7 @@ def gradient_step(J, e):
 
 def _times(M, v):
     """The matrix-vector product M v for stacks: M (..., a, b), v (..., b) → (..., a)."""
-    return np.sum(M * np.asarray(v, float)[..., None, :], axis=-1)
+    return np.einsum("...ij,...j->...i", M, v)
 
 
 def error_function(arm, target, q):
@@ -230,7 +230,8 @@ class IKResult:
         lines = [f"{'k':>4} | " + " ".join(f"{c:>{width}}" for c in q_names) + " | "
                  + " ".join(f"{c:>{width}}" for c in x_names) + f" | {'‖e‖':>{width}}"]
         for row in history_rows(self, rows):
-            lines.append(f"{row.k:>4} | {cells(row.q)} | {cells(row.x)} | {row.error:{width}.{decimals + 3}f}")
+            error = f"{row.error:{width}.{decimals + 3}f}"
+            lines.append(f"{row.k:>4} | {cells(row.q)} | {cells(row.x)} | {error}")
         return "\n".join(lines)
 
 
@@ -276,7 +277,8 @@ def history_rows(result, rows=None):
     (0, array([90.,  0.,  8.]), array([ 0., 18.]), 9.433981132056603)
     """
     if result.qs is None or np.ndim(result.q) != 1:
-        raise ValueError("the table needs a single-start run with its history (solve, newton, gradient_descent)")
+        raise ValueError("the table needs a single-start run with its history "
+                         "(solve, newton, gradient_descent)")
     arm = result.arm
     x = result.positions.copy()
     if result.pose:
@@ -338,8 +340,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     tol : float, default 1e-6
         Converged when ‖t − K(q)‖ < tol.
     max_iter : int, optional
-        At most this many steps (history of at most max_iter + 1 entries).
-        Default 500.
+        At most this many steps (default 500; a history of at most max_iter + 1 entries).
     inverse : {"right", "svd", "damped", "inv"}, optional
         Newton's inverse; default "inv" for a square Jacobian, else "right".
     damping : float, default 0.1
@@ -381,22 +382,23 @@ def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
     aim = _aim(arm, t) if method == "newton" else t
     free_angles = _free_angles(arm)
     history = qs, positions, errors, dqs = [], [], [], []
+    no_step = np.full(arm.n, np.nan)
     for k in range(max_iter + 1):
         x, J = arm.kinematics(q, pose, validate=False)
         e = error(t, x)
-        err = np.sqrt(np.sum(e * e))
+        err = np.sqrt((e * e).sum())
         if k == 0:
             bound = DIVERGED * (1 + err)
-        for h, value in zip(history, (q, x, err, np.full(arm.n, np.nan))):
+        for h, value in zip(history, (q, x, err, no_step)):
             h.append(value)
-        if not (err <= bound and np.max(np.abs(q)) <= DIVERGED):
+        if not (err <= bound and np.abs(q).max() <= DIVERGED):
             return "diverged", history
         if err < tol:
             return "converged", history
         if k == max_iter:
             return "max_iter", history
         if method == "newton":
-            e_aim = error(aim, x)
+            e_aim = e if aim is t else error(aim, x)
             dq = newton_step(J, e_aim, inverse, damping)
             if np.isnan(dq).any():
                 return "singular", history
@@ -409,14 +411,20 @@ def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
         q = q + alpha * dq
         if clip:
             q = arm.clip(q)
-        if np.max(np.abs(q - q_k) / (1 + np.abs(q_k))) < STALL:
+        if (np.abs(q - q_k) / (1 + np.abs(q_k))).max() < STALL:
             return "stalled", history
-        q[free_angles] = wrap_angle(q[free_angles])
+        _wrap_free_angles(q, free_angles)
 
 
 def _free_angles(arm):
-    """The revolute joints without limits: the loops keep them in (−π, π], so degrees stay readable."""
-    return arm.revolute_mask & np.all(np.isinf(arm.limits), axis=-1)
+    """The revolute joints without limits, by index: the loops keep them in (−π, π] (see below)."""
+    return np.flatnonzero(arm.revolute_mask & np.all(np.isinf(arm.limits), axis=-1))
+
+
+def _wrap_free_angles(q, free_angles):
+    """Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable."""
+    for j in free_angles:
+        q[..., j] = wrap_angle(q[..., j])
 
 
 def _aim(arm, t):
@@ -429,28 +437,24 @@ def _aim(arm, t):
     return aim
 
 
-def respect_limits(arm, target, q, J, e, dq, alpha):
+def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     r"""The joint-limit policy: Newton's step Δq at q where it pushes a joint on its limit further out.
 
-    There are two ways to respect such a limit: clip (take the step, then clip q into the
-    limits), or freeze the joint (zero its column of J) and solve the step again without it.
-    Where some joint is blocked, the step whose clipped result lands nearer the target is
-    kept; everywhere else Δq comes back unchanged.
+    Two ways respect such a limit: clip (take the step, then clip q into the limits), or
+    freeze the joint (zero its column of J) and solve the step again without it. Where a joint
+    is blocked, the step whose clipped result lands nearer the target is kept; elsewhere Δq
+    comes back unchanged.
 
     Parameters
     ----------
     arm : Arm
     target : ndarray, shape (m,)
         What Newton aims at.
-    q : ndarray, shape (..., n)
-        The iterate, within the limits.
-    J : ndarray, shape (..., m, n)
-        J(q).
-    e : ndarray, shape (..., m)
-        target − K(q).
-    dq : ndarray, shape (..., n)
-        Newton's step at q.
+    q, J, e, dq : ndarray, shapes (..., n), (..., m, n), (..., m), (..., n)
+        The iterate (within the limits), J(q), target − K(q), and Newton's step there.
     alpha : float
+    step : callable, default :func:`newton_step`
+        How the step is solved again, ``step(J, e, inverse)`` (the fast path passes its own).
 
     Returns
     -------
@@ -472,17 +476,18 @@ def respect_limits(arm, target, q, J, e, dq, alpha):
     if not blocked.any():
         return dq
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns
-    resolved = newton_step(frozen, e, "right" if J.shape[-2] == 2 else "svd")
-    if np.isnan(resolved).any():                         # what is left of J lost rank: the SVD route
-        resolved = np.where(np.isnan(resolved), newton_step(frozen, e, "svd"), resolved)
+    resolved = step(frozen, e, "right" if J.shape[-2] == 2 else "svd")
+    lost_rank = np.isnan(resolved).any(axis=-1)          # what is left of J lost rank: the SVD route
+    if np.any(lost_rank):
+        resolved[lost_rank] = newton_step(frozen[lost_rank], e[lost_rank], "svd")
     clipped, freed = _distance(arm, target, arm.clip(q + alpha * np.stack([dq, resolved])))
     return np.where((np.any(blocked, axis=-1) & (freed < clipped))[..., None], resolved, dq)
 
 
 def _distance(arm, target, q):
     """‖target − K(q)‖ for checked q (..., n)."""
-    e = error(target, arm.kinematics(q, target.size == 3, validate=False)[0])
-    return np.sqrt(np.sum(e * e, axis=-1))
+    e = error(target, arm.kinematics(q, target.size == 3, validate=False, jacobian=False))
+    return np.sqrt(np.einsum("...i,...i->...", e, e))
 
 
 def _why_stopped(arm, t, status, q, limits):
@@ -566,7 +571,7 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     with np.errstate(all="ignore"):         # runs that diverge overflow; they are labelled, not warned about
         end, records = _iterate_many(arm, t, q0s.reshape(-1, arm.n), method, alpha, tol, max_iter,
                                      inverse, damping, limits, history)
-    status = _why_stopped(arm, t, end["status"], end["q"], limits).reshape(shape)
+    status = _why_stopped(arm, t, np.array(STATUSES)[end["status"]], end["q"], limits).reshape(shape)
     counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
     h = _history_arrays(records, len(end["q"])) if history else dict.fromkeys(_HISTORY)
     h = {key: (None if v is None else v.reshape(shape + v.shape[1:])) for key, v in h.items()}
@@ -579,60 +584,66 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
 def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits, history):
     """:func:`_iterate` for the starts q (B, n) at once. Returns the end of every run (its q,
     status, nit and error, arrays over B) and, with `history`, one record per iteration:
-    (which runs were going, their q_k, K(q_k), ‖e_k‖ and Δq_k)."""
-    B = len(q)
+    (which runs were going, their q_k, K(q_k), ‖e_k‖ and Δq_k). Statuses are kept as their
+    index in :data:`STATUSES`, -1 while a run is going (integers are faster than strings)."""
     pose, clip = t.size == 3, limits == "clip"
     aim = _aim(arm, t) if method == "newton" else t
     free_angles = _free_angles(arm)
-    end = {"q": q.copy(), "status": np.full(B, "", dtype="<U12"), "nit": np.zeros(B, int), "error": np.zeros(B)}
-    going, records = np.arange(B), []
+    q = np.asfortranarray(q)         # each joint's values over the starts contiguous: ~5× faster per joint
+    end = {"q": q.copy(), "status": np.zeros(len(q), int), "nit": np.zeros(len(q), int),
+           "error": np.zeros(len(q))}
+    going, records = np.arange(len(q)), []
     for k in range(max_iter + 1):
         x, J = arm.kinematics(q, pose, validate=False)
         e = error(t, x)
-        err = np.sqrt(np.sum(e * e, axis=-1))
+        err = np.sqrt(np.einsum("ij,ij->i", e, e))
         if k == 0:
             bound = DIVERGED * (1 + err)
-        status = np.where(err < tol, "converged", "max_iter" if k == max_iter else "")
-        status = np.where((err <= bound) & (np.max(np.abs(q), axis=-1) <= DIVERGED), status, "diverged")
+        code = np.where(err < tol, _CODE["converged"], _CODE["max_iter"] if k == max_iter else -1)
+        code[~((err <= bound) & np.all(np.abs(q) <= DIVERGED, axis=-1))] = _CODE["diverged"]
         if method == "newton":
             e_aim = error(aim, x)
             dq = _newton_steps(J, e_aim, inverse, damping)
-            status = np.where((status == "") & np.isnan(dq).any(axis=-1), "singular", status)
-            if clip:                            # respect_limits only where a joint is blocked
-                i = (status == "") & np.any(arm.limit_side(q) * dq > 0, axis=-1)
-                dq[i] = respect_limits(arm, aim, q[i], J[i], e_aim[i], dq[i], alpha)
+            code[(code < 0) & np.isnan(dq).any(axis=-1)] = _CODE["singular"]
+            blocked = (code < 0) & np.any(arm.limit_side(q) * dq > 0, axis=-1) if clip else False
+            if np.any(blocked):                 # respect_limits only where a joint is blocked
+                dq[blocked] = respect_limits(arm, aim, q[blocked], J[blocked], e_aim[blocked], dq[blocked],
+                                             alpha, step=_newton_steps)
         else:
             dq = gradient_step(J, e)
-        dq[status != ""] = np.nan
+        dq[code >= 0] = np.nan
         q_next = q + alpha * dq
         if clip:
             q_next = arm.clip(q_next)
-        moved = np.max(np.abs(q_next - q) / (1 + np.abs(q)), axis=-1)
-        status = np.where((status == "") & (moved < STALL), "stalled", status)
-        q_next[:, free_angles] = wrap_angle(q_next[:, free_angles])
+        code[(code < 0) & np.all(np.abs(q_next - q) / (1 + np.abs(q)) < STALL, axis=-1)] = _CODE["stalled"]
+        _wrap_free_angles(q_next, free_angles)
         if history:
             records.append((going, q, x, err, dq))
-        ended = status != ""
+        ended = code >= 0
         i = going[ended]
-        end["q"][i], end["status"][i], end["nit"][i], end["error"][i] = q[ended], status[ended], k, err[ended]
-        q, going, bound = q_next[~ended], going[~ended], bound[~ended]
+        end["q"][i], end["status"][i], end["nit"][i], end["error"][i] = q[ended], code[ended], k, err[ended]
+        q, going, bound = np.asfortranarray(q_next[~ended]), going[~ended], bound[~ended]
         if not going.size:
             return end, records
 
 
-def _newton_steps(J, e, inverse, damping):
+_CODE = {status: i for i, status in enumerate(STATUSES)}
+
+
+def _newton_steps(J, e, inverse, damping=0.1):
     r""":func:`newton_step` for many starts, J (B, m, n). The fast path: for two-row J and the
     right or damped inverse, :math:`J^T (JJ^T + \lambda^2 I)^{-1} e` with the 2×2 inverse
-    written out, :math:`\operatorname{adj}(G)/\det G` (LAPACK costs ~10× more a small matrix);
-    NaN where G = JJᵀ fails the rank test of :func:`planar_arm.pinv.pseudo_inverse`."""
+    written out, :math:`\operatorname{adj}(G)/\det G`, entry by entry over the starts (numpy's
+    small-matrix routines cost ~10× more); NaN where G = JJᵀ fails the rank test of
+    :func:`planar_arm.pinv.pseudo_inverse`."""
     if J.shape[-2] != 2 or inverse not in ("right", "damped"):
         return newton_step(J, e, inverse, damping)
     lam2 = damping**2 if inverse == "damped" else 0.0
-    r0, r1 = J[:, 0], J[:, 1]
-    g00, g01, g11 = np.sum(r0 * r0, -1) + lam2, np.sum(r0 * r1, -1), np.sum(r1 * r1, -1) + lam2
+    (a, b), e0, e1 = J.transpose(1, 2, 0), e[:, 0], e[:, 1]       # the rows of J, as n arrays over the starts
+    g00, g01, g11 = sum(a * a) + lam2, sum(a * b), sum(b * b) + lam2
     det = g00 * g11 - g01 * g01
-    u0, u1 = g11 * e[:, 0] - g01 * e[:, 1], g00 * e[:, 1] - g01 * e[:, 0]       # adj(G) e
-    dq = (r0 * u0[:, None] + r1 * u1[:, None]) / det[:, None]
+    u0, u1 = g11 * e0 - g01 * e1, g00 * e1 - g01 * e0                          # adj(G) e
+    dq = (a * u0 + b * u1).T / det[:, None]
     if inverse == "right":
         dq[~(np.abs(det) > pinv.RANK_TOL**2 * (g00 + g11) ** 2)] = np.nan
     return dq

@@ -28,7 +28,8 @@ __all__ = ["left", "right", "svd", "damped", "inverse", "pseudo_inverse", "SVD",
 
 #: Relative size below which a singular value counts as zero (rank tests and the SVD cut-off).
 RANK_TOL = 1e-10
-_TINY = np.finfo(float).tiny   # the smallest normal float: the floor of the cut-offs, so a zero matrix has rank 0
+# The smallest normal float: the floor of the cut-offs, so that a zero matrix has rank 0.
+_TINY = np.finfo(float).tiny
 
 
 def _rank_deficient(A, k):
@@ -110,7 +111,8 @@ def right(A):
 
 
 def _right(A, lam2=0.0):
-    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` as written, without checks; ``lam2`` = λ² (0: the right formula)."""
+    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` as written, without checks; ``lam2`` = λ²
+    (0 for the right formula)."""
     At = np.swapaxes(A, -1, -2)
     return At @ np.linalg.inv(A @ At + lam2 * np.eye(A.shape[-2]))
 
@@ -269,7 +271,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "right":
         At = np.swapaxes(A, -1, -2)
         G = A @ At
-        return At @ _inverse_or_nan(G, RANK_TOL**2 * np.trace(G, axis1=-2, axis2=-1) ** G.shape[-1])
+        return At @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])
     return _inverse_or_nan(A, RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1])
 
 
