@@ -39,10 +39,10 @@ LIMITS = ("clip", "ignore")
 #: Every status a run can end with.
 STATUSES = ("converged", "diverged", "max_iter", "out_of_reach", "limit", "stalled", "singular")
 
+#: ‖e‖ above (1 + ‖e0‖) times this, or a joint value above it, counts as divergence.
 DIVERGED = 1e6
-"""‖e‖ above (1 + ‖e0‖) times this, or a joint value above it, counts as divergence."""
+#: A step that moves no joint by more than this (relative to 1 + |q_j|) means the run stalled.
 STALL = 1e-12
-"""A step that moves no joint by more than this (relative to 1 + |q_j|) means the run stalled."""
 
 
 # ---- the error and the two steps ---------------------------------------------------------------
@@ -83,7 +83,7 @@ def newton_step(J, e, inverse="right", damping=0.1):
     >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
     array([-0.231959, -0.103093, -8.      ])
     """
-    return _times(pinv.pseudo_inverse(np.asarray(J, float), inverse, damping), e)
+    return _matvec(pinv.pseudo_inverse(np.asarray(J, float), inverse, damping), e)
 
 
 def gradient_step(J, e):
@@ -94,10 +94,10 @@ def gradient_step(J, e):
     >>> gradient_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0]))
     array([-90., -40.,  -8.])
     """
-    return _times(np.swapaxes(J, -1, -2), e)
+    return _matvec(np.swapaxes(J, -1, -2), e)
 
 
-def _times(M, v):
+def _matvec(M, v):
     """The matrix-vector product M v for stacks: M (..., a, b), v (..., b) → (..., a)."""
     return np.einsum("...ij,...j->...i", M, v)
 
@@ -284,8 +284,7 @@ def history_rows(result, rows=None):
     if result.pose:
         x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
     q, dq = (np.where(arm.revolute_mask, np.degrees(v), v) for v in (result.qs, result.dqs))
-    steps = [None if np.isnan(d).any() else d for d in dq]
-    return [HistoryRow(k, q[k], x[k], result.errors[k], steps[k])
+    return [HistoryRow(k, q[k], x[k], result.errors[k], None if np.isnan(dq[k]).any() else dq[k])
             for k in (range(result.nit + 1) if rows is None else rows)]
 
 
@@ -440,10 +439,10 @@ def _aim(arm, t):
 def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     r"""The joint-limit policy: Newton's step Δq at q where it pushes a joint on its limit further out.
 
-    Two ways respect such a limit: clip (take the step, then clip q into the limits), or
-    freeze the joint (zero its column of J) and solve the step again without it. Where a joint
-    is blocked, the step whose clipped result lands nearer the target is kept; elsewhere Δq
-    comes back unchanged.
+    There are two ways to respect such a limit: clip (take the step, then clip q into the
+    limits), or freeze the joint (zero its column of J) and solve the step again without it.
+    Where a joint is blocked, the step whose clipped result lands nearer the target is kept;
+    elsewhere Δq comes back unchanged.
 
     Parameters
     ----------
@@ -538,8 +537,10 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     r"""Solve IK from many starts at once: the fast path, for basin-of-attraction maps.
 
     The loop of :func:`solve`, run on arrays with the starts along the leading axis; each
-    iteration computes only the runs still going. Every start ends as :func:`solve` would
-    end it (the tests check it start by start: status, iteration count and q).
+    iteration computes only the runs still going. Every start ends as :func:`solve` would end
+    it, with the same status, iteration count and q (the tests check it start by start), except
+    where rounding decides: on the chaotic seams of Newton's full step (α = 1), and for a target
+    out of reach, whose runs stall at the stretched arm after a number of steps set by rounding.
 
     Parameters
     ----------

@@ -15,7 +15,10 @@ damped     :math:`A^T(AA^T + \lambda^2 I)^{-1}`   always for λ > 0; biased, but
 inverse    :math:`A^{-1}`                         square and non-singular
 =========  =====================================  ==========================================
 
-All functions take stacks of matrices, shape (..., m, n).
+All functions take stacks of matrices, shape (..., m, n). Each checks its argument and says
+when it does not apply; the solvers call :func:`pseudo_inverse` instead, which picks one of
+them by name for a J already known to be valid and gives NaN, not an error, where the chosen
+inverse does not exist.
 """
 
 from typing import NamedTuple
