@@ -479,7 +479,7 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     lost_rank = np.isnan(resolved).any(axis=-1)          # what is left of J lost rank: the SVD route
     if np.any(lost_rank):
         resolved[lost_rank] = newton_step(frozen[lost_rank], e[lost_rank], "svd")
-    clipped, freed = _distance(arm, target, arm.clip(q + alpha * np.stack([dq, resolved])))
+    clipped, freed = _distance(arm, target, arm.clip(q + alpha * np.array([dq, resolved])))
     return np.where((np.any(blocked, axis=-1) & (freed < clipped))[..., None], resolved, dq)
 
 
@@ -603,7 +603,7 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
         code = np.where(err < tol, _CODE["converged"], _CODE["max_iter"] if k == max_iter else -1)
         code[~((err <= bound) & np.all(np.abs(q) <= DIVERGED, axis=-1))] = _CODE["diverged"]
         if method == "newton":
-            e_aim = error(aim, x)
+            e_aim = e if aim is t else error(aim, x)
             dq = _newton_steps(J, e_aim, inverse, damping)
             code[(code < 0) & np.isnan(dq).any(axis=-1)] = _CODE["singular"]
             blocked = (code < 0) & np.any(arm.limit_side(q) * dq > 0, axis=-1) if clip else False
@@ -621,6 +621,9 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
         if history:
             records.append((going, q, x, err, dq))
         ended = code >= 0
+        if not ended.any():
+            q = q_next
+            continue
         i = going[ended]
         end["q"][i], end["status"][i], end["nit"][i], end["error"][i] = q[ended], code[ended], k, err[ended]
         q, going, bound = np.asfortranarray(q_next[~ended]), going[~ended], bound[~ended]
