@@ -422,8 +422,7 @@ def _free_angles(arm):
 
 def _wrap_free_angles(q, free_angles):
     """Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable."""
-    for j in free_angles:
-        q[..., j] = wrap_angle(q[..., j])
+    q[..., free_angles] = wrap_angle(q[..., free_angles])
 
 
 def _aim(arm, t):

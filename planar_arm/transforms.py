@@ -100,14 +100,11 @@ def deg(*angles_and_lengths):
 
 
 def wrap_angle(a):
-    """Angle(s) in radians wrapped to (−π, π]: :math:`\pi - ((\pi - a) \bmod 2\pi)`.
+    r"""Angle(s) in radians wrapped to (−π, π]: :math:`\pi - ((\pi - a) \bmod 2\pi)`.
 
     Examples
     --------
     >>> wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi / 2])).round(6)
     array([ 3.141593,  3.141593, -1.570796])
     """
-    # (π − a) mod 2π as the C remainder fmod with its sign fixed: the same numbers as Python's %,
-    # about twice as fast on the solvers' large arrays.
-    r = np.fmod(np.pi - np.asarray(a, float), 2 * np.pi)
-    return np.pi - np.where(r < 0, r + 2 * np.pi, r)
+    return np.pi - (np.pi - np.asarray(a, float)) % (2 * np.pi)

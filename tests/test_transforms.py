@@ -40,3 +40,10 @@ def test_wrap_angle_lands_in_half_open_interval(a):
 def test_bad_input_names_the_argument(f, bad):
     with pytest.raises(ValueError, match=r"^(a|l) must"):
         f(bad)
+
+
+def test_wrap_angle_is_the_textbook_formula_to_the_last_bit(rng):
+    a = np.concatenate([rng.uniform(-50, 50, 10000), [0.0, -0.0, np.pi, -np.pi, 3 * np.pi, -2 * np.pi, 1e-300]])
+    expected = np.pi - (np.pi - a) % (2 * np.pi)
+    assert np.array_equal(wrap_angle(a), expected)
+    assert np.array_equal(np.signbit(wrap_angle(a)), np.signbit(expected))
