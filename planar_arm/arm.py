@@ -398,11 +398,12 @@ class Arm:
         x[0], x[1] = ex, ey
         if pose:
             x[2] = heading
-        stack = tuple(range(1, q.ndim))
-        if not jacobian:
-            return x.transpose(stack + (0,))
-        J = self._jacobian_entries(after, len(x), q.shape[:-1])
-        return x.transpose(stack + (0,)), J.transpose(tuple(a + 1 for a in stack) + (0, 1))
+        J = self._jacobian_entries(after, len(x), q.shape[:-1]) if jacobian else None
+        if q.ndim > 1:                                       # the stack's axes first
+            stack = tuple(range(1, q.ndim))
+            x = x.transpose(stack + (0,))
+            J = None if J is None else J.transpose(tuple(a + 1 for a in stack) + (0, 1))
+        return (x, J) if jacobian else x
 
     def _jacobian_entries(self, after, m, shape):
         """J from the walk (see :meth:`kinematics`), with the stack's axes last: shape (m, n, ...)."""
