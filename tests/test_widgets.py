@@ -53,9 +53,9 @@ def test_fk_explorer_draws_K_of_the_slider_values(q_deg):
     assert_allclose(w.arm_artist.gripper.get_xydata()[1:3].mean(0), ARM.position(q), atol=1e-9)
     x, y = ARM.position(q)
     product = ARM.frames(q)[-1]
-    assert widgets._number(x) in w.numbers.value and widgets._number(y) in w.numbers.value
-    assert all(widgets._number(v) in w.matrices.value for v in product.ravel())
-    assert f"R(α2 = {widgets._number(q_deg[1])}°)" in w.matrices.value and "T(10)" in w.matrices.value
+    assert widgets.number(x) in w.numbers.value and widgets.number(y) in w.numbers.value
+    assert all(widgets.number(v) in w.matrices.value for v in product.ravel())
+    assert f"R(α2 = {widgets.number(q_deg[1])}°)" in w.matrices.value and "T(10)" in w.matrices.value
 
 
 def test_fk_explorer_l2_slider_is_held_in_its_limits_and_the_prismatic_travel_is_drawn():
@@ -90,7 +90,7 @@ def test_fk_explorer_rejects_a_start_outside_the_limits():
 def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     w = widgets.jacobian_explorer()
     w.sliders["a1"].value, w.sliders["a2"].value = 40, -60
-    q = w._joints()
+    q = w.controls.q(ARM)
     J = ARM.jacobian(q)
     assert_allclose(w.J, J)
     v = w.velocity
@@ -101,7 +101,7 @@ def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     S = np.linalg.svd(J, compute_uv=False)
     assert_allclose([radii.max(), radii.min()], v.scale * S, rtol=2e-3)
     assert "full rank 2" in w.status.value
-    assert widgets._number(S[0]) in w.numbers.value
+    assert widgets.number(S[0]) in w.numbers.value
 
 
 def test_jacobian_explorer_warns_near_the_pose_singularity():
@@ -139,9 +139,9 @@ def test_ik_explorer_iteration_slider_shows_q_k(ik_w, k):
     assert len(ik_w.iterates.ghost_lines.get_segments()) == min(k, ik_w.iterates.ghosts)
     assert_allclose(ik_w.error_curve.markers[0].get_xydata()[0], [k, r.errors[k]])
     a1, a2, l2 = ARM.to_degrees(r.qs[k])
-    assert widgets._number(a1) in ik_w.table.value and widgets._number(l2) in ik_w.table.value
+    assert widgets.number(a1) in ik_w.table.value and widgets.number(l2) in ik_w.table.value
     if k < r.nit:
-        assert widgets._number(ARM.to_degrees(r.dqs[k])[0]) in ik_w.table.value
+        assert widgets.number(ARM.to_degrees(r.dqs[k])[0]) in ik_w.table.value
     else:
         assert "—" in ik_w.table.value  # no step after the last iterate
     assert f"k = {k}" == ik_w.ik_figure.labels[0].get_text()
@@ -151,7 +151,7 @@ def test_ik_explorer_first_step_matches_the_sheet(ik_w):
     ik_w.sliders["k"].value = 0
     dq = ARM.to_degrees(ik.newton_step(ARM.jacobian(Q0), np.subtract(sheet.TARGET, (0, 18))))
     assert_allclose(dq[:2], [-13.290, -5.907], atol=1e-3)
-    assert widgets._number(dq[0]) in ik_w.table.value
+    assert widgets.number(dq[0]) in ik_w.table.value
 
 
 def test_ik_explorer_resolves_on_every_heavy_control(ik_w):
@@ -415,7 +415,7 @@ def test_family_explorer_resolves_on_every_control_in_place(family_w):
     w.sliders["x"].value, w.sliders["y"].value = t
     assert_allclose(w.results[0].target, t)
     assert_family_of(w, t)
-    assert fig._suptitle.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    assert w.family_plot.title.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
     w.sliders["alpha_newton"].value = 1.0
     w.sliders["alpha_gradient"].value = 0.005
     w.sliders["a1"].value, w.sliders["l2"].value = 60.0, 9.0
@@ -538,7 +538,7 @@ def test_basin_explorer_colours_by_each_view(basin_w, by):
 def test_basin_explorer_says_when_most_starts_fail(basin_w, method, alpha):
     w = basin_w
     w.method.value = method
-    lo, hi = w.ALPHA_RANGES[method]                        # the slider spans the method's range
+    lo, hi = widgets.ALPHA_RANGES[method]                        # the slider spans the method's range
     assert w.sliders["alpha"].min == pytest.approx(np.log10(lo)) and w.sliders["alpha"].max == pytest.approx(np.log10(hi))
     w.sliders["alpha"].value = alpha
     assert w.map.alpha == pytest.approx(alpha)
@@ -565,13 +565,15 @@ def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
         widgets.basin_explorer(**kwargs)
 
 
-def test_lab_explorers_in_projector_mode_draw_the_same_layout_at_more_pixels():
+def test_lab_explorers_in_projector_mode_are_larger_with_larger_fonts():
     plain, big = widgets.family_explorer(), widgets.family_explorer(projector=True)
-    assert_allclose(big.figure.get_size_inches(), plain.figure.get_size_inches())
-    assert big.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * plain.figure.dpi)
+    assert_allclose(big.figure.get_size_inches() / plain.figure.get_size_inches(), plotting.PROJECTOR.scale)
     assert png_size(big.view.widget.value)[0] > 1.4 * png_size(plain.view.widget.value)[0]
+    assert big.figure.axes[0].title.get_fontsize() > 1.5 * plain.figure.axes[0].title.get_fontsize()
     assert "planar-arm-projector" in big._dom_classes
     basins = widgets.basin_explorer(n=8, projector=True)
-    assert basins.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * 100)
-    basins.colour_by.value = "nit"                       # a redrawn figure keeps its resolution
-    assert basins.figure.dpi == pytest.approx(plotting.PROJECTOR.scale * 100)
+    size = basins.figure.get_size_inches().copy()
+    assert_allclose(size, np.array(plotting.LAB_SIZE) * plotting.PROJECTOR.scale)
+    basins.colour_by.value = "nit"                       # a redrawn figure keeps its size and fonts
+    assert_allclose(basins.figure.get_size_inches(), size)
+    assert basins.figure.axes[0].title.get_fontsize() == pytest.approx(1.05 * plotting.PROJECTOR.font)

@@ -2,8 +2,7 @@ r"""Drawings of the arm, the solver's iterates and the Jacobian that update in p
 
 Every drawing is a small class that creates its matplotlib artists once, on any Axes,
 and changes them with ``set_data`` / ``set_offsets`` in ``update``; nothing here
-rebuilds a figure. The widgets (:mod:`planar_arm.widgets`) and the static exports
-(:func:`animation`, :func:`save_gif`) are built from the same pieces:
+rebuilds a figure.
 
 * :class:`ArmArtist` — links, joints, the prismatic joint with its travel, the
   end-effector and its orientation, optionally the frames F0…Fm;
@@ -12,255 +11,21 @@ rebuilds a figure. The widgets (:mod:`planar_arm.widgets`) and the static export
 * :class:`ErrorCurve` — :math:`\lVert t - K(q_k) \rVert` per iteration on a log axis;
 * :class:`VelocityArtist` — the columns of J as velocity arrows and the manipulability ellipse;
 * :class:`IKFigure` — all of the above for one or more IK runs, shown at iteration k.
-
-**Projector mode**: :func:`set_projector` (or ``projector=True`` on any constructor)
-makes fonts, lines, markers and figures large enough to read in a lecture hall.
-
-Examples
---------
->>> from planar_arm import PS05_ARM, deg
->>> fig = new_figure((4, 4))
->>> ax = fig.add_subplot()
->>> arm_axes(ax, PS05_ARM)
->>> artist = ArmArtist(ax, PS05_ARM, deg(90, 0, 8))
->>> artist.end_point.round(9) + 0.0
-array([ 0., 18.])
 """
 
-import io
-from dataclasses import dataclass
-
-import matplotlib
 import numpy as np
-from matplotlib import artist as martist
-from matplotlib import ticker
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba_array
-from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
-from . import ik, pinv
-from ._validate import as_finite, count, positive
+from .. import ik, pinv
+from .._validate import as_finite, count, positive
+from .theme import (ARROWS, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK, PURPLE,
+                    ROD, TARGET, TRAVEL, BLUE, new_figure, style, style_axes)
 
-__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
-           "StaticBackground", "finish", "arm_axes", "ArmArtist", "WorkspaceArtist", "TargetArtist",
-           "IterateArtist", "ErrorCurve", "VelocityArtist", "IKFigure", "frame_indices", "animation",
-           "save_gif"]
-
-
-# ---- style and projector mode ---------------------------------------------------------
-@dataclass(frozen=True)
-class Style:
-    """Sizes for one viewing situation.
-
-    Attributes
-    ----------
-    font : float
-        Font size in points (ticks are 0.85 of it).
-    line : float
-        Line width of the arm's links in points; other lines are fractions of it.
-    marker : float
-        Marker size of joints and targets in points.
-    scale : float
-        Factor on every figure size.
-    widget_font : str
-        CSS font size of the widget controls.
-    widget_width : str
-        CSS width of a slider.
-    """
-
-    font: float
-    line: float
-    marker: float
-    scale: float
-    widget_font: str
-    widget_width: str
-
-
-#: Sizes for a laptop screen.
-PLAIN = Style(font=10, line=3.5, marker=8, scale=1.0, widget_font="13px", widget_width="300px")
-#: Sizes for the back row of a lecture hall.
-PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="22px", widget_width="520px")
-
-_settings = {"projector": False}
-
-
-def set_projector(on=True):
-    """Switch projector mode on (or off) for every figure and widget made afterwards.
-
-    Examples
-    --------
-    >>> set_projector(True); style().font
-    17
-    >>> set_projector(False); style().font
-    10
-    """
-    if not isinstance(on, (bool, np.bool_)):
-        raise ValueError(f"on must be True or False, got {on!r}")
-    _settings["projector"] = bool(on)
-
-
-def style(projector=None):
-    """The :class:`Style` in force: ``projector`` True/False, or None for the module setting."""
-    if projector is None:
-        projector = _settings["projector"]
-    return PROJECTOR if projector else PLAIN
-
-
-# Colours, named for what they draw.
-LINK, CYLINDER, ROD, TRAVEL = "#2b3a55", "#6b7f9e", "#e07a1f", "#f3c58f"
-JOINT_FACE, GRIPPER, TARGET, PATH, GHOST = "white", "#c0392b", "#1e8449", "#1f77b4", "#7f8c8d"
-FRAME_X, FRAME_Y = "#d62728", "#2ca02c"
-CURVES = ("#1f77b4", "#e07a1f", "#8e44ad", "#16a085")
-ARROWS = ("#1f77b4", "#e07a1f", "#16a085", "#7f8c8d")
-
-
-def _is_ipympl():
-    backend = matplotlib.get_backend().lower()
-    return "ipympl" in backend or backend == "widget"
-
-
-def new_figure(figsize=(6, 6), projector=None, offscreen=False):
-    """A figure that is not managed by pyplot (so a notebook never shows it twice).
-
-    Under ipympl (``%matplotlib widget``) its canvas is an ipympl Canvas widget, ready to
-    be put into a widget layout; otherwise, or when `offscreen`, an Agg canvas.
-
-    Parameters
-    ----------
-    figsize : (float, float)
-        Width and height in inches, before the style's scale.
-    projector : bool, optional
-        Projector mode; default the module setting.
-    offscreen : bool, default False
-        An Agg canvas even under ipympl: for frames drawn to a file or to HTML, which an
-        ipympl canvas would also send to the browser one by one.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    s = style(projector)
-    w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
-    fig = Figure(figsize=(w * s.scale, h * s.scale), dpi=100)
-    if _is_ipympl() and not offscreen:
-        try:
-            from ipympl.backend_nbagg import Canvas, FigureManager
-            FigureManager(Canvas(fig), 0)
-            return fig
-        except Exception:  # pragma: no cover - ipympl missing or changed: a still image instead
-            pass
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def freeze_layout(fig):
-    """Lay the figure out once (constrained layout), then keep the positions fixed.
-
-    Constrained layout costs more than the rest of a redraw, so it runs only here.
-    """
-    fig.set_layout_engine("constrained")
-    fig.draw_without_rendering()
-    fig.set_layout_engine("none")
-
-
-class StaticBackground(martist.Artist):
-    """Draws a figure's unchanging parts once, then pastes them from a saved raster.
-
-    The axes' backgrounds, axis lines, ticks, tick labels, titles and the artists in
-    `extra` are hidden from the normal draw and drawn by this artist, which sits below
-    everything else. On an Agg canvas (Agg, ipympl) it keeps the pixels and reuses them
-    while the figure's size, resolution and every axes' limits and position stay the
-    same; any change (zoom, pan, a HiDPI screen, new limits) redraws them. A full
-    ``fig.canvas.draw()`` then costs only the changing artists, which is what keeps a
-    slider event within a frame; the picture is the same as without it.
-
-    Parameters
-    ----------
-    fig : Figure
-        Already laid out (see :func:`freeze_layout`).
-    extra : iterable of Artist
-        Further artists that never change (a workspace disc, a legend).
-    """
-
-    def __init__(self, fig, extra=()):
-        super().__init__()
-        self.set_zorder(-1e9)
-        self._axes = list(fig.axes)
-        extra = list(extra)
-        self._static = []
-        for ax in self._axes + [None]:  # each axes' parts in its own draw order, then the rest
-            parts = [a for a in extra if a.axes is ax]
-            if ax is not None:
-                parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
-            patch = getattr(ax, "patch", None)
-            self._static += sorted(parts, key=lambda a: (a is not patch, a.get_zorder()))
-        for a in self._static:
-            a.set_visible(False)
-        self._key = self._pixels = None
-        fig.add_artist(self)
-
-    def __getstate__(self):
-        # The cached pixels belong to one renderer; a copied figure redraws them.
-        return {**super().__getstate__(), "_key": None, "_pixels": None}
-
-    @classmethod
-    def remove_from(cls, fig):
-        """Undo the cache on `fig` (a copy made for export): its static parts draw normally again."""
-        for bg in [a for a in fig.artists if isinstance(a, cls)]:
-            for a in bg._static:
-                a.set_visible(True)
-            bg.remove()
-        return fig
-
-    def _state(self, renderer):
-        for ax in self._axes:
-            ax.apply_aspect()
-        return (renderer.get_canvas_width_height(), self.figure.dpi,
-                tuple(tuple(ax.viewLim.bounds) + tuple(ax.get_position().bounds) + (ax.get_title(),)
-                      for ax in self._axes))
-
-    def draw(self, renderer):
-        key = self._state(renderer)
-        if key == self._key and hasattr(renderer, "restore_region"):
-            renderer.restore_region(self._pixels)
-            return
-        for a in self._static:
-            a.set_visible(True)
-            a.draw(renderer)
-            a.set_visible(False)
-        if hasattr(renderer, "copy_from_bbox"):
-            self._key, self._pixels = key, renderer.copy_from_bbox(self.figure.bbox)
-
-
-def finish(fig, extra=()):
-    """Lay `fig` out once and cache its static parts (:class:`StaticBackground`); returns fig."""
-    freeze_layout(fig)
-    StaticBackground(fig, extra)
-    return fig
-
-
-def _style_axes(ax, s):
-    # A few fixed-count ticks and a title at a fixed height: most of a redraw's cost is
-    # tick labels and the title's overlap search, so both are kept small.
-    if ax.get_yscale() == "log":
-        ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
-        ax.yaxis.set_major_formatter(ticker.LogFormatterSciNotation())
-    else:
-        ax.yaxis.set_major_locator(ticker.MaxNLocator(5))
-    ax.xaxis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
-    ax.xaxis.set_minor_locator(ticker.NullLocator())
-    ax.yaxis.set_minor_locator(ticker.NullLocator())
-    ax.title.set_y(1.01)
-    ax._autotitlepos = False
-    ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
-    for spine in ax.spines.values():
-        spine.set_linewidth(0.25 * s.line)
-    ax.xaxis.label.set_fontsize(s.font)
-    ax.yaxis.label.set_fontsize(s.font)
-    ax.title.set_fontsize(1.05 * s.font)
+__all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
+           "ErrorCurve", "VelocityArtist", "IKFigure"]
 
 
 def arm_axes(ax, arm, title=None, projector=None):
@@ -269,14 +34,14 @@ def arm_axes(ax, arm, title=None, projector=None):
     r = 1.15 * arm.reach
     ax.set(xlim=(-r, r), ylim=(-r, r), xlabel="x", ylabel="y")
     ax.set_aspect("equal", adjustable="box")
-    ax.grid(True, color="#dddddd", linewidth=0.2 * s.line)
+    ax.grid(True, color=GRID, linewidth=0.2 * s.line)
     ax.set_axisbelow(True)
     if title:
         ax.set_title(title)
-    _style_axes(ax, s)
+    style_axes(ax, projector)
 
 
-def _segments(pairs):
+def segments(pairs):
     """[(p, q), ...] -> (x, y) for one Line2D, segments separated by NaN."""
     if not pairs:
         return [], []
@@ -387,7 +152,7 @@ class ArmArtist:
                 travel += [(a, b), (a - c, a + c), (b - c, b + c)]
         for line, pairs in ((self.links, links), (self.sleeves, sleeves), (self.rods, rods),
                             (self.travel, travel)):
-            line.set_data(*_segments(pairs))
+            line.set_data(*segments(pairs))
         joints = np.array(joints).reshape(-1, 2)
         self.joints.set_data(joints[:, 0], joints[:, 1])
         self.base.set_data([P[0, 0]], [P[0, 1]])
@@ -481,7 +246,7 @@ class IterateArtist:
     ghost_lines : LineCollection
     """
 
-    def __init__(self, ax, arm, ghosts=8, color=PATH, projector=None):
+    def __init__(self, ax, arm, ghosts=8, color=BLUE, projector=None):
         s = style(projector)
         self.arm, self.ghosts = arm, count(ghosts, "ghosts")
         self.ghost_lines = LineCollection([], linewidths=0.5 * s.line, zorder=2, capstyle="round")
@@ -533,7 +298,7 @@ class ErrorCurve:
         self.ax = ax
         ax.set_yscale("log")
         ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
-        ax.grid(True, which="major", color="#dddddd", linewidth=0.2 * s.line)
+        ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
         self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
         self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
         self.lines, self.markers = [], []
@@ -542,7 +307,7 @@ class ErrorCurve:
             self.markers.append(ax.plot([], [], "o", color=color, ms=0.9 * s.marker)[0])
         if len(self.lines) > 1:
             ax.legend(loc="upper right", fontsize=0.85 * s.font, frameon=False)
-        _style_axes(ax, s)
+        style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
 
@@ -614,13 +379,13 @@ class VelocityArtist:
         self.arrows = ax.quiver(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), color=colors,
                                 angles="xy", scale_units="xy", scale=1 / self.scale,
                                 width=0.002 * s.line, zorder=9)
-        self.ellipse = ax.plot([], [], color="#8e44ad", lw=0.5 * s.line, zorder=8.5)[0]
+        self.ellipse = ax.plot([], [], color=PURPLE, lw=0.5 * s.line, zorder=8.5)[0]
         handles = [Line2D([], [], color=c, lw=0.8 * s.line, label=f"∂K/∂{j.label}")
                    for j, c in zip(arm.joints, colors)]
-        handles.append(Line2D([], [], color="#8e44ad", lw=0.5 * s.line, label="J Δq, ‖Δq‖ ≤ 1"))
+        handles.append(Line2D([], [], color=PURPLE, lw=0.5 * s.line, label="J Δq, ‖Δq‖ ≤ 1"))
         self.legend = ax.legend(handles=handles, loc="upper right", fontsize=0.8 * s.font,
                                 framealpha=0.85, handlelength=1.2)
-        self.axes_lines = ax.plot([], [], color="#8e44ad", lw=0.3 * s.line, ls="--", zorder=8.5)[0]
+        self.axes_lines = ax.plot([], [], color=PURPLE, lw=0.3 * s.line, ls="--", zorder=8.5)[0]
         phi = np.linspace(0, 2 * np.pi, 73)
         self._circle = np.stack([np.cos(phi), np.sin(phi)])
         if q is not None:
@@ -635,7 +400,7 @@ class VelocityArtist:
         US = self.svd.U * self.svd.S[None, :]  # semi-axes σ_i u_i as columns
         ring = p[:, None] + self.scale * US @ self._circle
         self.ellipse.set_data(ring[0], ring[1])
-        self.axes_lines.set_data(*_segments([(p - self.scale * u, p + self.scale * u) for u in US.T]))
+        self.axes_lines.set_data(*segments([(p - self.scale * u, p + self.scale * u) for u in US.T]))
         return self
 
 
@@ -674,7 +439,7 @@ class IKFigure:
     """
 
     def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False):
-        s = style(projector)
+        s = self.style = style(projector)
         n = len(titles)
         self.arm = arm
         side = 3.4 if n == 1 else 3.0  # a panel's size: the race's three panels fit a notebook too
@@ -704,6 +469,14 @@ class IKFigure:
         self.error_curve.set_result(result, i)
         return self.show(self.k) if show else self
 
+    def set_results(self, results):
+        """Take `results` (one per panel), name each panel by its method and step size, and show
+        them at the current k; returns self."""
+        for i, (r, ax) in enumerate(zip(results, self.axes)):
+            self.set_result(r, i, show=False)
+            ax.title.set_text(f"{ik.METHOD_NAMES.get(r.method, r.method)}, α = {r.alpha:.3g}")
+        return self.show(self.k)
+
     @property
     def nit(self):
         """The longest run's number of iterations."""
@@ -722,102 +495,3 @@ class IKFigure:
         return self
 
 
-def frame_indices(nit, max_frames=50, hold=0):
-    """At most `max_frames` iterations out of 0…nit, evenly spread, always with 0 and nit,
-    then nit `hold` more times (a pause at the end of a loop).
-
-    Examples
-    --------
-    >>> frame_indices(4)
-    array([0, 1, 2, 3, 4])
-    >>> frame_indices(152, 5, hold=2)
-    array([  0,  38,  76, 114, 152, 152, 152])
-    """
-    nit, max_frames = count(nit, "nit"), count(max_frames, "max_frames", 2)
-    frames = np.unique(np.round(np.linspace(0, nit, min(nit + 1, max_frames))).astype(int))
-    return np.concatenate([frames, np.full(count(hold, "hold"), nit)])
-
-
-def run_title(result):
-    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
-    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
-
-
-def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
-    """The iterates of `result` (or of several results side by side) as a FuncAnimation.
-
-    Use ``.to_jshtml()`` for static HTML (it plays offline) or :func:`save_gif`.
-
-    Parameters
-    ----------
-    result : IKResult or sequence of IKResult
-        Several results get one panel each, stepped together (a finished run holds its
-        last iterate).
-    arm : Arm
-    max_frames : int
-        Subsample the iterations to at most this many frames (≈ 9 KiB each in HTML).
-    interval : float
-        Milliseconds per frame.
-    hold : int
-        Repeat the last frame this many times (a pause at the end of a GIF loop).
-    projector : bool, optional
-
-    Returns
-    -------
-    FuncAnimation
-        Its figure is not managed by pyplot; ``anim.ik_figure`` is the :class:`IKFigure`.
-    """
-    from matplotlib.animation import FuncAnimation
-    results = list(result) if isinstance(result, (list, tuple)) else [result]
-    if not results or any(r.qs is None for r in results):
-        raise ValueError("result has no history: use ik.solve (or solve_batch with history=True)")
-    nit = max(r.nit for r in results)
-    frames = frame_indices(nit, max_frames, hold)
-    ikf = IKFigure(arm, [run_title(r) for r in results], projector=projector, offscreen=True)
-    for i, r in enumerate(results):
-        ikf.set_result(r, i)
-    # Frames are written with savefig, which the cached StaticBackground does not serve:
-    # lay the figure out once and draw every frame whole.
-    freeze_layout(ikf.figure)
-
-    def draw(k):
-        ikf.show(k)
-        return []
-
-    anim = FuncAnimation(ikf.figure, draw, frames=frames, interval=positive(interval, "interval"),
-                         blit=False, repeat=True, cache_frame_data=False)
-    anim.ik_figure = ikf
-    return anim
-
-
-def save_gif(result, arm, path, max_frames=50, fps=8, dpi=80, hold=8, projector=None):
-    """Write the iterates of `result` as an animated GIF (Pillow) for lecture slides.
-
-    Parameters
-    ----------
-    path : str or path-like, or a binary file object
-    fps : float
-        Frames per second.
-    dpi : float
-        Resolution (pixels per inch of the figure).
-    hold : int
-        Frames to pause on the final iterate before the loop restarts.
-    Others
-        As for :func:`animation`.
-
-    Returns
-    -------
-    path
-    """
-    from matplotlib.animation import PillowWriter
-    anim = animation(result, arm, max_frames, 1000 / positive(fps, "fps"), hold, projector)
-    if isinstance(path, io.IOBase):  # PillowWriter writes to a file name; go through a temp file
-        import tempfile
-        with tempfile.TemporaryDirectory() as d:
-            name = f"{d}/anim.gif"
-            anim.save(name, writer=PillowWriter(fps=fps), dpi=positive(dpi, "dpi"))
-            with open(name, "rb") as f:
-                path.write(f.read())
-        return path
-    anim.save(path, writer=PillowWriter(fps=fps), dpi=positive(dpi, "dpi"))
-    return path

@@ -1,0 +1,565 @@
+r"""The convergence lab's figures: the solution family, basins, step-size sweeps, orders.
+
+The numbers come from :mod:`planar_arm.convergence`; here they are drawn, in the same
+style as every other figure (:mod:`~planar_arm.plotting.theme`). The figures a widget
+changes return their artists in a small object whose ``update`` / ``show`` change them in
+place (:class:`FamilyPlot`, :class:`BasinPlot`). Angles are degrees on every axis.
+"""
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib import ticker
+from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from .. import closed_form, ik
+from .._validate import choice
+from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
+                           convergence_order, family_degrees)
+from ..transforms import wrap_angle
+from .export import run_title, runs_with_history
+from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, METHOD_COLOURS, ORANGE, PURPLE, SKY,
+                    VERMILLION, YELLOW, new_figure, style, style_axes)
+
+__all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
+           "plot_order"]
+
+#: Width and height in inches of a lab figure (before projector mode's scale).
+LAB_SIZE = (9.0, 5.2)
+#: A basin map's colour per label (:data:`planar_arm.convergence.LABELS`).
+LABEL_COLOURS = (BLUE, ORANGE, VERMILLION, BLACK, GREY, YELLOW, PURPLE)
+#: How a step-size sweep shades each kind of failure, and its legend entry.
+KIND_SHADES = {"slow": ("#BDBDBD", "too slow for the cap"), "unstable": (VERMILLION, "wanders or diverges"),
+               "stuck": (PURPLE, "stuck (limit, stall)")}
+RUN_PALETTE = (BLACK, "#009E73", BLUE, PURPLE, ORANGE)
+
+
+def lab_figure(fig, projector=None):
+    """`fig` cleared for a new drawing with constrained layout, or a new offscreen lab figure."""
+    if fig is None:
+        fig = new_figure(LAB_SIZE, projector, offscreen=True)
+    elif not isinstance(fig, mpl.figure.Figure):
+        raise ValueError(f"fig must be a matplotlib.figure.Figure or None, got {fig!r}")
+    fig.clear()
+    fig.set_layout_engine("constrained")
+    return fig
+
+
+def title(fig, text, projector=None):
+    """The figure's title in the style's size; returns the Text."""
+    return fig.suptitle(text, fontsize=1.15 * style(projector).font)
+
+
+def legend(fig, handles, loc, projector=None, **kwargs):
+    """A figure legend outside the axes, in the style's size."""
+    return fig.legend(handles=handles, loc=f"outside {loc}", frameon=False,
+                      fontsize=0.85 * style(projector).font, **kwargs)
+
+
+def run_colours(results):
+    """One colour per result: by method (Newton black, gradient descent green), else the palette."""
+    colours = [METHOD_COLOURS.get(r.method, PURPLE) for r in results]
+    if len(set(colours)) < len(colours):
+        colours = [RUN_PALETTE[j % len(RUN_PALETTE)] for j in range(len(results))]
+    return colours
+
+
+def seam_path(x, y_deg):
+    """A path (x, angle) drawn on the angle's cylinder: y wrapped to (−180°, 180°], split at the seam.
+
+    Each step goes the short way round (at most 180°), the view of the joint space as a torus.
+    NaN entries break the path.
+
+    Examples
+    --------
+    >>> x, y = seam_path([0, 1], [170, -170])          # a 20° step across ±180°
+    >>> y
+    array([ 170.,  180.,   nan, -180., -170.])
+    """
+    xs, ys, prev = [], [], None
+    for xi, yi in zip(np.asarray(x, float), np.asarray(y_deg, float)):
+        if not (np.isfinite(xi) and np.isfinite(yi)):
+            if prev is not None:
+                xs.append(np.nan)
+                ys.append(np.nan)
+            prev = None
+            continue
+        yw = 180.0 - (180.0 - yi) % 360.0
+        if prev is not None:
+            px, py = prev
+            d = 180.0 - (180.0 - (yw - py)) % 360.0          # the short way, in (−180, 180]
+            if not -180.0 < py + d <= 180.0:
+                edge = 180.0 if d > 0 else -180.0
+                xc = px + (edge - py) / d * (xi - px)
+                xs += [xc, np.nan, xc]
+                ys += [edge, np.nan, edge - 360.0 * np.sign(d)]
+        xs.append(xi)
+        ys.append(yw)
+        prev = (xi, yw)
+    return np.array(xs), np.array(ys)
+
+
+# ---- the solution family ---------------------------------------------------------------
+def family_title(t):
+    return f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space"
+
+
+class FamilyPlot:
+    """The solution family in joint space with iterate paths: see :func:`plot_family`.
+
+    :meth:`update` takes new runs and/or a new target, :meth:`show` marks iterate k; both
+    change the artists in place.
+
+    Attributes
+    ----------
+    fig : Figure
+    axes : tuple of Axes
+        (α2 against l2, α1 against l2).
+    target : ndarray, shape (2,)
+    branches : list of list of Line2D
+        ``branches[i][b]``: branch b's curve on axes i.
+    paths, starts, ends, markers : list of list of Line2D
+        ``paths[j][i]``: result j's iterate path on axes i; ``starts``/``ends`` its first/last
+        iterate; ``markers`` its iterate k (empty until :meth:`show`).
+    title : Text
+        The figure's title, which names the target.
+    label : Text
+        "k = …" at the top right, above the axes (empty until :meth:`show`).
+    legend : Legend
+    results : list of IKResult
+    k : int or None
+        The iteration :meth:`show` marks.
+    """
+
+    def __init__(self, fig, target, results, l2=None, projector=None):
+        s = style(projector)
+        self.fig, self.target, self.l2, self.k, self.results, self.legend = fig, target, l2, None, [], None
+        self.axes = tuple(style_axes(ax, projector) for ax in fig.subplots(1, 2, sharex=True))
+        self.branches = [self.draw_axes(ax, name, s) for ax, name in zip(self.axes, ("α2", "α1"))]
+        self.paths, self.starts, self.ends, self.markers = [], [], [], []
+        for j, colour in enumerate(run_colours(results)):
+            kw = dict(ls="none", mec="white", color=colour)
+            self.paths.append([ax.plot([], [], color=colour, ls=("-", "--", "-.", ":")[j % 4], marker="o",
+                                       ms=0.33 * s.marker, lw=0.4 * s.line)[0] for ax in self.axes])
+            self.starts.append([ax.plot([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white",
+                                        mec=colour, mew=0.5 * s.line)[0] for ax in self.axes])
+            self.ends.append([ax.plot([], [], marker="*", ms=1.5 * s.marker, mew=0.2 * s.line, **kw)[0]
+                              for ax in self.axes])
+            self.markers.append([ax.plot([], [], marker="o", ms=1.25 * s.marker, mew=0.4 * s.line,
+                                         zorder=5, **kw)[0] for ax in self.axes])
+        self.title = title(fig, family_title(target), projector)
+        self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
+        self.update(target=target)
+        if results:
+            self.update(results)
+        self.legend = legend(fig, self.legend_handles(s), "lower center", projector,
+                             ncols=4 if fig.get_figwidth() >= 11 else 3)
+
+    def draw_axes(self, ax, name, s):
+        """The two branch curves (empty) on `ax`, its labels, limits and l2's limits; the curves."""
+        lines = [ax.plot([], [], color=BRANCH_COLOURS[b], lw=1.35 * s.line, alpha=0.45, solid_capstyle="round",
+                         label=f"solutions, branch {BRANCHES[b]}")[0] for b in range(2)]
+        lo, hi = closed_form.L2_LIMITS
+        ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
+               xlim=(lo - 0.3, hi + 0.3), yticks=np.arange(-180, 181, 45))
+        ax.set_title(f"{name} against l2", fontsize=1.05 * s.font)
+        ax.grid(True, alpha=0.3)
+        for edge in (lo, hi):
+            ax.axvline(edge, color=GREY, ls=":", lw=0.3 * s.line)
+        return lines
+
+    def legend_handles(self, s):
+        return self.branches[0] + [p[0] for p in self.paths] + [
+            Line2D([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white", mec="0.3",
+                   mew=0.5 * s.line, label="start"),
+            Line2D([], [], ls="none", marker="*", ms=1.5 * s.marker, color="0.3", label="landing point"),
+            Line2D([], [], color=GREY, ls=":", lw=0.3 * s.line, label="l2 limits")]
+
+    def check(self, results, t):
+        """`results` as a list, each solving t, as many as drawn; raises ValueError otherwise."""
+        results = runs_with_history(results, "results")
+        for r in results:
+            if r.target.shape != (2,) or not np.allclose(r.target, t):
+                raise ValueError(f"results must solve the plotted target {t.tolist()}, "
+                                 f"got a run to {r.target.tolist()}")
+        if len(results) != len(self.paths):
+            raise ValueError(f"results must hold {len(self.paths)} results (as at creation), got {len(results)}")
+        return results
+
+    def update(self, results=None, target=None):
+        """Redraw in place: new iterate paths (as many results as at creation) and/or a new target.
+
+        Parameters
+        ----------
+        results : IKResult or sequence of IKResult, optional
+        target : array_like, shape (2,), optional
+        """
+        t = self.target if target is None else as_position(target)
+        results = None if results is None else self.check(results, t)   # check all, then change
+        if target is not None:
+            self.target = t
+            fam = family_degrees(t, self.l2)
+            for lines, angles in zip(self.branches, (fam.a2, fam.a1)):
+                for b in range(2):
+                    lines[b].set_data(*seam_path(fam.l2, angles[b]))
+            self.title.set_text(family_title(t))
+        if results is not None:
+            self.results = results
+            for j, r in enumerate(results):
+                qd = np.degrees(wrap_angle(r.qs[:, :2]))
+                for i, col in enumerate((1, 0)):
+                    self.paths[j][i].set_data(*seam_path(r.qs[:, 2], qd[:, col]))
+                    self.paths[j][i].set_label(run_title(r))
+                    self.starts[j][i].set_data(r.qs[:1, 2], qd[:1, col])
+                    self.ends[j][i].set_data(r.qs[-1:, 2], qd[-1:, col])
+                if self.legend is not None:
+                    self.legend.texts[2 + j].set_text(run_title(r))
+            if self.k is not None:
+                self.show(self.k)
+        return self
+
+    def set_results(self, results):
+        """New runs, to their own target (:meth:`update` with both); returns self."""
+        return self.update(results, target=runs_with_history(results, "results")[0].target)
+
+    def show(self, k):
+        """Mark iterate k on every path (clipped to each run's length); returns self."""
+        self.k = int(k)
+        for r, markers in zip(self.results, self.markers):
+            j = int(np.clip(self.k, 0, r.nit))
+            qd = np.degrees(wrap_angle(r.qs[j, :2]))
+            for marker, col in zip(markers, (1, 0)):
+                marker.set_data([r.qs[j, 2]], [qd[col]])
+        done = [f"{ik.METHOD_NAMES.get(r.method, r.method)} done at {r.nit}"
+                for r in self.results if r.nit < self.k]
+        self.label.set_text(f"k = {self.k}" + (f" ({', '.join(done)})" if done else ""))
+        return self
+
+
+def plot_family(target, results=None, fig=None, l2=None, projector=None):
+    r"""The solution family in joint space, α2 and α1 against l2, with iterate paths on top.
+
+    Newton's minimum-norm steps and gradient descent's steps land on different points of the
+    same curves. Paths are drawn on the angle's cylinder: each step goes the short way round
+    and crosses the ±180° seam where it must.
+
+    Parameters
+    ----------
+    target : array_like, shape (2,)
+    results : IKResult or sequence of IKResult, optional
+        Single-start runs (with history) for the same target, e.g. Newton and gradient descent.
+    fig : Figure, optional
+        Drawn into (cleared first); default a new figure of :data:`LAB_SIZE`.
+    l2 : array_like, shape (k,), optional
+        Where to sample the family; default 201 points over [5, 10].
+    projector : bool, optional
+
+    Returns
+    -------
+    FamilyPlot
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, deg, ik
+    >>> r = ik.gradient_descent(PS05_ARM, [5, 10], deg(90, 0, 8))
+    >>> p = plot_family([5, 10], [r])
+    >>> p.ends[0][0].get_ydata().round(1)          # α2 where gradient descent landed
+    array([-100.9])
+    """
+    t = as_position(target)
+    results = [] if results is None else runs_with_history(results, "results")
+    return FamilyPlot(lab_figure(fig, projector), t, results, l2, projector)
+
+
+# ---- basins of attraction ----------------------------------------------------------------
+def basin_values(m, by):
+    """What a basin panel colours: the label, iterations (masked where not converged) or failures."""
+    if by == "nit":
+        return np.ma.masked_where(~m.result.success, np.maximum(m.nit, 1))
+    if by == "failure":
+        return np.where(m.label < 2, -1, m.label)
+    return m.label
+
+
+def basin_colours(by, maps):
+    """(cmap, norm) of a basin view."""
+    if by == "nit":
+        return mpl.colormaps["viridis"].with_extremes(bad=VERMILLION), LogNorm(1, nit_top(maps))
+    if by == "failure":                  # values: −1 converged, 2… failures (0 and 1 never occur)
+        cmap = ListedColormap([LIGHT] * 3 + list(LABEL_COLOURS[2:]))
+        return cmap, BoundaryNorm(np.arange(-1.5, len(LABELS)), cmap.N)
+    return ListedColormap(LABEL_COLOURS), BoundaryNorm(np.arange(-0.5, len(LABELS)), len(LABEL_COLOURS))
+
+
+def solutions_at(m):
+    fam = family_degrees(m.target, [m.l2])
+    return fam.a1[:, 0], fam.a2[:, 0]
+
+
+def nit_top(maps):
+    return max(max(int(m.result.nit.max()) for m in maps), 10)
+
+
+def basin_title(m):
+    return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
+
+
+def many(items, kind, name):
+    """One `kind` or a non-empty sequence of them, as a list."""
+    items = [items] if isinstance(items, kind) else list(items)
+    if not items or not all(isinstance(i, kind) for i in items):
+        raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, got {items!r}")
+    return items
+
+
+class BasinPlot:
+    """Basin maps side by side, one panel each: see :func:`plot_basins`; :meth:`update` swaps maps.
+
+    Attributes
+    ----------
+    fig : Figure
+    axes : list of Axes
+    images : list of AxesImage
+        One per map; ``images[i].set_data`` takes an (n, n) array.
+    solutions : list of Line2D
+        The exact solutions at the maps' l2 (stars).
+    by : str
+    legend : Legend
+    """
+
+    def __init__(self, fig, maps, by, every_label, projector=None):
+        s = style(projector)
+        self.fig, self.by = fig, by
+        fig.get_layout_engine().set(wspace=0.06)       # keep "180" and "−180" of neighbours apart
+        self.axes = [style_axes(ax, projector)
+                     for ax in np.atleast_1d(fig.subplots(1, len(maps), sharex=True, sharey=True))]
+        h = 360.0 / maps[0].a1.size
+        extent = (-180 - h / 2, 180 - h / 2, -180 - h / 2, 180 - h / 2)    # each cell centred on its start
+        cmap, norm = basin_colours(by, maps)
+        self.images, self.solutions = [], []
+        for ax, m in zip(self.axes, maps):
+            self.images.append(ax.imshow(basin_values(m, by), origin="lower", extent=extent, cmap=cmap,
+                                         norm=norm, interpolation="nearest", aspect="auto"))
+            self.solutions.append(ax.plot(*solutions_at(m), ls="none", marker="*", ms=1.65 * s.marker,
+                                          color="white", mec="black", mew=0.4 * s.line)[0])
+            ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
+                   yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:])
+            ax.title.set_text(basin_title(m))
+            ax.set_box_aspect(1)           # square, as the ranges are equal (better with a colorbar)
+        self.axes[0].set_ylabel("start α2 (degrees)")
+        handles = self.legend_handles(maps, every_label, s)
+        if len(maps) == 1:      # a square panel leaves room at the side: the legend goes there
+            self.legend = legend(fig, handles, "left center", projector)
+        else:
+            self.legend = legend(fig, handles, "lower center", projector, ncols=min(len(handles), 4))
+        title(fig, "Basins of attraction: where each start (α1, α2) ends, target "
+              f"({maps[0].target[0]:g}, {maps[0].target[1]:g})", projector)
+
+    def legend_handles(self, maps, every_label, s):
+        """The legend's entries; with the iteration view, also its colour bar."""
+        star = Line2D([], [], ls="none", marker="*", ms=1.65 * s.marker, color="white", mec="black",
+                      mew=0.4 * s.line, label=f"exact solutions at l2 = {maps[0].l2:g}")
+        if self.by == "nit":
+            bar = self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02)
+            bar.set_label("iterations to converge", fontsize=s.font)
+            bar.ax.tick_params(labelsize=0.85 * s.font)
+            return [Patch(facecolor=VERMILLION, edgecolor="0.3", label="did not converge"), star]
+        present = set(np.unique(np.concatenate([m.label.ravel() for m in maps])))
+        shown = [i for i in range(len(LABELS)) if i in present or i < 2 or every_label]
+        handles = []
+        if self.by == "failure":
+            handles = [Patch(facecolor=LIGHT, edgecolor="0.3", label="converged")]
+            shown = [i for i in shown if i >= 2]
+        return handles + [Patch(facecolor=LABEL_COLOURS[i], edgecolor="0.3", label=LABELS[i])
+                          for i in shown] + [star]
+
+    def update(self, maps):
+        """Show new maps (same count and grid size as at creation) in place; returns self."""
+        maps = many(maps, BasinMap, "maps")
+        if len(maps) != len(self.images):
+            raise ValueError(f"maps must hold {len(self.images)} maps (as at creation), got {len(maps)}")
+        for ax, im, sol, m in zip(self.axes, self.images, self.solutions, maps):
+            im.set_data(basin_values(m, self.by))
+            sol.set_data(*solutions_at(m))
+            ax.title.set_text(basin_title(m))
+        if self.by == "nit":                 # the colour scale follows the new maps (and its colour bar)
+            for im in self.images:
+                im.norm.vmax = nit_top(maps)
+        return self
+
+
+def plot_basins(maps, by="branch", fig=None, legend="present", projector=None):
+    r"""Colour each start of basin maps by the branch it reached, its iteration count, or its failure.
+
+    Parameters
+    ----------
+    maps : BasinMap or sequence of BasinMap
+        One panel each, side by side (e.g. Newton and gradient descent).
+    by : {"branch", "nit", "failure"}
+        "branch": the branch reached, failures in their own colours; "nit": iterations to
+        converge (log colour scale), non-converged starts in vermillion; "failure": converged
+        starts light grey, failures coloured by kind.
+    fig : Figure, optional
+    legend : {"present", "all"}
+        Name the labels that occur in `maps`, or every label (for a plot whose maps
+        :meth:`BasinPlot.update` will change).
+    projector : bool, optional
+
+    Returns
+    -------
+    BasinPlot
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, convergence
+    >>> p = plot_basins(convergence.basin_map(PS05_ARM, [5, 10], n=10), by="nit")
+    >>> p.images[0].get_array().shape
+    (10, 10)
+    """
+    maps = many(maps, BasinMap, "maps")
+    choice(by, "by", BASIN_VIEWS)
+    choice(legend, "legend", ("present", "all"))
+    return BasinPlot(lab_figure(fig, projector), maps, by, legend == "all", projector)
+
+
+# ---- step-size sweep ---------------------------------------------------------------------
+def draw_sweep(ax, sweep, s):
+    """One sweep on `ax`: failures shaded, converged runs by branch, the bounds; the kinds shaded."""
+    a = sweep.alphas
+    edges = np.sqrt(a[:-1] * a[1:])                 # each α's cell: between geometric midpoints
+    lo_edges, hi_edges = np.concatenate([[a[0] / 1.1], edges]), np.concatenate([edges, [a[-1] * 1.1]])
+    for kind, (colour, _) in KIND_SHADES.items():
+        for i in np.nonzero(sweep.kind == kind)[0]:
+            ax.axvspan(lo_edges[i], hi_edges[i], color=colour, alpha=0.35, lw=0)
+    cap, conv = max(r.nit for r in sweep.results), sweep.converged
+    for b in range(2):
+        sel = sweep.branch == b
+        ax.plot(a[sel], sweep.nit[sel], ls="none", marker="o", ms=0.67 * s.marker, color=BRANCH_COLOURS[b])
+    ax.plot(a[conv], sweep.nit[conv], color="0.4", lw=0.25 * s.line, zorder=1)
+    ax.plot(a[~conv], np.full((~conv).sum(), cap), ls="none", marker="x", ms=0.75 * s.marker,
+            mew=0.5 * s.line, color="0.2")
+    if sweep.method == "gradient":
+        ax.axvline(sweep.bound_start, color="black", ls="--", lw=0.4 * s.line)
+        ax.axvline(sweep.bound_solution, color="black", ls="-.", lw=0.4 * s.line)
+    else:
+        ax.axvline(2.0, color="black", ls=(0, (1, 1)), lw=0.5 * s.line)
+    ax.set(xscale="log", yscale="log", xlim=(lo_edges[0], hi_edges[-1]), xlabel="step size α",
+           title=ik.METHOD_NAMES[sweep.method])
+    ax.set_ylim(top=cap * 1.6)
+    ax.grid(True, alpha=0.3)
+    return set(sweep.kind) & set(KIND_SHADES)
+
+
+def sweep_handles(sweeps, shaded, s):
+    handles = [Line2D([], [], ls="none", marker="o", ms=0.67 * s.marker, color=BRANCH_COLOURS[b],
+                      label=f"converged to {BRANCHES[b]}") for b in range(2)]
+    handles.append(Line2D([], [], ls="none", marker="x", ms=0.75 * s.marker, mew=0.5 * s.line, color="0.2",
+                          label="not converged"))
+    handles += [Patch(color=KIND_SHADES[k][0], alpha=0.35, label=KIND_SHADES[k][1])
+                for k in KIND_SHADES if k in shaded]
+    if any(sw.method == "gradient" for sw in sweeps):
+        handles += [Line2D([], [], color="black", ls="--", lw=0.4 * s.line, label="bound 2/σ_max², start"),
+                    Line2D([], [], color="black", ls="-.", lw=0.4 * s.line, label="bound 2/σ_max², solution")]
+    if any(sw.method == "newton" for sw in sweeps):
+        handles.append(Line2D([], [], color="black", ls=(0, (1, 1)), lw=0.5 * s.line,
+                              label="Newton's bound α = 2"))
+    return handles
+
+
+def plot_sweep(sweeps, fig=None, projector=None):
+    r"""Iterations to converge against α (log axes), one panel per sweep, failures shaded.
+
+    Converged runs are dots coloured by the branch they reached; α where the run did not
+    converge is shaded (grey: too slow for the cap, vermillion: unstable). Vertical lines mark
+    the local bound at the start and at the solution.
+
+    Parameters
+    ----------
+    sweeps : StepSweep or sequence of StepSweep
+    fig : Figure, optional
+    projector : bool, optional
+
+    Returns
+    -------
+    fig : Figure
+    axes : list of Axes
+
+    Examples
+    --------
+    >>> from planar_arm import PS05_ARM, convergence, sheet
+    >>> s = convergence.step_sweep(PS05_ARM, [5, 10], sheet.q0(), alphas=[0.001, 0.01, 0.05])
+    >>> fig, axes = plot_sweep(s)
+    >>> axes[0].get_xscale()
+    'log'
+    """
+    sweeps, s = many(sweeps, StepSweep, "sweeps"), style(projector)
+    fig = lab_figure(fig, projector)
+    axes = list(np.atleast_1d(fig.subplots(1, len(sweeps), sharey=True)))
+    shaded = set()
+    for ax, sweep in zip(axes, sweeps):
+        shaded |= draw_sweep(ax, sweep, s)
+        style_axes(ax, projector)
+    axes[0].set_ylabel("iterations to converge")
+    legend(fig, sweep_handles(sweeps, shaded, s), "lower center", projector, ncols=4)
+    title(fig, "Iterations to converge against the step size α", projector)
+    return fig, axes
+
+
+# ---- convergence order -------------------------------------------------------------------
+def order_label(r, lo, hi):
+    """A run's legend entry: its name and its measured order (and rate, when linear)."""
+    try:
+        o = convergence_order(r, lo, hi)
+        text = f"order {o.order:.2f}" + (f", rate {o.rate:.3f}" if o.order < 1.5 else "")
+    except ValueError:
+        text = "too few points in the window"
+    return f"{run_title(r)}: {text}"
+
+
+def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
+    r"""log‖e_{k+1}‖ against log‖e_k‖ for each run, with reference slopes 1 and 2.
+
+    The fitted window [lo, hi] is shaded; each run's legend entry gives its measured order
+    and rate (see :func:`planar_arm.convergence.convergence_order`).
+
+    Parameters
+    ----------
+    results : IKResult or sequence of IKResult
+    fig : Figure, optional
+    lo, hi : float
+    projector : bool, optional
+
+    Returns
+    -------
+    fig : Figure
+    ax : Axes
+    lines : list of Line2D
+        One per result.
+    """
+    results, s = runs_with_history(results, "results"), style(projector)
+    fig = lab_figure(fig, projector)
+    ax, ax_legend = fig.subplots(1, 2, width_ratios=[1, 0.8])
+    ax_legend.axis("off")
+    floor, decades = 1e-16, 10.0 ** np.arange(-15, 3, 3)
+    ref = np.geomspace(floor, 1e2, 50)
+    ax.plot(ref, ref, color="0.55", ls="--", lw=0.35 * s.line, label="slope 1 (linear)")
+    ax.plot(ref, ref**2, color="0.55", ls=":", lw=0.4 * s.line, label="slope 2 (quadratic)")
+    ax.axvspan(lo, hi, color=SKY, alpha=0.15, lw=0, label="fitted window")
+    lines = []
+    for j, (r, colour) in enumerate(zip(results, run_colours(results))):
+        e = np.maximum(r.errors, floor)
+        lines.append(ax.plot(e[:-1], e[1:], marker="osD^v"[j % 5], ms=0.5 * s.marker, lw=0.3 * s.line,
+                             color=colour, label=order_label(r, lo, hi))[0])
+    ax.set(xscale="log", yscale="log", xlim=(floor, 1e2), ylim=(floor, 1e2),
+           xlabel=r"$\Vert e_k \Vert$ (length units)", ylabel=r"$\Vert e_{k+1} \Vert$ (length units)")
+    ax.set_box_aspect(1)                  # equal decades on both axes: slopes look like slopes
+    ax.grid(True, alpha=0.3)
+    style_axes(ax, projector)
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(ticker.FixedLocator(decades))
+    title(fig, r"Convergence order: the slope of $\log\Vert e_{k+1}\Vert$ against $\log\Vert e_k\Vert$",
+          projector)
+    ax_legend.legend(handles=ax.get_legend_handles_labels()[0], loc="center left", frameon=False,
+                     fontsize=0.85 * s.font)
+    return fig, ax, lines

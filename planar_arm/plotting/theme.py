@@ -1,0 +1,271 @@
+"""One look for every figure: sizes (plain or projector), one palette, figures that redraw fast.
+
+* :class:`Style` holds the sizes for one viewing situation, :data:`PLAIN` for a laptop,
+  :data:`PROJECTOR` for the back row of a lecture hall; :func:`set_projector` picks one for
+  everything made afterwards, :func:`style` says which is in force.
+* The palette is Okabe and Ito's, distinguishable with the common colour-vision
+  deficiencies; the constants below name what each colour draws.
+* :func:`new_figure` makes a figure that pyplot does not manage (an ipympl canvas under
+  ``%matplotlib widget``); :func:`finish` lays it out once and caches its unchanging parts
+  (:class:`StaticBackground`), so that a slider event redraws only what moves.
+"""
+
+import contextlib
+from dataclasses import dataclass
+
+import matplotlib
+import numpy as np
+from matplotlib import artist as martist
+from matplotlib import ticker
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .._validate import positive
+
+__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
+           "StaticBackground", "finish", "style_axes"]
+
+
+@dataclass(frozen=True)
+class Style:
+    """Sizes for one viewing situation.
+
+    Attributes
+    ----------
+    font : float
+        Font size in points (ticks are 0.85 of it, titles 1.05).
+    line : float
+        Line width of the arm's links in points; other lines are fractions of it.
+    marker : float
+        Marker size of joints and targets in points.
+    scale : float
+        Factor on every figure size.
+    widget_font : str
+        CSS font size of the widget controls.
+    widget_width : str
+        CSS width of a slider.
+    """
+
+    font: float
+    line: float
+    marker: float
+    scale: float
+    widget_font: str
+    widget_width: str
+
+
+#: Sizes for a laptop screen.
+PLAIN = Style(font=10, line=3.5, marker=8, scale=1.0, widget_font="13px", widget_width="300px")
+#: Sizes for the back row of a lecture hall.
+PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="22px", widget_width="520px")
+
+SETTINGS = {"projector": False}
+
+
+def set_projector(on=True):
+    """Switch projector mode on (or off) for every figure and widget made afterwards.
+
+    Examples
+    --------
+    >>> set_projector(True); style().font
+    17
+    >>> set_projector(False); style().font
+    10
+    """
+    if not isinstance(on, (bool, np.bool_)):
+        raise ValueError(f"on must be True or False, got {on!r}")
+    SETTINGS["projector"] = bool(on)
+
+
+def style(projector=None):
+    """The :class:`Style` in force: ``projector`` True/False, or None for the module setting."""
+    if projector is None:
+        projector = SETTINGS["projector"]
+    return PROJECTOR if projector else PLAIN
+
+
+# ---- the palette: Okabe–Ito, and the neutrals ------------------------------------------
+BLUE, ORANGE, GREEN, VERMILLION = "#0072B2", "#E69F00", "#009E73", "#D55E00"
+PURPLE, SKY, YELLOW, BLACK, GREY = "#CC79A7", "#56B4E9", "#F0E442", "#000000", "#8C8C8C"
+# What they draw.
+LINK, CYLINDER, ROD, TRAVEL = "#2b3a55", "#6b7f9e", ORANGE, "#f5d9a0"
+JOINT_FACE, GRIPPER, TARGET, GHOST = "white", VERMILLION, GREEN, "#7f8c8d"
+FRAME_X, FRAME_Y = VERMILLION, GREEN
+GRID, LIGHT = "#dddddd", "#E6E6E6"
+#: One colour per run of an IK figure, and per arrow (joint) of the Jacobian.
+CURVES = (BLUE, VERMILLION, PURPLE, GREEN)
+ARROWS = (BLUE, ORANGE, GREEN, GREY)
+#: The two branches of the solution family, and each run's colour by its method.
+BRANCH_COLOURS = (BLUE, ORANGE)
+METHOD_COLOURS = {"newton": BLACK, "gradient": GREEN}
+
+
+def is_ipympl():
+    """Whether matplotlib's backend is ipympl (``%matplotlib widget``)."""
+    backend = matplotlib.get_backend().lower()
+    return "ipympl" in backend or backend == "widget"
+
+
+def new_figure(figsize=(6, 6), projector=None, offscreen=False):
+    """A figure that is not managed by pyplot (so a notebook never shows it twice).
+
+    Under ipympl (``%matplotlib widget``) its canvas is an ipympl Canvas widget, ready to
+    be put into a widget layout; otherwise, or when `offscreen`, an Agg canvas.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Width and height in inches, before the style's scale.
+    projector : bool, optional
+        Projector mode; default the module setting.
+    offscreen : bool, default False
+        An Agg canvas even under ipympl: for frames drawn to a file or to HTML, which an
+        ipympl canvas would also send to the browser one by one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = style(projector)
+    w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
+    fig = Figure(figsize=(w * s.scale, h * s.scale), dpi=100)
+    if is_ipympl() and not offscreen:
+        try:
+            from ipympl.backend_nbagg import Canvas, FigureManager
+            FigureManager(Canvas(fig), 0)
+            return fig
+        except Exception:  # pragma: no cover - ipympl missing or changed: a still image instead
+            pass
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def freeze_layout(fig):
+    """Lay the figure out once (constrained layout), then keep the positions fixed.
+
+    Constrained layout costs more than the rest of a redraw, so it runs only here.
+    """
+    fig.set_layout_engine("constrained")
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+
+
+class StaticBackground(martist.Artist):
+    """Draws a figure's unchanging parts once, then pastes them from a saved raster.
+
+    The axes' backgrounds, axis lines, ticks, tick labels, titles and the artists in
+    `extra` are hidden from the normal draw and drawn by this artist, which sits below
+    everything else. On an Agg canvas (Agg, ipympl) it keeps the pixels and reuses them
+    while the renderer, the figure's size, resolution and every axes' limits and position
+    stay the same; any change (zoom, pan, a HiDPI screen, new limits, a ``savefig``)
+    redraws them. A full ``fig.canvas.draw()`` then costs only the changing artists, which
+    is what keeps a slider event within a frame; the picture is the same as without it.
+
+    Parameters
+    ----------
+    fig : Figure
+        Already laid out (see :func:`freeze_layout`).
+    extra : iterable of Artist
+        Further artists that never change (a workspace disc, a legend).
+
+    Attributes
+    ----------
+    panels : list of Axes
+        The axes whose parts are cached.
+    parts : list of Artist
+        What this artist draws, in order.
+    """
+
+    def __init__(self, fig, extra=()):
+        super().__init__()
+        self.set_zorder(-1e9)
+        self.panels = list(fig.axes)
+        extra = list(extra)
+        self.parts = []
+        for ax in self.panels + [None]:  # each axes' parts in its own draw order, then the rest
+            parts = [a for a in extra if a.axes is ax]
+            if ax is not None:
+                parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
+            patch = getattr(ax, "patch", None)
+            self.parts += sorted(parts, key=lambda a: (a is not patch, a.get_zorder()))
+        for a in self.parts:
+            a.set_visible(False)
+        self.key = self.pixels = None
+        fig.add_artist(self)
+
+    def state(self, renderer):
+        """What the cached pixels depend on: the renderer, sizes, and every axes' limits and place."""
+        for ax in self.panels:
+            ax.apply_aspect()
+        return (id(renderer), renderer.get_canvas_width_height(), self.figure.dpi,
+                tuple(tuple(ax.viewLim.bounds) + tuple(ax.get_position().bounds) + (ax.get_title(),)
+                      for ax in self.panels))
+
+    def draw(self, renderer):
+        if not self.get_visible():
+            return
+        key = self.state(renderer)
+        if key == self.key and hasattr(renderer, "restore_region"):
+            renderer.restore_region(self.pixels)
+            return
+        for a in self.parts:
+            a.set_visible(True)
+            a.draw(renderer)
+            a.set_visible(False)
+        if hasattr(renderer, "copy_from_bbox"):
+            self.key, self.pixels = key, renderer.copy_from_bbox(self.figure.bbox)
+
+
+    @contextlib.contextmanager
+    def paused(self):
+        """Within the block the cached parts draw as ordinary artists (a ``savefig`` at another
+        size, a layout that must see them) and this artist draws nothing."""
+        for a in self.parts:
+            a.set_visible(True)
+        self.set_visible(False)
+        try:
+            yield self
+        finally:
+            for a in self.parts:
+                a.set_visible(False)
+            self.set_visible(True)
+            self.key = None
+
+    @classmethod
+    def paused_in(cls, fig):
+        """A context in which every StaticBackground of `fig` is :meth:`paused`."""
+        stack = contextlib.ExitStack()
+        for bg in [a for a in fig.artists if isinstance(a, cls)]:
+            stack.enter_context(bg.paused())
+        return stack
+
+
+def finish(fig, extra=()):
+    """Lay `fig` out once and cache its static parts (:class:`StaticBackground`); returns fig."""
+    freeze_layout(fig)
+    StaticBackground(fig, extra)
+    return fig
+
+
+def style_axes(ax, projector=None):
+    """Ticks, spines, labels and title of `ax` in the style's sizes; returns ax.
+
+    A few fixed-count ticks and a title at a fixed height: most of a redraw's cost is tick
+    labels and the title's overlap search, so both are kept small.
+    """
+    s = style(projector)
+    if ax.get_yscale() == "log":
+        ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
+        ax.yaxis.set_major_formatter(ticker.LogFormatterSciNotation())
+    else:
+        ax.yaxis.set_major_locator(ticker.MaxNLocator(5))
+    ax.xaxis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
+    ax.xaxis.set_minor_locator(ticker.NullLocator())
+    ax.yaxis.set_minor_locator(ticker.NullLocator())
+    ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
+    ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    for spine in ax.spines.values():
+        spine.set_linewidth(0.25 * s.line)
+    ax.xaxis.label.set_fontsize(s.font)
+    ax.yaxis.label.set_fontsize(s.font)
+    return ax

@@ -1,0 +1,235 @@
+"""The figures of planar_arm.plotting: the convergence lab's figures, export, GIFs."""
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+from PIL import Image
+
+from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, plotting, sheet
+
+ARM = PS05_ARM
+T = np.array([5.0, 10.0])
+Q0 = deg(90, 0, 8)
+
+
+@pytest.fixture(scope="module")
+def gradient_sweep():
+    return convergence.step_sweep(ARM, T, sheet.q0(), "gradient", alphas=np.geomspace(2e-3, 0.05, 12))
+
+def test_family_plot_draws_the_family_and_updates_paths_in_place():
+    rn = ik.newton(ARM, T, Q0, alpha=0.1)
+    rg = ik.gradient_descent(ARM, T, Q0)
+    plot = plotting.plot_family(T, [rn, rg])
+    fam = convergence.family_degrees(T)
+    x, y = plot.branches[0][1].get_data()                  # α2 curve of branch 1
+    assert_allclose(x, fam.l2)
+    assert_allclose(y, fam.a2[1])
+    for j, r in enumerate((rn, rg)):
+        end = np.array(plot.ends[j][0].get_data()).ravel()
+        assert_allclose(end, [r.q[2], np.degrees(r.q[1])])
+    other = ik.newton(ARM, T, deg(-30, 60, 6))
+    line = plot.paths[0][1]
+    plot.update([other, rg])
+    assert plot.paths[0][1] is line
+    assert_allclose(np.array(plot.ends[0][1].get_data()).ravel(), [other.q[2], np.degrees(other.q[0])])
+    with pytest.raises(ValueError, match="must hold 2 results"):
+        plot.update([other])
+    with pytest.raises(ValueError, match=r"results must solve the plotted target \[5.0, 10.0\]"):
+        plot.update([ik.newton(ARM, [8.0, 3.0], Q0), rg])
+
+
+def test_family_plot_follows_a_new_target():
+    plot = plotting.plot_family(T)
+    t = np.array([-6.0, 9.0])
+    plot.update(target=t)
+    x, y = plot.branches[1][0].get_data()                  # α1 curve of branch 0
+    keep = ~np.isnan(y)
+    fam = closed_form.position_family(t, l2=x[keep])
+    assert_allclose(np.radians(y[keep]), ik.wrap_angle(fam.q[0, :, 0]), atol=1e-9)
+    r = ik.gradient_descent(ARM, t, Q0)
+    with pytest.raises(ValueError, match="must hold 0 results"):
+        plot.update([r])
+
+
+def test_paths_are_split_at_the_seam_of_the_angle():
+    x, y = plotting.lab.seam_path([0, 1], [170, -170])       # a 20° step across ±180°
+    assert np.isnan(y).sum() == 1
+    assert_allclose(y[~np.isnan(y)], [170, 180, -180, -170])
+    assert_allclose(x[~np.isnan(x)], [0, 0.5, 0.5, 1])
+
+
+@pytest.mark.parametrize("by", convergence.BASIN_VIEWS)
+def test_basin_plot_shows_each_view_and_updates_in_place(by):
+    a = convergence.basin_map(ARM, T, n=16)
+    b = convergence.basin_map(ARM, T, n=16, method="gradient")
+    plot = plotting.plot_basins([a, b], by=by)
+    assert len(plot.images) == 2
+    image = plot.images[1]
+    shown = np.ma.filled(image.get_array(), -99)
+    if by == "branch":
+        assert_array_equal(shown, b.label)
+    elif by == "nit":
+        assert_array_equal(shown[b.result.success], b.nit[b.result.success])
+    else:
+        assert np.all(shown[b.label < 2] == -1)
+    c = convergence.basin_map(ARM, T, n=16, method="gradient", alpha=0.003)
+    plot.update([a, c])
+    assert plot.images[1] is image
+    if by == "branch":
+        assert_array_equal(image.get_array(), c.label)
+    with pytest.raises(ValueError, match="by must be one of"):
+        plotting.plot_basins(a, by="colour")
+
+
+def test_sweep_plot_has_log_axes_and_the_bounds(gradient_sweep):
+    fig, axes = plotting.plot_sweep(gradient_sweep)
+    assert axes[0].get_xscale() == "log"
+    verticals = [line.get_xdata()[0] for line in axes[0].get_lines() if len(set(line.get_xdata())) == 1
+                 and len(line.get_xdata()) == 2]
+    assert any(np.isclose(v, gradient_sweep.bound_start) for v in verticals)
+    assert any(np.isclose(v, gradient_sweep.bound_solution) for v in verticals)
+
+
+def test_order_plot_reports_each_measured_order():
+    runs = [ik.newton(ARM, T, Q0, tol=1e-10), ik.gradient_descent(ARM, T, Q0, tol=1e-10)]
+    fig, ax, lines = plotting.plot_order(runs, hi=1.0)
+    assert len(lines) == 2
+    assert "order 1.84" in lines[0].get_label() and "order 1.00" in lines[1].get_label()
+    slopes = [line.get_label() for line in ax.get_lines()[:2]]
+    assert slopes == ["slope 1 (linear)", "slope 2 (quadratic)"]
+
+
+def test_export_writes_a_projector_sized_png_and_leaves_the_figure_alone(tmp_path):
+    plot = plotting.plot_basins(convergence.basin_map(ARM, T, n=12))
+    before = tuple(plot.fig.get_size_inches())
+    path = plotting.export(plot.fig, tmp_path / "slides" / "basins.png")
+    assert path.stat().st_size > 10_000
+    with Image.open(path) as im:
+        assert im.size == (1920, 1080)
+        assert len(im.getcolors(1 << 20)) > 10                   # not a blank canvas
+    assert tuple(plot.fig.get_size_inches()) == before
+    small = plotting.export(plot.fig, tmp_path / "small.png", size=(1280, 720))
+    with Image.open(small) as im:
+        assert im.size == (1280, 720)
+
+
+def test_export_enlarges_small_fonts(tmp_path):
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(4, 3))
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1], lw=0.5)
+    ax.set_title("tiny", fontsize=6)
+    path = plotting.export(fig, tmp_path / "tiny.svg")
+    text = path.read_text()
+    assert text.startswith("<?xml") and "<svg" in text
+    assert ax.title.get_fontsize() == 6                          # the original is unchanged
+
+
+def test_export_validates(tmp_path):
+    fig = plotting.plot_sweep(convergence.step_sweep(ARM, T, Q0, alphas=[0.01]))[0]
+    with pytest.raises(ValueError, match=r"path must end in \.png or \.svg, got '.*\.jpg'"):
+        plotting.export(fig, tmp_path / "a.jpg")
+    with pytest.raises(ValueError, match=r"size\[0\] must be an integer >= 16"):
+        plotting.export(fig, tmp_path / "a.png", size=(0, 10))
+    with pytest.raises(ValueError, match="fig must be a matplotlib.figure.Figure"):
+        plotting.export("figure", tmp_path / "a.png")
+
+
+def test_export_gif_has_one_frame_per_shown_iterate(tmp_path):
+    rn = ik.newton(ARM, T, Q0)
+    rg = ik.gradient_descent(ARM, T, Q0)
+    path = plotting.save_gif([rn, rg], ARM, tmp_path / "iterates.gif", max_frames=6, hold=2, dpi=60,
+                             projector=True)
+    with Image.open(path) as im:
+        assert im.n_frames >= 5                # 6 iterates shown (held frames merge with the last)
+        w, h = im.size
+        assert w > 2 * h > 0                   # three panels side by side
+        im.seek(0)
+        first = np.asarray(im.convert("RGB"))
+        im.seek(im.n_frames - 1)
+        last = np.asarray(im.convert("RGB"))
+    assert np.any(first != last)
+
+
+def test_export_gif_validates(tmp_path):
+    with pytest.raises(ValueError, match=r"path must end in \.gif"):
+        plotting.save_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.png")
+    with pytest.raises(ValueError, match="single-start solve"):
+        plotting.save_gif(ik.solve_batch(ARM, T, Q0[None]), ARM, tmp_path / "a.gif")
+
+
+def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():
+    rn, rg = ik.newton(ARM, T, Q0, alpha=0.1), ik.gradient_descent(ARM, T, Q0)
+    plot = plotting.plot_family(T, [rn, rg])
+    assert all(m.get_xydata().size == 0 for pair in plot.markers for m in pair)   # nothing until show
+    plot.show(30)
+    for r, (m2, m1) in zip((rn, rg), plot.markers):
+        j = min(30, r.nit)
+        assert_allclose(m2.get_xydata()[0], [r.qs[j, 2], np.degrees(ik.wrap_angle(r.qs[j, 1]))])
+        assert_allclose(m1.get_xydata()[0], [r.qs[j, 2], np.degrees(ik.wrap_angle(r.qs[j, 0]))])
+    assert plot.label.get_text() == "k = 30"
+    plot.show(100)
+    assert plot.label.get_text() == "k = 100 (gradient descent done at 42)"
+    t = [-6.0, 9.0]
+    rn1, rg1 = ik.newton(ARM, t, Q0, alpha=1.0), ik.gradient_descent(ARM, t, Q0)
+    plot.update([rn1, rg1], target=t)
+    assert plot.title.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    assert plot.legend.texts[2].get_text() == "Newton, α = 1"
+    assert_allclose(plot.markers[0][0].get_xydata()[0][0], rn1.q[2])   # still at k = 100: the end
+    # A mismatched target changes nothing.
+    with pytest.raises(ValueError, match="results must solve the plotted target"):
+        plot.update([rn, rg], target=[1.0, 2.0])
+    assert_allclose(plot.target, t)
+
+
+def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_label():
+    fast = convergence.basin_map(ARM, T, n=12)
+    slow = convergence.basin_map(ARM, T, n=12, alpha=0.2)
+    plot = plotting.plot_basins(fast, by="nit")
+    plot.update(slow)
+    assert plot.images[0].norm.vmax == slow.nit.max() > fast.nit.max()
+    names = [t.get_text() for t in plotting.plot_basins(fast, legend="all").fig.legends[0].texts]
+    assert names[:-1] == list(convergence.LABELS)
+    present = [t.get_text() for t in plotting.plot_basins(fast).fig.legends[0].texts]
+    assert len(present) < len(names)
+    with pytest.raises(ValueError, match="legend must be one of"):
+        plotting.plot_basins(fast, legend="some")
+
+
+@pytest.mark.filterwarnings("ignore:Passing unrecognized arguments:DeprecationWarning")  # ipympl's toolbar
+def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypatch):
+    # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser
+    # would hear about, frame by frame): export_gif and animation must draw on Agg and make none.
+    import matplotlib
+    # importing ipympl's backend makes it matplotlib's backend: put the old one back afterwards
+    monkeypatch.setitem(matplotlib.rcParams, "backend", matplotlib.rcParams["backend"])
+    from ipympl.backend_nbagg import Canvas
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    made = []
+    init = Canvas.__init__
+
+    def counted(self, *args, **kwargs):
+        made.append(self)
+        init(self, *args, **kwargs)
+
+    monkeypatch.setattr(Canvas, "__init__", counted)
+    monkeypatch.setattr(plotting.theme, "is_ipympl", lambda: True)
+    assert isinstance(plotting.new_figure().canvas, Canvas) and len(made) == 1   # the setting bites
+    made.clear()
+    run = ik.newton(ARM, T, Q0)
+    path = plotting.save_gif(run, ARM, tmp_path / "a.gif", max_frames=3, dpi=40)
+    anim = plotting.animation(run, ARM, max_frames=3)
+    assert "<img" in anim.to_jshtml()
+    assert made == []
+    assert type(anim.ik_figure.figure.canvas) is FigureCanvasAgg
+    with Image.open(path) as im:
+        assert im.n_frames >= 3
+
+
+def test_export_of_a_live_widget_figure_keeps_its_axes(tmp_path):
+    """Widget figures cache their static parts; the exported copy must draw them itself."""
+    from planar_arm import widgets
+    path = plotting.export(widgets.ik_explorer().ik_figure.figure, tmp_path / "w.png", size=(1280, 720))
+    pixels = np.asarray(Image.open(path).convert("L"))
+    assert pixels.shape == (720, 1280)
+    assert (pixels[:, :80] < 160).sum() > 500          # the y tick labels of the arm panel
+
