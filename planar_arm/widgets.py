@@ -229,8 +229,8 @@ class FigureView:
     ----------
     figure : Figure
     mode : {"ipympl", "image", "agg"}
-        ``"ipympl"``: the figure's canvas is an ipympl widget, :meth:`refresh` draws it and
-        sends the picture (many refreshes in a row draw once, the newest state).
+        ``"ipympl"``: the figure's canvas is an ipympl widget, :meth:`refresh` asks it to
+        redraw (the browser asks for the newest state when it can show it).
         ``"image"``: headless or inline; :meth:`refresh` draws on Agg and puts the PNG into
         an :class:`ipywidgets.Image` (never ``display`` into an Output, which leaks into the
         notebook's cell output). ``"agg"``: draws only (benchmarks set this).
@@ -239,7 +239,7 @@ class FigureView:
     """
 
     def __init__(self, fig):
-        self.figure, self.pending = fig, False
+        self.figure, self.timers = fig, []
         if isinstance(fig.canvas, widgets.DOMWidget):
             self.mode, self.widget = "ipympl", fig.canvas
             fig.canvas.header_visible = fig.canvas.footer_visible = False
@@ -253,18 +253,28 @@ class FigureView:
     def refresh(self):
         """Redraw the figure where it is shown."""
         if self.mode == "ipympl":
-            # Draw and send from the kernel rather than draw_idle's round trip through the
-            # browser, which drops a request while a picture is on its way (and so may end
-            # on a stale frame); requests that pile up meanwhile draw once.
-            if not self.pending:
-                self.pending = True
-                later(self.draw)
+            self.figure.canvas.draw_idle()
+            self.settle()
             return
         self.draw()
 
+    def settle(self):
+        """Ask for the picture once more when the events stop (ipympl only).
+
+        The browser asks for a picture of the newest state, one at a time, and ignores a
+        request that comes while a picture is on its way; without a last request the figure
+        could stay a few frames behind the controls when they stop (say when Play ends).
+        """
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:        # no kernel's loop: nothing to wait for
+            return
+        for timer in self.timers:
+            timer.cancel()
+        self.timers = [loop.call_later(delay, self.figure.canvas.draw_idle) for delay in (0.3, 1.0)]
+
     def draw(self):
         """Draw the figure now (and, in "image" mode, put it into the Image widget)."""
-        self.pending = False
         self.figure.canvas.draw()
         if self.mode == "image":
             from PIL import Image

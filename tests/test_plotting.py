@@ -134,7 +134,7 @@ def test_export_validates(tmp_path):
         plotting.export("figure", tmp_path / "a.png")
 
 
-def test_export_gif_has_one_frame_per_shown_iterate(tmp_path):
+def test_save_gif_has_one_frame_per_shown_iterate(tmp_path):
     rn = ik.newton(ARM, T, Q0)
     rg = ik.gradient_descent(ARM, T, Q0)
     path = plotting.save_gif([rn, rg], ARM, tmp_path / "iterates.gif", max_frames=6, hold=2, dpi=60,
@@ -150,7 +150,7 @@ def test_export_gif_has_one_frame_per_shown_iterate(tmp_path):
     assert np.any(first != last)
 
 
-def test_export_gif_validates(tmp_path):
+def test_save_gif_validates(tmp_path):
     with pytest.raises(ValueError, match=r"path must end in \.gif"):
         plotting.save_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.png")
     with pytest.raises(ValueError, match="single-start solve"):
@@ -198,7 +198,7 @@ def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_lab
 @pytest.mark.filterwarnings("ignore:Passing unrecognized arguments:DeprecationWarning")  # ipympl's toolbar
 def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypatch):
     # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser
-    # would hear about, frame by frame): export_gif and animation must draw on Agg and make none.
+    # would hear about, frame by frame): save_gif and animation must draw on Agg and make none.
     import matplotlib
     # importing ipympl's backend makes it matplotlib's backend: put the old one back afterwards
     monkeypatch.setitem(matplotlib.rcParams, "backend", matplotlib.rcParams["backend"])

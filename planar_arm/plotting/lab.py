@@ -148,7 +148,7 @@ class FamilyPlot:
                               for ax in self.axes])
             self.markers.append([ax.plot([], [], marker="o", ms=1.25 * s.marker, mew=0.4 * s.line,
                                          zorder=5, **kw)[0] for ax in self.axes])
-        self.title = title(fig, family_title(target), projector)
+        self.title = fig.suptitle(family_title(target), x=0.01, ha="left", fontsize=1.15 * s.font)
         self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
         self.update(target=target)
         if results:
@@ -162,7 +162,7 @@ class FamilyPlot:
                          label=f"solutions, branch {BRANCHES[b]}")[0] for b in range(2)]
         lo, hi = closed_form.L2_LIMITS
         ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
-               xlim=(lo - 0.3, hi + 0.3), yticks=np.arange(-180, 181, 45))
+               xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1), yticks=np.arange(-180, 181, 45))
         ax.set_title(f"{name} against l2", fontsize=1.05 * s.font)
         ax.grid(True, alpha=0.3)
         for edge in (lo, hi):
@@ -549,7 +549,7 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
     lines = []
     for j, (r, colour) in enumerate(zip(results, run_colours(results))):
         e = np.maximum(r.errors, floor)
-        lines.append(ax.plot(e[:-1], e[1:], marker="osD^v"[j % 5], ms=0.5 * s.marker, lw=0.3 * s.line,
+        lines.append(ax.plot(e[:-1], e[1:], marker="os^Dv"[j % 5], ms=0.5 * s.marker, lw=0.3 * s.line,
                              color=colour, label=order_label(r, lo, hi))[0])
     ax.set(xscale="log", yscale="log", xlim=(floor, 1e2), ylim=(floor, 1e2),
            xlabel=r"$\Vert e_k \Vert$ (length units)", ylabel=r"$\Vert e_{k+1} \Vert$ (length units)")

@@ -254,14 +254,13 @@ def style_axes(ax, projector=None):
     labels and the title's overlap search, so both are kept small.
     """
     s = style(projector)
-    if ax.get_yscale() == "log":
-        ax.yaxis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
-        ax.yaxis.set_major_formatter(ticker.LogFormatterSciNotation())
-    else:
-        ax.yaxis.set_major_locator(ticker.MaxNLocator(5))
-    ax.xaxis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
-    ax.xaxis.set_minor_locator(ticker.NullLocator())
-    ax.yaxis.set_minor_locator(ticker.NullLocator())
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() == "log":
+            axis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
+            axis.set_major_formatter(ticker.LogFormatterSciNotation())
+        else:       # iterations (against a log error) are whole numbers
+            axis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
+        axis.set_minor_locator(ticker.NullLocator())
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
     ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
     for spine in ax.spines.values():

@@ -272,3 +272,65 @@ def test_play_advances_counter(nb):
 def test_no_console_errors(nb):
     unexpected = nb.console_errors()
     assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)
+
+
+# Play for `ms`, then pause, sampling every animation frame: how many distinct pictures the
+# figure's canvas showed, how many values the iteration slider's readout took, and how long
+# after the slider's last change the picture still changed (frames that arrive late).
+PLAY_RATE_JS = """
+async ([root, ms, after]) => {
+  const canvases = Array.from(root.querySelectorAll('canvas'));
+  const canvas = canvases.sort((a, b) => b.width * b.height - a.width * a.height)[0];
+  const readout = root.querySelector('.widget-play').parentElement
+                      .querySelector('.widget-slider .widget-readout');
+  // a quarter-size copy is enough to tell pictures apart, and cheap to read every frame
+  const small = document.createElement('canvas');
+  small.width = Math.ceil(canvas.width / 4);
+  small.height = Math.ceil(canvas.height / 4);
+  const ctx = small.getContext('2d', {willReadFrequently: true});
+  const hash = () => {
+    ctx.drawImage(canvas, 0, 0, small.width, small.height);
+    const d = ctx.getImageData(0, 0, small.width, small.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i += 3) h = (h * 31 + d[i]) | 0;
+    return h;
+  };
+  const [toggle, stop] = root.querySelectorAll('.widget-play button');  // play/pause, stop
+  stop.click();                                              // from k = 0
+  await new Promise((done) => setTimeout(done, 1500));
+  let lastHash = hash(), lastRead = readout.textContent, frames = 0, values = 0;
+  let lastFrameAt = 0, lastValueAt = 0, stopAt = null;
+  const t0 = performance.now();
+  toggle.click();
+  while (performance.now() - t0 < ms + after) {
+    await new Promise((done) => requestAnimationFrame(done));
+    const now = performance.now() - t0;
+    if (stopAt === null && now >= ms) { toggle.click(); stopAt = now; }
+    const h = hash(), r = readout.textContent;
+    if (h !== lastHash) { lastHash = h; lastFrameAt = now; if (stopAt === null) frames++; }
+    if (r !== lastRead) { lastRead = r; lastValueAt = now; if (stopAt === null) values++; }
+  }
+  return {fps: 1000 * frames / ms, values_per_s: 1000 * values / ms,
+          late_ms: Math.max(0, lastFrameAt - lastValueAt), readout: lastRead};
+}
+"""
+
+
+def test_play_frame_rate(nb):
+    """Frames shown per second while Play runs, and how late the picture follows the slider."""
+    plays = nb.page.locator(".jupyter-widgets.widget-play")
+    if plays.count() == 0:
+        pytest.skip("no Play button in this notebook")
+    for k in range(plays.count()):
+        play = plays.nth(k).element_handle()
+        root = play.evaluate_handle("(el) => el.closest('.jp-OutputArea-output') || document.body")
+        if not root.evaluate("(r) => r.querySelector('canvas') !== null"):
+            continue  # a still image (no ipympl): nothing to count
+        play.scroll_into_view_if_needed()
+        nb.page.wait_for_timeout(500)
+        res = nb.page.evaluate(PLAY_RATE_JS, [root, 4000, 2000])
+        line = (f"play {k}: {res['fps']:.1f} frames/s shown, slider {res['values_per_s']:.1f} values/s, "
+                f"last frame {res['late_ms']:.0f} ms after the slider's last change (at {res['readout']})")
+        nb.log(line)
+        print(f"\n{nb.path.stem} {line}")
+        assert res["fps"] > 0, f"Play {k}: the figure never changed while playing"
