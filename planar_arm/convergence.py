@@ -60,7 +60,8 @@ def as_position(target):
 
 def _sheet_like(arm):
     if arm.n != 3 or not arm.revolute_mask[1]:
-        raise ValueError(f"arm must have three joints with α2 (q[1]) revolute, like the sheet's, got {arm!r}")
+        raise ValueError("arm must have three joints with α2 (q[1]) revolute, like the sheet's, "
+                         f"got {arm!r}")
     return arm
 
 
@@ -589,7 +590,8 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     keep = (a >= lo) & (a <= hi) & (b >= floor) & (b <= hi)
     if keep.sum() < 2:
         raise ValueError(f"errors has {int(keep.sum())} pair(s) (‖e_k‖, ‖e_k+1‖) in the window "
-                         f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], need at least 2: "
+                         f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], "
+                         "need at least 2: "
                          "solve with a smaller tol, or widen the window")
     x, y = np.log(a[keep]), np.log(b[keep])
     order = np.polyfit(x, y, 1)[0]

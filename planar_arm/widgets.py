@@ -670,7 +670,8 @@ def show_jacobian(w):
     title = (f"J(q), {J.shape[0]}×{J.shape[1]}: column i = ∂K/∂q<sub>i</sub> "
              "(per radian, per length unit)")
     head = [f"∂/∂{j.label}" for j in w.arm.joints]
-    w.matrix.value = f"<div style='font-size:{f}'>{matrix_html(J, title, head, ['x', 'y', 'θ'][:len(J)])}</div>"
+    table = matrix_html(J, title, head, ["x", "y", "θ"][:len(J)])
+    w.matrix.value = f"<div style='font-size:{f}'>{table}</div>"
     sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
     w.numbers.value = (f"<div style='font-size:{f};line-height:1.6'>{sig}<br>"
                        f"σ<sub>min</sub>/σ<sub>max</sub> = {S[-1] / S[0]:.3g}<br>"
@@ -708,7 +709,8 @@ def add_ik_parts(w, pose, target, q0_deg, max_iter):
     c, r = w.controls, 1.1 * w.arm.reach
     w.pose_target = bool(pose)
     t = checked_target(target, w.pose_target)
-    w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False), c.slider("y", "y", t[1], -r, r, 0.1, False)]
+    w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
+                        c.slider("y", "y", t[1], -r, r, 0.1, False)]
     if w.pose_target:
         w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
     w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
@@ -809,7 +811,8 @@ def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=s
         w.runs.solve()
 
     w.watch([w.method], method_changed)
-    w.watch([*w.target_sliders, *w.start_sliders, alpha_slider, w.sliders["max_iter"], w.inverse], w.runs.solve)
+    w.watch([*w.target_sliders, *w.start_sliders, alpha_slider, w.sliders["max_iter"], w.inverse],
+            w.runs.solve)
     w.show_figure(f.figure, f.static)
     w.assemble([c.heading("target t"), *w.target_sliders, c.heading("start q0"), *w.start_sliders,
                 c.heading("solver"), w.method, w.inverse, alpha_slider, w.sliders["max_iter"]],
@@ -1000,7 +1003,8 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     c = w.controls
     w.method = c.method(method)
     alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
-    l2_slider = c.slider("l2", "start l2", float(as_finite(l2, "l2")), *arm.joints[2].limits, 0.05, False, ".2f")
+    l2_value = float(as_finite(l2, "l2"))
+    l2_slider = c.slider("l2", "start l2", l2_value, *arm.joints[2].limits, 0.05, False, ".2f")
     w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
                              by, "colour by")
     try:

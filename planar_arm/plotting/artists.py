@@ -21,8 +21,8 @@ from matplotlib.patches import Circle
 
 from .. import ik, pinv
 from .._validate import as_finite, count, positive
-from .theme import (ARROWS, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK, PURPLE,
-                    ROD, TARGET, TRAVEL, BLUE, new_figure, style, style_axes)
+from .theme import (ARROWS, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK,
+                    PURPLE, ROD, TARGET, TRAVEL, new_figure, style, style_axes)
 
 __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
            "ErrorCurve", "VelocityArtist", "IKFigure"]

@@ -158,8 +158,9 @@ class FamilyPlot:
 
     def draw_axes(self, ax, name, s):
         """The two branch curves (empty) on `ax`, its labels, limits and l2's limits; the curves."""
-        lines = [ax.plot([], [], color=BRANCH_COLOURS[b], lw=1.35 * s.line, alpha=0.45, solid_capstyle="round",
-                         label=f"solutions, branch {BRANCHES[b]}")[0] for b in range(2)]
+        lines = [ax.plot([], [], color=colour, lw=1.35 * s.line, alpha=0.45, solid_capstyle="round",
+                         label=f"solutions, branch {branch}")[0]
+                 for colour, branch in zip(BRANCH_COLOURS, BRANCHES)]
         lo, hi = closed_form.L2_LIMITS
         ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
                xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1), yticks=np.arange(-180, 181, 45))
@@ -184,7 +185,8 @@ class FamilyPlot:
                 raise ValueError(f"results must solve the plotted target {t.tolist()}, "
                                  f"got a run to {r.target.tolist()}")
         if len(results) != len(self.paths):
-            raise ValueError(f"results must hold {len(self.paths)} results (as at creation), got {len(results)}")
+            raise ValueError(f"results must hold {len(self.paths)} results (as at creation), "
+                             f"got {len(results)}")
         return results
 
     def update(self, results=None, target=None):
@@ -459,8 +461,8 @@ def sweep_handles(sweeps, shaded, s):
     handles += [Patch(color=KIND_SHADES[k][0], alpha=0.35, label=KIND_SHADES[k][1])
                 for k in KIND_SHADES if k in shaded]
     if any(sw.method == "gradient" for sw in sweeps):
-        handles += [Line2D([], [], color="black", ls="--", lw=0.4 * s.line, label="bound 2/σ_max², start"),
-                    Line2D([], [], color="black", ls="-.", lw=0.4 * s.line, label="bound 2/σ_max², solution")]
+        handles += [Line2D([], [], color="black", ls=ls, lw=0.4 * s.line, label=f"bound 2/σ_max², {where}")
+                    for ls, where in (("--", "start"), ("-.", "solution"))]
     if any(sw.method == "newton" for sw in sweeps):
         handles.append(Line2D([], [], color="black", ls=(0, (1, 1)), lw=0.5 * s.line,
                               label="Newton's bound α = 2"))
