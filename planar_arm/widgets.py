@@ -323,7 +323,7 @@ class Explorer(widgets.VBox):
         self.controls = Controls(self.style)
         self.sliders = self.controls.sliders
         self.status = StatusLine(self.style)
-        self.figure = self.view = None
+        self.figure = self.view = self.background = None
         self.busy = False
         self.add_class("planar-arm")
 
@@ -357,8 +357,13 @@ class Explorer(widgets.VBox):
 
     def show_figure(self, fig, static=()):
         """Lay `fig` out once, cache its static parts and give it a :class:`FigureView`."""
-        plotting.finish(fig, static)
+        self.cache(fig, static)
         self.figure, self.view = fig, FigureView(fig)
+
+    def cache(self, fig, static=()):
+        """Lay `fig` out once and keep its unchanging parts as a raster (``self.background``)."""
+        plotting.freeze_layout(fig)
+        self.background = plotting.StaticBackground(fig, static)
 
     def assemble(self, controls, below=(), beside=True):
         """Controls beside (or above) the figure, then the status line and `below`."""
@@ -505,6 +510,8 @@ class Runs:
         """Show `results`, at their last iterate."""
         w = self.w
         self.drawing.set_results(results)
+        if w.background is not None:      # what is static for one solve may have changed
+            w.background.invalidate()
         w.results = results
         n = max(r.nit for r in results)
         with w.quiet():
@@ -946,7 +953,7 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
         return w.family_plot
 
     start_runs(w, lambda: race_runs(w), lambda results: family_report(w, results), drawing)
-    w.show_figure(fig)
+    w.show_figure(fig, w.family_plot.static)      # all but the markers at k and the "k = …" label
     w.assemble(controls, [w.player.widget, w.table], beside=False)
     return w
 
@@ -1056,7 +1063,7 @@ def recolour_basins(w):
     # Another colouring has its own colour scale, legend (and colour bar): redraw the same figure.
     w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
                                         projector=w.projector)
-    plotting.finish(w.figure)
+    w.cache(w.figure)
     w.view.refresh()
 
 

@@ -577,3 +577,21 @@ def test_lab_explorers_in_projector_mode_are_larger_with_larger_fonts():
     basins.colour_by.value = "nit"                       # a redrawn figure keeps its size and fonts
     assert_allclose(basins.figure.get_size_inches(), size)
     assert basins.figure.axes[0].title.get_fontsize() == pytest.approx(1.05 * plotting.PROJECTOR.font)
+
+
+def test_family_explorer_caches_what_one_solve_draws_and_redraws_it_after_the_next():
+    w = widgets.family_explorer()
+
+    def differ():             # the cached picture against a plain draw of the same state
+        w.figure.canvas.draw()
+        cached = np.asarray(w.figure.canvas.buffer_rgba()).copy()
+        with w.background.paused():
+            w.figure.canvas.draw()
+            plain = np.asarray(w.figure.canvas.buffer_rgba()).copy()
+        return np.any(cached != plain, axis=-1).mean()
+
+    w.sliders["k"].value = 20
+    assert differ() < 0.005
+    w.sliders["alpha_newton"].value = 1.0          # new paths, a new legend entry
+    w.sliders["k"].value = 3
+    assert differ() < 0.005

@@ -436,6 +436,7 @@ class IKFigure:
     error_curve : ErrorCurve
     results : list of IKResult or None
     k : int
+    style : Style
     """
 
     def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False):

@@ -221,6 +221,13 @@ class FamilyPlot:
                 self.show(self.k)
         return self
 
+    @property
+    def static(self):
+        """What changes only with the runs or the target, not with k (for :func:`~.theme.finish`)."""
+        lines = [line for group in (self.branches, self.paths, self.starts, self.ends) for pair in group
+                 for line in pair]
+        return [self.title, self.legend, *lines]
+
     def set_results(self, results):
         """New runs, to their own target (:meth:`update` with both); returns self."""
         return self.update(results, target=runs_with_history(results, "results")[0].target)

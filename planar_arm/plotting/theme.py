@@ -216,6 +216,10 @@ class StaticBackground(martist.Artist):
             self.key, self.pixels = key, renderer.copy_from_bbox(self.figure.bbox)
 
 
+    def invalidate(self):
+        """Draw the parts anew at the next draw (call it when one of them has changed)."""
+        self.key = None
+
     @contextlib.contextmanager
     def paused(self):
         """Within the block the cached parts draw as ordinary artists (a ``savefig`` at another
@@ -229,7 +233,7 @@ class StaticBackground(martist.Artist):
             for a in self.parts:
                 a.set_visible(False)
             self.set_visible(True)
-            self.key = None
+            self.invalidate()
 
     @classmethod
     def paused_in(cls, fig):

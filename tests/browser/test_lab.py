@@ -297,7 +297,7 @@ async ([root, ms, after]) => {
   };
   const [toggle, stop] = root.querySelectorAll('.widget-play button');  // play/pause, stop
   stop.click();                                              // from k = 0
-  await new Promise((done) => setTimeout(done, 1500));
+  await new Promise((done) => setTimeout(done, 1000));
   let lastHash = hash(), lastRead = readout.textContent, frames = 0, values = 0;
   let lastFrameAt = 0, lastValueAt = 0, stopAt = null;
   const t0 = performance.now();
@@ -328,7 +328,7 @@ def test_play_frame_rate(nb):
             continue  # a still image (no ipympl): nothing to count
         play.scroll_into_view_if_needed()
         nb.page.wait_for_timeout(500)
-        res = nb.page.evaluate(PLAY_RATE_JS, [root, 4000, 2000])
+        res = nb.page.evaluate(PLAY_RATE_JS, [root, 3000, 1500])
         line = (f"play {k}: {res['fps']:.1f} frames/s shown, slider {res['values_per_s']:.1f} values/s, "
                 f"last frame {res['late_ms']:.0f} ms after the slider's last change (at {res['readout']})")
         nb.log(line)
