@@ -36,7 +36,7 @@ def naive(w, x):
     """What `interact` does per event: a new figure with the same content, solved and drawn."""
     fig = plt.figure(figsize=w.figure.get_size_inches())
     f = plotting.IKFigure(PS05_ARM, ("",), fig=fig)
-    r = ik.solve(PS05_ARM, (x, w.sliders["y"].value), w.q0, "newton", w.sliders["alpha"].value,
+    r = ik.solve(PS05_ARM, (x, w.sliders["y"].value), w.controls.q(PS05_ARM), "newton", w.sliders["alpha"].value,
                  max_iter=w.sliders["max_iter"].value)
     f.set_result(r)
     f.axes[0].title.set_text(f"Newton, α = {r.alpha:.3g}")
@@ -63,7 +63,7 @@ def main(events=60):
     update, naive_ms = sweep(w, xs)
     nit = w.result.nit
 
-    fig, q0, med = w.figure, w.q0, np.median
+    fig, q0, med = w.figure, w.controls.q(PS05_ARM), np.median
     solve = [timed(lambda: ik.solve(PS05_ARM, (x, 10), q0, "newton", 0.1))[1] for x in xs[::3]]
     draw = [timed(fig.canvas.draw)[1] for _ in range(30)]
     scrub = [timed(lambda: setattr(w.sliders["k"], "value", k))[1] for k in range(0, 150, 3)]

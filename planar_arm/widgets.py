@@ -488,6 +488,9 @@ class Runs:
         ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
     report : callable
         ``report(results)`` -> the status line's text.
+    cached_runs : bool
+        Whether the explorer's cached background holds what the runs draw (their paths), so
+        that a new solve must redraw it.
 
     Attributes
     ----------
@@ -496,8 +499,9 @@ class Runs:
         set by the explorer function once the first runs are solved.
     """
 
-    def __init__(self, explorer, runs, report):
+    def __init__(self, explorer, runs, report, cached_runs=False):
         self.w, self.runs, self.report, self.drawing = explorer, runs, report, None
+        self.cached_runs = cached_runs
 
     def compute(self):
         """Solve every run for the current controls (nothing drawn yet)."""
@@ -510,7 +514,7 @@ class Runs:
         """Show `results`, at their last iterate."""
         w = self.w
         self.drawing.set_results(results)
-        if w.background is not None:      # what is static for one solve may have changed
+        if self.cached_runs and w.background is not None:
             w.background.invalidate()
         w.results = results
         n = max(r.nit for r in results)
@@ -730,12 +734,12 @@ def add_ik_parts(w, pose, target, q0_deg, max_iter):
     w.play = w.player.play
 
 
-def start_runs(w, runs, report, drawing):
+def start_runs(w, runs, report, drawing, cached_runs=False):
     """Solve the first runs (a ValueError if the arguments do not solve), draw them; returns them.
 
-    `drawing(results)` makes the drawing the runs are shown in.
+    `drawing(results)` makes the drawing the runs are shown in; `cached_runs` as for :class:`Runs`.
     """
-    w.runs = Runs(w, runs, report)
+    w.runs = Runs(w, runs, report, cached_runs)
     try:
         results = w.runs.compute()
     except Exception as err:
@@ -952,7 +956,7 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
         w.family_plot = plotting.plot_family(results[0].target, results, fig=fig, projector=projector)
         return w.family_plot
 
-    start_runs(w, lambda: race_runs(w), lambda results: family_report(w, results), drawing)
+    start_runs(w, lambda: race_runs(w), lambda results: family_report(w, results), drawing, cached_runs=True)
     w.show_figure(fig, w.family_plot.static)      # all but the markers at k and the "k = …" label
     w.assemble(controls, [w.player.widget, w.table], beside=False)
     return w

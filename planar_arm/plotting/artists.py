@@ -471,12 +471,12 @@ class IKFigure:
         return self.show(self.k) if show else self
 
     def set_results(self, results):
-        """Take `results` (one per panel), name each panel by its method and step size, and show
-        them at the current k; returns self."""
+        """Take `results` (one per panel) and name each panel by its method and step size; returns
+        self (:meth:`show` draws them at an iteration)."""
         for i, (r, ax) in enumerate(zip(results, self.axes)):
             self.set_result(r, i, show=False)
             ax.title.set_text(f"{ik.METHOD_NAMES.get(r.method, r.method)}, α = {r.alpha:.3g}")
-        return self.show(self.k)
+        return self
 
     @property
     def nit(self):
