@@ -111,18 +111,6 @@ def operator_html(symbol):
     return f'<span style="font-size:1.4em;vertical-align:middle;margin:0 2px">{symbol}</span>'
 
 
-def later(callback):
-    """Run `callback` once the kernel's event loop is free (now, when no loop is running).
-
-    In a kernel, the messages that are already waiting are handled first, so a callback
-    scheduled by many events in a row sees only the newest state.
-    """
-    try:
-        asyncio.get_running_loop().call_soon(callback)
-    except RuntimeError:        # no running loop: plain Python, a test
-        callback()
-
-
 # ---- the parts ----------------------------------------------------------------------
 class Controls:
     """A control panel's builder: sliders, dropdowns and headings in one style, kept by key.
@@ -435,10 +423,11 @@ class RunTable(widgets.HTML):
 class Player:
     """Play, jslinked to the iteration slider ``k``, and what happens on each new k.
 
-    The browser's Play moves the slider at its interval. The figure follows the slider:
-    each new k calls `on_frame(k)` once the kernel is free, with the newest k only, so a
-    frame the kernel cannot draw in time is dropped rather than queued, and the last
-    value of the slider is the last frame drawn.
+    The browser's Play moves the slider at its interval; each new k calls `on_frame(k)`,
+    which updates the artists in place (a millisecond or two) and asks for a redraw. The
+    picture itself is drawn only when the browser asks for it, one at a time and of the
+    newest state, so a frame the kernel cannot draw in time is dropped rather than queued;
+    :meth:`FigureView.settle` makes the last value of the slider the last frame drawn.
 
     Attributes
     ----------
@@ -454,19 +443,7 @@ class Player:
         self.slider = controls.int_slider("k", "iteration k", 0, 0, 0, True, "min(520px, 60vw)")
         widgets.jslink((self.play, "value"), (self.slider, "value"))
         self.widget = widgets.HBox([self.play, self.slider])
-        self.on_frame, self.pending = on_frame, None
-        self.slider.observe(self.request, "value")
-
-    def request(self, change):
-        """A new k: remember it, and draw once the kernel is free (if no draw is waiting already)."""
-        first = self.pending is None
-        self.pending = change["new"]
-        if first:
-            later(self.frame)
-
-    def frame(self):
-        k, self.pending = self.pending, None
-        self.on_frame(k)
+        self.slider.observe(lambda change: on_frame(change["new"]), "value")
 
     def set_range(self, n):
         """Iterations 0…n, shown at n; a run plays in about 6 s (50 to 250 ms a frame)."""
