@@ -289,7 +289,8 @@ def _parser():
     p.add_argument("--damping", type=float, metavar="LAMBDA",
                    help=f"λ for --method damped (default {_default(pinv.damped, 'damping'):g})")
 
-    _ik_options(command("ik", _ik, _show_ik, "numerical IK by Newton's method or gradient descent, with the trace"))
+    _ik_options(command("ik", _ik, _show_ik,
+                        "numerical IK by Newton's method or gradient descent, with the trace"))
     command("sheet", _sheet, _show_sheet,
             "the sheet's printed numbers beside the computed ones, slips marked")
     return parser

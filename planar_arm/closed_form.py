@@ -80,7 +80,8 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
 
     With :math:`r = \lVert t \rVert`, the law of cosines gives
     :math:`\cos\alpha_2 = (r^2 - l_1^2 - l_2^2) / (2 l_1 l_2)`, so :math:`\alpha_2 = \pm\arccos(\cdot)`,
-    and :math:`\alpha_1 = \operatorname{atan2}(y, x) - \operatorname{atan2}(l_2 \sin\alpha_2, l_1 + l_2\cos\alpha_2)`.
+    and :math:`\alpha_1 = \operatorname{atan2}(y, x)
+    - \operatorname{atan2}(l_2 \sin\alpha_2, l_1 + l_2\cos\alpha_2)`.
     A length l2 reaches t exactly when :math:`|l_1 - l_2| \le r \le l_1 + l_2`.
 
     Parameters

@@ -456,6 +456,16 @@ def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
     return text
 
 
+def _step_sizes(alphas, method, bound):
+    """The sweep's step sizes, sorted; by default 41 on a log scale (see :func:`step_sweep`)."""
+    if alphas is None:
+        alphas = np.geomspace(0.01, 4, 41) if method == "newton" else bound * np.geomspace(0.01, 10, 41)
+    alphas = as_finite(alphas, "alphas")
+    if alphas.ndim != 1 or alphas.size == 0 or np.any(alphas <= 0):
+        raise ValueError(f"alphas must be a non-empty 1-D array of step sizes > 0, got {alphas!r}")
+    return np.sort(alphas)
+
+
 def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, tol=1e-6,
                inverse=None, limits="clip"):
     r"""Iterations to converge against α, and the local bound on α, from one start.
@@ -497,12 +507,7 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
         raise ValueError(f"q0 must have shape ({arm.n},), got {q0.shape}")
     s0 = _sigma_max(arm, q0, False)
     b0 = 2.0 if method == "newton" else 2.0 / s0**2
-    if alphas is None:
-        alphas = np.geomspace(0.01, 4, 41) if method == "newton" else b0 * np.geomspace(0.01, 10, 41)
-    alphas = as_finite(alphas, "alphas")
-    if alphas.ndim != 1 or alphas.size == 0 or np.any(alphas <= 0):
-        raise ValueError(f"alphas must be a non-empty 1-D array of step sizes > 0, got {alphas!r}")
-    alphas = np.sort(alphas)
+    alphas = _step_sizes(alphas, method, b0)
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]
     kind = np.array([_kind(r) for r in runs])
     ok = kind == "converged"
@@ -581,11 +586,7 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     np.float64(0.5)
     """
     e = _errors(errors)
-    lo, hi, floor = positive(lo, "lo"), positive(hi, "hi"), positive(floor, "floor")
-    if not lo < hi:
-        raise ValueError(f"lo must be below hi, got lo = {lo:g}, hi = {hi:g}")
-    if not floor <= lo:
-        raise ValueError(f"floor must be at most lo, got floor = {floor:g}, lo = {lo:g}")
+    lo, hi, floor = _window(lo, hi, floor)
     a, b = e[:-1], e[1:]
     keep = (a >= lo) & (a <= hi) & (b >= floor) & (b <= hi)
     if keep.sum() < 2:
@@ -596,6 +597,16 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     x, y = np.log(a[keep]), np.log(b[keep])
     order = np.polyfit(x, y, 1)[0]
     return Order(order, np.exp(np.mean(y - x)), np.column_stack([a[keep], b[keep]]))
+
+
+def _window(lo, hi, floor):
+    """The checked window of :func:`convergence_order`: 0 < floor ≤ lo < hi."""
+    lo, hi, floor = positive(lo, "lo"), positive(hi, "hi"), positive(floor, "floor")
+    if not lo < hi:
+        raise ValueError(f"lo must be below hi, got lo = {lo:g}, hi = {hi:g}")
+    if not floor <= lo:
+        raise ValueError(f"floor must be at most lo, got floor = {floor:g}, lo = {lo:g}")
+    return lo, hi, floor
 
 
 def predicted_rate(arm, result):

@@ -107,7 +107,8 @@ FORMULA_SLIPS = {
                              "product; the squared norm is xᵀx (the sheet's x is a row vector there, then "
                              "a column in D(xᵀx) = 2xᵀ).",
     "pinv_bracket": "In the concrete right pseudo-inverse the sheet writes Jᵀ · J · (Jᵀ)⁻¹; the bracket "
-                    "belongs around the product: Jᵀ (J Jᵀ)⁻¹. Its next line (388 and 1) computes the right thing.",
+                    "belongs around the product: Jᵀ (J Jᵀ)⁻¹. Its next line (388 and 1) computes the "
+                    "right thing.",
     "m_greater_n": "'m > n ⇒ linearly independent columns' is a condition, not a consequence: a tall "
                    "matrix can have dependent columns. The left formula needs rank n, the right one rank m.",
 }

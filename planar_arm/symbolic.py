@@ -348,7 +348,8 @@ def E(t=TARGET, l1=L1):
 
 @lru_cache(maxsize=None)
 def grad_E(t=TARGET, l1=L1):
-    r"""The gradient :math:`\nabla E = (\partial E/\partial\alpha_1, \partial E/\partial\alpha_2, \partial E/\partial l_2)^T`,
+    r"""The gradient
+    :math:`\nabla E = (\partial E/\partial\alpha_1, \partial E/\partial\alpha_2, \partial E/\partial l_2)^T`,
     by differentiating :func:`E` directly (3×1).
 
     Examples
@@ -375,7 +376,8 @@ def grad_E_chain_rule(t=TARGET, l1=L1):
 def _lambdified(expr):
     free = expr.free_symbols - {A1, A2, L2}
     if free:
-        raise ValueError(f"numeric() needs an expression in α1, α2, l2 only; it also has {sorted(map(str, free))}")
+        raise ValueError(f"numeric() needs an expression in α1, α2, l2 only; "
+                         f"it also has {sorted(map(str, free))}")
     if isinstance(expr, sp.MatrixBase):
         shape = expr.shape if expr.shape[1] != 1 else (expr.shape[0],)
         entries = [sp.lambdify((A1, A2, L2), e, "numpy") for e in expr]
