@@ -1,20 +1,37 @@
-# planar-arm — `make lab` to teach, `make test` to check. Both create .venv when it is
-# missing or older than requirements.txt / pyproject.toml, so a fresh clone needs only
-# Python 3 and make.
+# planar-arm — `make lab` to teach, `make test` to check, `make site` to publish. They create
+# .venv when it is missing or older than the requirements / pyproject.toml, so a fresh clone
+# needs only Python 3 and make. `make lab` installs the course (requirements.txt); the
+# test tools (requirements-test.txt) and the lite build tools (requirements-lite.txt)
+# only come with the targets that use them.
 PYTHON   ?= python3
 VENV     ?= .venv
+OLDEST   ?= .venv-oldest
 CHROMIUM ?= /usr/bin/chromium
 NB       ?= 04
+# The Pyodide 0.27.7 wheels for `make lite`; empty: ../shared/pyodide-0.27.7 when that
+# folder exists, else fetched from Pyodide's release (hashes checked either way).
+PYODIDE_DIR ?=
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
+TESTED  = $(VENV)/.installed-test
+LITE    = $(VENV)/.installed-lite
 
-.PHONY: lab test test-unit notebooks bench clean test-browser html present chromium
+.PHONY: lab test test-unit test-oldest notebooks bench clean test-browser html lite site \
+        present chromium
 
 $(STAMP): requirements.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	@touch $(STAMP)
+
+$(TESTED): $(STAMP) requirements-test.txt
+	$(BIN)/python -m pip install --quiet -r requirements-test.txt
+	@touch $(TESTED)
+
+$(LITE): $(STAMP) requirements-lite.txt
+	$(BIN)/python -m pip install --quiet -r requirements-lite.txt
+	@touch $(LITE)
 
 # (as root — containers, this course's lab machines — Jupyter needs --allow-root)
 ROOT_FLAG = $(if $(filter 0,$(shell id -u)),--allow-root,)
@@ -23,12 +40,22 @@ lab: $(STAMP)
 	$(BIN)/jupyter lab $(ROOT_FLAG) notebooks/
 
 # Unit tests, doctests of the package, and nbval over every notebook.
-test: $(STAMP)
+test: $(TESTED)
 	$(BIN)/python -m pytest tests planar_arm --doctest-modules \
 	    --nbval-lax --nbval-current-env --nbval-cell-timeout=120 notebooks
 
-test-unit: $(STAMP)
+test-unit: $(TESTED)
 	$(BIN)/python -m pytest tests planar_arm --doctest-modules
+
+# The unit tests and doctests against the oldest versions the course supports (numpy 2.0.2,
+# matplotlib 3.8.4, sympy 1.13.3: what the lite site ships), in their own venv.
+$(OLDEST)/.installed: requirements-oldest.txt pyproject.toml
+	@test -x $(OLDEST)/bin/python || $(PYTHON) -m venv $(OLDEST)
+	$(OLDEST)/bin/python -m pip install --quiet -r requirements-oldest.txt
+	@touch $@
+
+test-oldest: $(OLDEST)/.installed
+	$(OLDEST)/bin/python -m pytest tests planar_arm --doctest-modules -q
 
 # Re-execute the notebooks and store them stripped except the checked cells' text.
 notebooks: $(STAMP)
@@ -38,15 +65,28 @@ notebooks: $(STAMP)
 chromium:
 	@test -x $(CHROMIUM) || { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium; }
 
-# Every notebook in JupyterLab (run all, drag a slider, press Play, no JS errors), one Voilà
-# page and the static site, in headless chromium; screenshots in artifacts/browser/.
-test-browser: $(STAMP) chromium
+# Every notebook in JupyterLab and in the lite site (run all, drag a slider, arrow keys,
+# press Play, no JS errors; lite: no request leaves the machine), one Voilà page and the
+# static site, in headless chromium; screenshots and timings in artifacts/browser/.
+test-browser: $(TESTED) chromium lite
 	PLANAR_ARM_BROWSER=1 $(BIN)/python -m pytest tests/browser --browser -q -rfEs
 
 # The course as a static site in build/html/: every notebook executed, the iterate
 # animations embedded so they play offline.
 html: $(STAMP)
 	$(BIN)/python tools/build_site.py --clean --out build/html
+
+# The course as a JupyterLite site in build/lite/: the notebooks run in the browser (Pyodide),
+# self-contained (runtime and every wheel inside), nothing to install, no server, no network.
+lite: $(LITE)
+	PYODIDE_DIR="$(PYODIDE_DIR)" $(BIN)/python tools/build_lite.py --out build/lite
+
+# One folder to publish (GitHub Pages, a web server, a USB stick): build/site/ holds the static
+# pages, and the lite site in build/site/lite/, which each page links to.
+site: html lite
+	rm -rf build/site
+	cp -r build/html build/site
+	cp -r build/lite build/site/lite
 
 # One notebook as a clean Voilà app for a lecture: `make present NB=04`.
 present: $(STAMP)
@@ -61,4 +101,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/widget_latency.py
 
 clean:
-	rm -rf $(VENV) build .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OLDEST) build .pytest_cache .hypothesis

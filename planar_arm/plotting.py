@@ -188,10 +188,10 @@ class StaticBackground(martist.Artist):
     def __init__(self, fig, extra=()):
         super().__init__()
         self.set_zorder(-1e9)
-        self._axes = list(fig.axes)
+        self._all_axes = list(fig.axes)  # not _axes: matplotlib's own field behind Artist.axes
         extra = list(extra)
         self._static = []
-        for ax in self._axes + [None]:  # each axes' parts in its own draw order, then the rest
+        for ax in self._all_axes + [None]:  # each axes' parts in its own draw order, then the rest
             parts = [a for a in extra if a.axes is ax]
             if ax is not None:
                 parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
@@ -216,11 +216,11 @@ class StaticBackground(martist.Artist):
         return fig
 
     def _state(self, renderer):
-        for ax in self._axes:
+        for ax in self._all_axes:
             ax.apply_aspect()
         return (renderer.get_canvas_width_height(), self.figure.dpi,
                 tuple(tuple(ax.viewLim.bounds) + tuple(ax.get_position().bounds) + (ax.get_title(),)
-                      for ax in self._axes))
+                      for ax in self._all_axes))
 
     def draw(self, renderer):
         key = self._state(renderer)

@@ -67,6 +67,28 @@ def log_timing(line: str) -> None:
         log.write(line + "\n")
 
 
+# (app, notebook) -> (seconds to an idle kernel after opening, seconds of Run All)
+TIMINGS: dict[tuple[str, str], tuple[float, float]] = {}
+
+
+def record_timing(app: str, notebook: str, kernel_s: float, run_all_s: float) -> None:
+    TIMINGS[(app, notebook)] = (kernel_s, run_all_s)
+    log_timing(f"{app} {notebook}: kernel ready {kernel_s:.1f}s, run all {run_all_s:.1f}s")
+
+
+def timing_table() -> list[str]:
+    """Each notebook's kernel-ready and Run All seconds, one column pair per app."""
+    apps = sorted({a for a, _ in TIMINGS}, key=lambda a: (a != "lab", a))
+    names = sorted({n for _, n in TIMINGS})
+    lines = [f"{'notebook':28}" + "".join(f" | {a + ' kernel':>12} {a + ' run all':>13}"
+                                          for a in apps)]
+    for name in names:
+        cells = [TIMINGS.get((a, name)) for a in apps]
+        lines.append(f"{name:28}" + "".join(
+            f" | {c[0]:11.1f}s {c[1]:12.1f}s" if c else f" | {'-':>12} {'-':>13}" for c in cells))
+    return lines
+
+
 # What a widget view shows while (or instead of) rendering.
 WIDGET_TROUBLE = ("Loading widget", "Error displaying widget", "Failed to load model class")
 
@@ -78,6 +100,29 @@ def unrendered(views: list[dict]) -> list[str]:
     """
     return [f"cell {v['cell']}: {v['text'] or 'nothing rendered'!r}" for v in views
             if not v["rendered"] or any(bad in v["text"] for bad in WIDGET_TROUBLE)]
+
+
+CHECK_MARK = "# NBVAL_CHECK_OUTPUT"
+
+
+def outputs_text(outputs: list[dict]) -> str:
+    """What nbval compares: the streams' text and the results' text/plain, in order."""
+    parts = []
+    for out in outputs:
+        if out.get("output_type") == "stream":
+            text = out.get("text", "")
+        else:
+            text = out.get("data", {}).get("text/plain", "")
+        parts.append(text if isinstance(text, str) else "".join(text))
+    return "".join(parts)
+
+
+def checked_outputs(path: Path) -> list[str]:
+    """The stored text of each ``# NBVAL_CHECK_OUTPUT`` cell of a notebook, in order."""
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    return [outputs_text(c.get("outputs", [])) for c in nb.get("cells", [])
+            if c.get("cell_type") == "code"
+            and any(line.strip() == CHECK_MARK for line in "".join(c["source"]).splitlines())]
 
 
 def notebooks() -> list[Path]:
@@ -378,6 +423,34 @@ def try_sliders(page, sliders, shot, timeout_ms: int = 8000) -> dict:
         if changed and after_val != before_val:
             return {"ok": True, "tried": tried}
     return {"ok": False, "tried": tried}
+
+
+def press_arrow_key(page, sliders, shot, timeout_ms: int = 8000) -> dict:
+    """Focus a slider's handle (keyboard users tab to it) and press ArrowRight (ArrowLeft
+    at its maximum), in command mode: its value and the figure next to it must change. JupyterLab's command-mode
+    ArrowLeft/ArrowRight bindings take the keys unless settings/overrides.json is active."""
+    for i, slider in enumerate(sliders):
+        if slider.query_selector(".noUi-target[disabled]") or not slider.is_visible():
+            continue
+        handle = slider.query_selector(".noUi-handle")
+        scope = figure_scope(slider)
+        handle.scroll_into_view_if_needed()
+        page.keyboard.press("Escape")  # command mode, as after Run All
+        before_fig, before_val = wait_stable(page, scope), readout(slider)
+        handle.focus()
+        focused = handle.evaluate("(h) => document.activeElement === h")
+        at_max = handle.evaluate(
+            "(h) => h.getAttribute('aria-valuenow') === h.getAttribute('aria-valuemax')")
+        key = "ArrowLeft" if at_max else "ArrowRight"
+        page.keyboard.press(key)
+        changed = wait_changed(page, scope, before_fig, timeout_ms)
+        after_val = readout(slider)
+        page.wait_for_timeout(300)
+        shot(f"slider{i}-after-arrow", scope)
+        tried = (f"slider {i}: focused {focused}, {key}: value {before_val!r} -> {after_val!r}, "
+                 f"figure {'changed' if changed else 'unchanged'}")
+        return {"ok": focused and changed and after_val != before_val, "tried": tried}
+    return {"ok": False, "tried": "no enabled visible slider"}
 
 
 def press_play(page, play, shot, watch_ms: int = 8000) -> dict:

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import pytest
 
-from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, VIEWPORT, copy_notebooks,
-                       delete_sessions, start_lab)
+from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, TIMINGS, VIEWPORT, copy_notebooks,
+                       delete_sessions, start_lab, timing_table)
 
 HERE = Path(__file__).resolve().parent
-BUDGET_S = 180  # the whole browser run must stay under 3 minutes
+BUDGET_S = 480  # the whole browser run (Lab, Voila, static site, lite) within 8 minutes
 _start = time.monotonic()
 
 
@@ -70,6 +70,10 @@ def pytest_sessionfinish(session, exitstatus):
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
     if not _selected(config) or config.option.collectonly:
         return
+    if TIMINGS:
+        terminalreporter.write_line("seconds to an idle kernel after opening, and of Run All:")
+        for line in timing_table():
+            terminalreporter.write_line("  " + line)
     took = time.monotonic() - _start
     verdict = "within" if took <= BUDGET_S else "OVER"
     terminalreporter.write_line(

@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from ._harness import (ConsoleLog, log_timing, needs_play, notebooks, press_play, try_sliders,
-                       unrendered, uses_widgets)
+from ._harness import (ConsoleLog, log_timing, needs_play, notebooks, press_arrow_key, press_play,
+                       record_timing, try_sliders, unrendered, uses_widgets)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -189,6 +189,7 @@ def nb(request, lab, lab_page, artifacts):
         page.screenshot(path=str(artifacts / f"lab-{path.stem}-no-kernel.png"))
         raise
     mark("kernel")
+    kernel_s = time.monotonic() - t0
     run_error = None
     try:
         page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
@@ -196,6 +197,7 @@ def nb(request, lab, lab_page, artifacts):
     except Exception as exc:  # reported by test_cells_run_without_errors
         run_error = str(exc).splitlines()[0]
     mark("run-all")
+    record_timing("lab", path.stem, kernel_s, time.monotonic() - t0 - kernel_s)
     cells = page.evaluate(CELLS_JS)
     views = wait_views(page) if any(c["widgets"] for c in cells) else []
     mark("rendered")
@@ -251,6 +253,20 @@ def test_slider_drag_changes_figure(nb):
                               + "\n  ".join(result["tried"]))
         checked += 1
     assert checked, "sliders were found, but none has a figure in its output"
+
+
+def test_slider_takes_arrow_keys(nb):
+    """Keyboard users: ArrowRight on a focused slider handle moves it (settings/overrides.json
+    switches off the command-mode bindings that would take the key)."""
+    outputs = nb.page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
+    outs = [outputs.nth(k).element_handle() for k in range(outputs.count())]
+    outs = [o for o in outs if o.query_selector("canvas, img")]
+    if not outs:
+        pytest.skip("no slider beside a figure in this notebook")
+    key = press_arrow_key(nb.page, outs[0].query_selector_all(".widget-slider"),
+                          lambda tag, el: nb.shot(f"w0-{tag}", el))
+    nb.log(f"keyboard: {key['tried']}")
+    assert key["ok"], f"arrow key on a focused slider handle: {key['tried']}"
 
 
 def test_play_advances_counter(nb):
