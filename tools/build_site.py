@@ -19,9 +19,14 @@ Written next to the pages:
                static_figures (ipympl figures kept as pictures), seconds
   ipynb/       the source notebooks as stored, for download
 
-Offline: the animations, the pages and the index need nothing from the network. Only
-MathJax is loaded from its CDN (nbconvert's default); without a network the formulas
-show as their TeX source.
+  mathjax/     a local MathJax 2.7.9 (npm ``mathjax@2.7.9``, hash-checked, cached in
+               build/cache/), which renders the formulas of every page
+
+Each page links to the same notebook live in the browser: ``--lite-url`` (default
+``lite/``, where ``make site`` puts the JupyterLite site of ``make lite``).
+
+Offline: the animations, the formulas, the pages and the index need nothing from the
+network.
 """
 from __future__ import annotations
 
@@ -33,15 +38,27 @@ import re
 import shutil
 import sys
 import time
+import tarfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from build_lite import npm_tarball
+
 REPO = Path(__file__).resolve().parent.parent
+# (spec, tarball, sha256 of the tarball); MathJax 2, which nbconvert's templates configure
+MATHJAX_NPM = ("mathjax@2.7.9", "mathjax-2.7.9.tgz",
+               "7131e739848edc14aa661a5516995866b81a477fab8b039d7cc324930e71f786")
+# The parts of the package that TeX-AMS_CHTML-full loads (the rest is other outputs and fonts)
+MATHJAX_PARTS = ("MathJax.js", "LICENSE", "config/TeX-AMS_CHTML-full.js", "config/Safe.js",
+                 "extensions/", "jax/input/TeX/", "jax/element/", "jax/output/CommonHTML/",
+                 "jax/output/PreviewHTML/", "localization/en/", "fonts/HTML-CSS/TeX/woff/")
+MATHJAX_URL = "mathjax/MathJax.js?config=TeX-AMS_CHTML-full,Safe"
+LITE_URL = "lite/"
 STATIC_ENV = {"PLANAR_ARM_STATIC": "1"}
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 NOTE_CLASS = "planar-arm-kernel-note"
-NOTE_TEXT = ("This control needs a running kernel \u2014 open the notebook in "
-             "JupyterLab or Binder.")
+NOTE_TEXT = ("This control needs a running kernel \u2014 open the notebook live in the "
+             "browser, or in JupyterLab.")
 
 # The jshtml player links Font Awesome from a CDN for its button icons. Offline the
 # buttons would be blank, so the link is removed and the icons drawn with plain glyphs.
@@ -75,6 +92,7 @@ PAGE_TEMPLATE = """{%- extends 'index.html.j2' -%}
 {%- block body_header -%}
 {{ super() }}
 <nav class="planar-arm-nav"><a href="index.html">&larr; all notebooks</a>
+ &middot; <a class="planar-arm-live" href="{{ resources['live_url'] }}">open it live in the browser</a>
  &middot; <a href="ipynb/{{ resources['metadata']['name'] }}.ipynb">download the notebook</a></nav>
 {%- endblock body_header -%}
 """
@@ -96,7 +114,7 @@ ol.notebooks a.title {{ font-size: 1.1rem; font-weight: 600; }}
 .meta {{ font-size: .85rem; color: #666; }}
 </style>
 <script type="text/x-mathjax-config">
-MathJax.Hub.Config({{tex2jax: {{inlineMath: [['$', '$'], ['\\(', '\\)']], processEscapes: true}},
+MathJax.Hub.Config({{tex2jax: {{inlineMath: [['$', '$'], ['\\\\(', '\\\\)']], processEscapes: true}},
                     messageStyle: 'none'}});
 </script>
 <script src="{mathjax_url}"></script>
@@ -105,8 +123,8 @@ MathJax.Hub.Config({{tex2jax: {{inlineMath: [['$', '$'], ['\\(', '\\)']], proces
 <h1>{title}</h1>
 <p>Worked notebooks for the planar 3-DoF arm (Newton and gradient-descent inverse
 kinematics). Each page was executed when the site was built; the iterate animations play
-in the browser without a kernel. The sliders need one: open the notebooks in JupyterLab
-or Binder to use them.</p>
+in the browser without a kernel. The sliders need one: open a notebook <em>live</em>, and
+it runs in your browser, with nothing to install.</p>
 <ol class="notebooks">
 {items}
 </ol>
@@ -116,13 +134,20 @@ or Binder to use them.</p>
 
 INDEX_ITEM = """<li class="notebook"><a class="title" href="{page}">{title}</a>
 <div class="summary">{summary}</div>
-<div class="meta"><a href="ipynb/{name}.ipynb">{name}.ipynb</a>{extra}</div></li>"""
+<div class="meta"><a class="live" href="{live}">open it live</a> &middot;
+<a href="ipynb/{name}.ipynb">{name}.ipynb</a>{extra}</div></li>"""
 
 
-def note_html(cell_index: int, name: str) -> str:
+def live_url(lite_url: str, name: str) -> str:
+    """The notebook in the JupyterLite site (JupyterLab's ?path= opens it)."""
+    return f"{lite_url}lab/index.html?path={name}.ipynb"
+
+
+def note_html(cell_index: int, name: str, lite_url: str) -> str:
     return (f'<div class="{NOTE_CLASS}" data-cell-index="{cell_index}">'
             f"{html.escape(NOTE_TEXT)} "
-            f'(<a href="ipynb/{html.escape(name)}.ipynb">download it</a>)</div>')
+            f'(<a href="{html.escape(live_url(lite_url, name))}">live</a>, '
+            f'<a href="ipynb/{html.escape(name)}.ipynb">download</a>)</div>')
 
 
 def title_and_summary(nb) -> tuple[str | None, str | None]:
@@ -149,7 +174,7 @@ def title_and_summary(nb) -> tuple[str | None, str | None]:
     return title, summary
 
 
-def strip_widgets(nb, name: str) -> tuple[list[int], list[str], int]:
+def strip_widgets(nb, name: str, lite_url: str) -> tuple[list[int], list[str], int]:
     """Drop widget views from the outputs.
 
     A view that carries its own static picture (an ipympl figure brings a PNG and an
@@ -175,7 +200,8 @@ def strip_widgets(nb, name: str) -> tuple[list[int], list[str], int]:
             else:
                 outputs.append(new_output(
                     "display_data",
-                    data={"text/html": note_html(index, name), "text/plain": NOTE_TEXT}))
+                    data={"text/html": note_html(index, name, lite_url),
+                          "text/plain": NOTE_TEXT}))
                 note_cells.append(index)
                 note_ids.append(cell.get("id", ""))
         cell.outputs = outputs
@@ -220,7 +246,7 @@ def _kernel_manager():
     return KernelManager(kernel_name="python3", kernel_spec_manager=CurrentEnv())
 
 
-def build_one(path: str, timeout: int) -> dict:
+def build_one(path: str, timeout: int, lite_url: str = LITE_URL) -> dict:
     """Execute one notebook and export it; returns its page and its manifest entry."""
     import nbformat
     from jinja2 import DictLoader
@@ -244,12 +270,13 @@ def build_one(path: str, timeout: int) -> dict:
     finally:  # nbclient leaves a kernel it was handed running
         if km.has_kernel:
             km.shutdown_kernel(now=True)
-    note_cells, note_ids, pictures = strip_widgets(nb, name)
+    note_cells, note_ids, pictures = strip_widgets(nb, name, lite_url)
     animations = offline_animations(nb)
     exporter = HTMLExporter(
-        template_name="lab", template_file="planar_arm_site.html.j2",
+        template_name="lab", template_file="planar_arm_site.html.j2", mathjax_url=MATHJAX_URL,
         extra_loaders=[DictLoader({"planar_arm_site.html.j2": PAGE_TEMPLATE})])
-    body, _ = exporter.from_notebook_node(nb, resources={"metadata": {"name": name}})
+    body, _ = exporter.from_notebook_node(
+        nb, resources={"metadata": {"name": name}, "live_url": live_url(lite_url, name)})
     return {
         "name": name, "title": title or name, "summary": summary or "",
         "page": f"{name}.html", "animations": animations, "note_cells": note_cells,
@@ -259,7 +286,20 @@ def build_one(path: str, timeout: int) -> dict:
     }
 
 
-def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str) -> None:
+def install_mathjax(out: Path, cache: Path) -> None:
+    """The parts of npm's mathjax@2.7.9 that the pages use, into out/mathjax/."""
+    with tarfile.open(npm_tarball(*MATHJAX_NPM, cache)) as tar:
+        members = [m for m in tar.getmembers() if m.isfile() and any(
+            m.name.removeprefix("package/").startswith(part) for part in MATHJAX_PARTS)]
+        for m in members:
+            dest = out / "mathjax" / m.name.removeprefix("package/")
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            with tar.extractfile(m) as src, open(dest, "wb") as f:
+                shutil.copyfileobj(src, f)
+
+
+def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str,
+                lite_url: str) -> None:
     from nbconvert.filters.markdown_mistune import markdown2html_mistune
 
     items = []
@@ -271,7 +311,8 @@ def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str) ->
         items.append(INDEX_ITEM.format(
             page=html.escape(e["page"]), title=html.escape(e["title"]),
             summary=markdown2html_mistune(e["summary"]) if e["summary"] else "",
-            name=html.escape(e["name"]), extra=extra))
+            name=html.escape(e["name"]), extra=extra,
+            live=html.escape(live_url(lite_url, e["name"]))))
     (out / "index.html").write_text(
         INDEX_TEMPLATE.format(title=html.escape(title), items="\n".join(items),
                               mathjax_url=html.escape(mathjax_url)),
@@ -279,7 +320,8 @@ def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str) ->
 
 
 def build(notebooks: list[Path], out: Path, jobs: int = 2, timeout: int = 600,
-          title: str = "planar-arm: PS05 notebooks") -> tuple[list[dict], list[dict]]:
+          title: str = "planar-arm: PS05 notebooks", lite_url: str = LITE_URL,
+          cache: Path = REPO / "build" / "cache") -> tuple[list[dict], list[dict]]:
     """Build the pages of ``notebooks`` into ``out``; returns (built, failed)."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "ipynb").mkdir(exist_ok=True)
@@ -287,10 +329,11 @@ def build(notebooks: list[Path], out: Path, jobs: int = 2, timeout: int = 600,
     import nbclient, nbconvert  # noqa: F401,E401  (imported once, before the workers fork)
     jobs = max(1, min(jobs, len(paths)))
     if jobs == 1:
-        results = [build_one(p, timeout) for p in paths]
+        results = [build_one(p, timeout, lite_url) for p in paths]
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            results = list(pool.map(build_one, paths, [timeout] * len(paths)))
+            results = list(pool.map(build_one, paths, [timeout] * len(paths),
+                                    [lite_url] * len(paths)))
     built, failed = [], []
     for src, res in zip(notebooks, results):
         if "error" in res:
@@ -301,7 +344,8 @@ def build(notebooks: list[Path], out: Path, jobs: int = 2, timeout: int = 600,
         shutil.copyfile(src, out / "ipynb" / f"{res['name']}.ipynb")
         built.append(res)
     if built:
-        write_index(out, built, title, mathjax_url)
+        write_index(out, built, title, mathjax_url, lite_url)
+        install_mathjax(out, cache)
     (out / "site.json").write_text(
         json.dumps({"notebooks": built, "failed": failed}, indent=2), encoding="utf-8")
     return built, failed
@@ -317,6 +361,9 @@ def main(argv=None) -> int:
                         help="notebooks executed in parallel (default: %(default)s)")
     parser.add_argument("--timeout", type=int, default=600, help="seconds per cell")
     parser.add_argument("--clean", action="store_true", help="empty --out first")
+    parser.add_argument("--lite-url", default=LITE_URL,
+                        help="where the pages' live links point: the JupyterLite site "
+                             "(default: %(default)s, as `make site` lays it out)")
     args = parser.parse_args(argv)
     notebooks = args.notebooks or sorted(args.notebooks_dir.glob("*.ipynb"))
     if not notebooks:
@@ -325,7 +372,8 @@ def main(argv=None) -> int:
     if args.clean and args.out.exists():
         shutil.rmtree(args.out)
     start = time.perf_counter()
-    built, failed = build(notebooks, args.out, jobs=args.jobs, timeout=args.timeout)
+    built, failed = build(notebooks, args.out, jobs=args.jobs, timeout=args.timeout,
+                          lite_url=args.lite_url)
     for e in built:
         print(f"  {e['page']:<32} {e['seconds']:6.1f} s  {e['animations']} animation(s), "
               f"{len(e['note_cells'])} kernel note(s), {e['static_figures']} static figure(s)")

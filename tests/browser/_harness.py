@@ -40,8 +40,8 @@ PLAY_SOURCE = re.compile(r"\bik_explorer\s*\(|\brace\s*\(|\bPlay\s*\(")
 CONSOLE_ALLOW = [
     # The tests block every request that leaves this machine (the pages must work
     # offline) and Chromium logs each blocked load. Only such loads of other hosts are
-    # allowed here: e.g. the MathJax script of the exported pages (the formulas then
-    # show as TeX source). A failed load from 127.0.0.1 still fails the test.
+    # allowed here (the static pages' MathJax is local now; the lite test fails on any
+    # request to another host anyway). A failed load from 127.0.0.1 still fails the test.
     (re.compile(r"^console\.error: Failed to load resource: net::ERR_FAILED  "
                 r"\[https?://(?!127\.0\.0\.1[:/])"), "blocked request to another host"),
     # JupyterLab 4's Notebook._ensureFocus reads this.layout.footer when an activate

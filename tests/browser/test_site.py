@@ -142,13 +142,26 @@ def test_build_covers_every_notebook(site):
             f"{e['page']}: the page still loads require.js / Font Awesome from a CDN"
 
 
+# An element's text with each formula that MathJax typeset put back as its $TeX$ source.
+TEX_SOURCE_JS = """
+(el) => {
+  const c = el.cloneNode(true);
+  c.querySelectorAll('.MathJax_Preview, .mjx-chtml, .MathJax_CHTML, .MJX_Assistive_MathML')
+   .forEach((n) => n.remove());
+  c.querySelectorAll('script[type^="math/tex"]')
+   .forEach((n) => n.replaceWith('$' + n.textContent + '$'));
+  return c.textContent;
+}
+"""
+
+
 def test_index_links_every_page(site, site_page, artifacts):
     page, _ = site_page
     page.goto(site["base"] + "/index.html")
     page.screenshot(path=str(artifacts / "site-index.png"), full_page=True)
     links = page.locator("ol.notebooks li a.title")
     hrefs = [links.nth(i).get_attribute("href") for i in range(links.count())]
-    titles = [links.nth(i).inner_text() for i in range(links.count())]
+    titles = [links.nth(i).evaluate(TEX_SOURCE_JS) for i in range(links.count())]
     expected = site["manifest"]["notebooks"]
     assert hrefs == [e["page"] for e in expected]
     assert titles == [e["title"] for e in expected]
@@ -225,3 +238,30 @@ def test_site_no_console_errors(site_page):
     _, console = site_page
     unexpected = console.unexpected()
     assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)
+
+
+def test_formulas_render_from_the_local_mathjax(site, site_page, artifacts):
+    """MathJax comes from the site's own mathjax/ (no CDN): every page's formulas render."""
+    page, _ = site_page
+    for e in site["manifest"]["notebooks"]:
+        html = (site["out"] / e["page"]).read_text(encoding="utf-8")
+        assert '<script src="mathjax/MathJax.js' in html, f"{e['page']}: MathJax not local"
+    first = site["manifest"]["notebooks"][0]
+    page.goto(f"{site['base']}/{first['page']}")
+    page.wait_for_function("() => window.MathJax && window.MathJax.isReady", timeout=20_000)
+    page.wait_for_function("() => document.querySelectorAll('.mjx-chtml').length > 0",
+                           timeout=20_000)
+    page.locator(".mjx-chtml").first.scroll_into_view_if_needed()
+    page.screenshot(path=str(artifacts / f"site-{first['name']}-formulas.png"))
+
+
+def test_pages_link_to_the_live_notebook(site, site_page):
+    """Each page and its index entry open the same notebook in the lite site."""
+    page, _ = site_page
+    page.goto(site["base"] + "/index.html")
+    for e in site["manifest"]["notebooks"]:
+        want = f"lite/lab/index.html?path={e['name']}.ipynb"
+        item = page.locator("ol.notebooks li", has=page.locator(f"a[href='{e['page']}']"))
+        assert item.locator("a.live").get_attribute("href") == want, f"index: {e['name']}"
+        html = (site["out"] / e["page"]).read_text(encoding="utf-8")
+        assert f'class="planar-arm-live" href="{want}"' in html, f"{e['page']}: no live link"
