@@ -1,11 +1,12 @@
 # planar-arm — `make lab` to teach, `make test` to check, `make site` to publish. They create
 # .venv when it is missing or older than the requirements / pyproject.toml, so a fresh clone
 # needs only Python 3 and make. `make lab` installs the course (requirements.txt); the
-# test tools (requirements-test.txt) and the lite build tools (requirements-lite.txt)
-# only come with the targets that use them.
+# test tools (requirements-test.txt) only come with the targets that use them, and the lite
+# build tools (requirements-lite.txt) in their own .venv-lite.
 PYTHON   ?= python3
 VENV     ?= .venv
 OLDEST   ?= .venv-oldest
+LITE_VENV ?= .venv-lite
 CHROMIUM ?= /usr/bin/chromium
 NB       ?= 04
 # The Pyodide 0.27.7 wheels for `make lite`; empty: ../shared/pyodide-0.27.7 when that
@@ -14,7 +15,7 @@ PYODIDE_DIR ?=
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 TESTED  = $(VENV)/.installed-test
-LITE    = $(VENV)/.installed-lite
+LITE    = $(LITE_VENV)/.installed
 
 .PHONY: lab test test-unit test-oldest notebooks bench clean test-browser html lite site \
         present chromium
@@ -29,8 +30,9 @@ $(TESTED): $(STAMP) requirements-test.txt
 	$(BIN)/python -m pip install --quiet -r requirements-test.txt
 	@touch $(TESTED)
 
-$(LITE): $(STAMP) requirements-lite.txt
-	$(BIN)/python -m pip install --quiet -r requirements-lite.txt
+$(LITE): requirements-lite.txt
+	@test -x $(LITE_VENV)/bin/python || $(PYTHON) -m venv $(LITE_VENV)
+	$(LITE_VENV)/bin/python -m pip install --quiet -r requirements-lite.txt
 	@touch $(LITE)
 
 # (as root — containers, this course's lab machines — Jupyter needs --allow-root)
@@ -79,7 +81,7 @@ html: $(STAMP)
 # The course as a JupyterLite site in build/lite/: the notebooks run in the browser (Pyodide),
 # self-contained (runtime and every wheel inside), nothing to install, no server, no network.
 lite: $(LITE)
-	PYODIDE_DIR="$(PYODIDE_DIR)" $(BIN)/python tools/build_lite.py --out build/lite
+	PYODIDE_DIR="$(PYODIDE_DIR)" $(LITE_VENV)/bin/python tools/build_lite.py --out build/lite
 
 # One folder to publish (GitHub Pages, a web server, a USB stick): build/site/ holds the static
 # pages, and the lite site in build/site/lite/, which each page links to.
@@ -87,6 +89,7 @@ site: html lite
 	rm -rf build/site
 	cp -r build/html build/site
 	cp -r build/lite build/site/lite
+	touch build/site/.nojekyll  # GitHub Pages: serve the files as they are
 
 # One notebook as a clean Voilà app for a lecture: `make present NB=04`.
 present: $(STAMP)
@@ -101,4 +104,4 @@ bench: $(STAMP)
 	$(BIN)/python bench/widget_latency.py
 
 clean:
-	rm -rf $(VENV) $(OLDEST) build .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OLDEST) $(LITE_VENV) build .pytest_cache .hypothesis

@@ -4,7 +4,8 @@
     python tools/build_lite.py                          # -> build/lite/
     python tools/build_lite.py --pyodide-dir ../shared/pyodide-0.27.7 --out /tmp/lite
 
-The site is static files: JupyterLite (jupyterlite-core, from requirements-lite.txt), the
+The site is static files: JupyterLite (jupyterlite-core, from requirements-lite.txt, which
+``make lite`` installs into .venv-lite), the
 Pyodide kernel (jupyterlite-pyodide-kernel), the Pyodide 0.27.7 runtime (npm
 ``pyodide@0.27.7``) and every wheel the notebooks load, so it works with no network at all.
 The wheels, and where they come from:
@@ -22,6 +23,11 @@ files shipped) and the course's own packages with their dependencies. The kernel
 lock package when a cell imports it, so the first ``from planar_arm import ...`` brings
 numpy, matplotlib, sympy and the widgets, and no notebook needs an install cell. PyPI
 fallback is off: nothing is fetched from another host.
+
+settings/overrides.json sets the site's JupyterLab (4.4) settings: the command-mode
+ArrowLeft/ArrowRight bindings (move between headings) off, so that a focused slider takes
+the arrow keys; windowing "none", so that every cell is in the page ("full" hides the
+cells off screen, and "defer" throws in its table of contents); no news fetching.
 
 Downloads are cached in ``build/cache/`` (``--cache``) and checked against the hashes
 pinned here on every build.
@@ -68,8 +74,6 @@ ADDED = {
 }
 # The kernel-side versions must match the JupyterLab extensions found in this environment.
 MATCH_FRONTEND = ("ipywidgets", "ipympl")
-# Extensions in the environment that have no use without a server.
-DISABLED_EXTENSIONS = ["@voila-dashboards/jupyterlab-preview"]
 
 
 def sha256(path: Path) -> str:
@@ -195,7 +199,7 @@ def stage_pyodide(static: Path, pyodide_dir: Path | None, cache: Path) -> dict:
 
 def lite_json() -> dict:
     return {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
-        "appName": "planar-arm", "disabledExtensions": DISABLED_EXTENSIONS,
+        "appName": "planar-arm",
         "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
             "disablePyPIFallback": True, "pipliteUrls": []}}}}
 

@@ -232,6 +232,35 @@ class Server:
         self._log.close()
 
 
+class StaticServer:
+    """A folder served over HTTP on 127.0.0.1 from a thread (WebAssembly with its MIME type,
+    which browsers require); ``with StaticServer(folder) as base: ...``."""
+
+    def __init__(self, folder: Path):
+        import functools
+        import http.server
+        import threading
+
+        class Quiet(http.server.SimpleHTTPRequestHandler):
+            extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
+                              ".wasm": "application/wasm", ".mjs": "text/javascript"}
+
+            def log_message(self, *args):
+                pass
+
+        handler = functools.partial(Quiet, directory=str(folder))
+        self.server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+        threading.Thread(target=self.server.serve_forever, daemon=True).start()
+        self.base = f"http://127.0.0.1:{self.server.server_address[1]}"
+
+    def __enter__(self) -> str:
+        return self.base
+
+    def __exit__(self, *exc) -> None:
+        self.server.shutdown()
+        self.server.server_close()
+
+
 def lab_settings(settings_dir: Path) -> None:
     """User settings for the test's Lab: no news pop-up, no update checks."""
     ext = settings_dir / "@jupyterlab" / "apputils-extension"
@@ -425,10 +454,37 @@ def try_sliders(page, sliders, shot, timeout_ms: int = 8000) -> dict:
     return {"ok": False, "tried": tried}
 
 
+def explorer_sliders(page) -> list:
+    """The sliders of the first output that holds sliders and a figure (an explorer);
+    skips the test when the notebook has none."""
+    import pytest
+
+    outputs = page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
+    for k in range(outputs.count()):
+        out = outputs.nth(k).element_handle()
+        if out.query_selector("canvas, img"):
+            return out.query_selector_all(".widget-slider")
+    pytest.skip("no slider beside a figure in this notebook")
+
+
+def play_buttons(page, path: Path) -> list:
+    """The notebook's Play widgets; fails if it builds an animation but shows none, skips
+    the test if it has none."""
+    import pytest
+
+    plays = page.locator(".jupyter-widgets.widget-play")
+    if plays.count() == 0:
+        if needs_play(path):
+            pytest.fail("the notebook builds an animation, but no Play button rendered")
+        pytest.skip("no Play button in this notebook")
+    return [plays.nth(k).element_handle() for k in range(plays.count())]
+
+
 def press_arrow_key(page, sliders, shot, timeout_ms: int = 8000) -> dict:
     """Focus a slider's handle (keyboard users tab to it) and press ArrowRight (ArrowLeft
-    at its maximum), in command mode: its value and the figure next to it must change. JupyterLab's command-mode
-    ArrowLeft/ArrowRight bindings take the keys unless settings/overrides.json is active."""
+    at its maximum), in command mode: its value and the figure next to it must change.
+    The lite site's JupyterLab 4.4 takes the keys for its command-mode ArrowLeft/ArrowRight
+    bindings unless settings/overrides.json switches them off."""
     for i, slider in enumerate(sliders):
         if slider.query_selector(".noUi-target[disabled]") or not slider.is_visible():
             continue

@@ -10,8 +10,9 @@ import time
 
 import pytest
 
-from ._harness import (ConsoleLog, log_timing, needs_play, notebooks, press_arrow_key, press_play,
-                       record_timing, try_sliders, unrendered, uses_widgets)
+from ._harness import (ConsoleLog, explorer_sliders, log_timing, notebooks, play_buttons,
+                       press_arrow_key, press_play, record_timing, try_sliders, unrendered,
+                       uses_widgets)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -72,7 +73,9 @@ CELLS_JS = """
                      .map((o) => o.ename + ': ' + o.evalue),
       widgets: outputs.filter((o) => o.data &&
                               o.data['application/vnd.jupyter.widget-view+json']).length,
+      checked: src.split('\\n').some((l) => l.trim() === '# NBVAL_CHECK_OUTPUT'),
     });
+    if (out[out.length - 1].checked) out[out.length - 1].outputs = outputs;
   }
   return out;
 }
@@ -135,19 +138,21 @@ def wait_views(page, timeout_s=30):
 
 
 class OpenNotebook:
+    app = "lab"  # the screenshots' and the log lines' prefix
+
     def __init__(self, path, page, console, first_entry, cells, views, run_error, shots):
         self.path, self.name, self.page, self.console = path, path.stem, page, console
         self.first_entry = first_entry  # the console log is the page's, shared
         self.cells, self.views, self.run_error, self.shots = cells, views, run_error, shots
 
     def log(self, line):
-        log_timing(f"  {self.name} {line}")
+        log_timing(f"  {self.app} {self.name} {line}")
 
     def console_errors(self):
         return self.console.unexpected(self.first_entry)
 
     def shot(self, tag, element=None):
-        path = self.shots / f"lab-{self.name}-{tag}.png"
+        path = self.shots / f"{self.app}-{self.name}-{tag}.png"
         try:
             el = element.as_element() if element is not None else None
             if el is not None:
@@ -258,25 +263,14 @@ def test_slider_drag_changes_figure(nb):
 def test_slider_takes_arrow_keys(nb):
     """Keyboard users: ArrowRight on a focused slider handle moves it (settings/overrides.json
     switches off the command-mode bindings that would take the key)."""
-    outputs = nb.page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
-    outs = [outputs.nth(k).element_handle() for k in range(outputs.count())]
-    outs = [o for o in outs if o.query_selector("canvas, img")]
-    if not outs:
-        pytest.skip("no slider beside a figure in this notebook")
-    key = press_arrow_key(nb.page, outs[0].query_selector_all(".widget-slider"),
+    key = press_arrow_key(nb.page, explorer_sliders(nb.page),
                           lambda tag, el: nb.shot(f"w0-{tag}", el))
     nb.log(f"keyboard: {key['tried']}")
     assert key["ok"], f"arrow key on a focused slider handle: {key['tried']}"
 
 
 def test_play_advances_counter(nb):
-    plays = nb.page.locator(".jupyter-widgets.widget-play")
-    if plays.count() == 0:
-        if needs_play(nb.path):
-            pytest.fail("the notebook builds an animation, but no Play button rendered")
-        pytest.skip("no Play button in this notebook")
-    for k in range(plays.count()):
-        play = plays.nth(k).element_handle()
+    for k, play in enumerate(play_buttons(nb.page, nb.path)):
         t0 = time.monotonic()
         res = press_play(nb.page, play, lambda tag, el, k=k: nb.shot(f"play{k}-{tag}", el))
         nb.log(f"play {k} ({time.monotonic() - t0:.1f}s): readouts {res['readouts']}")

@@ -12,76 +12,32 @@ PLANAR_ARM_LITE_DIR (default build/lite) points at another build.
 """
 from __future__ import annotations
 
-import functools
-import http.server
 import json
 import os
-import threading
 import time
 from pathlib import Path
 
 import pytest
 
-from ._harness import (REPO, ConsoleLog, checked_outputs, log_timing, needs_play, notebooks,
-                       outputs_text, press_arrow_key, press_play, record_timing, try_sliders, unrendered,
-                       uses_widgets)
-from .test_lab import CELLS_JS, OPEN_JS, RUN_ALL_JS, wait_kernel, wait_views
+from ._harness import (REPO, ConsoleLog, StaticServer, checked_outputs, log_timing, notebooks,
+                       outputs_text, play_buttons, press_play, record_timing)
+from .test_lab import (CELLS_JS, CLOSE_JS, OPEN_JS, RUN_ALL_JS, OpenNotebook, wait_kernel,
+                       wait_views)
+# Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
+from .test_lab import (test_cells_run_without_errors, test_no_console_errors,  # noqa: F401
+                       test_slider_drag_changes_figure, test_slider_takes_arrow_keys,
+                       test_widgets_render)
 
 LITE = Path(os.environ.get("PLANAR_ARM_LITE_DIR", REPO / "build" / "lite"))
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 240_000
 
-# The text of each checked cell's outputs as the page's model holds them (the cells'
-# order in the stored notebook is the order here).
-CHECKED_JS = """
-() => {
-  const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
-  const out = [];
-  for (let i = 0; i < cells.length; i++) {
-    const c = cells.get(i);
-    if (c.type !== 'code') continue;
-    if (!c.sharedModel.getSource().split('\\n').some((l) => l.trim() === '# NBVAL_CHECK_OUTPUT'))
-      continue;
-    out.push({index: i, outputs: c.outputs.toJSON()});
-  }
-  return out;
-}
-"""
-
-CLOSE_JS = """
-async () => {
-  const w = window.jupyterapp.shell.currentWidget;
-  if (!w || !w.context) return;
-  w.context.model.dirty = false;
-  try { await w.sessionContext.shutdown(); } catch (e) { /* nothing to clean up */ }
-  w.dispose();
-  for (let i = 0; i < 3; i++) await new Promise((done) => requestAnimationFrame(done));
-  await new Promise((done) => setTimeout(done, 300));
-}
-"""
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
-                      ".wasm": "application/wasm", ".mjs": "text/javascript",
-                      ".json": "application/json"}
-
-    def log_message(self, *args):
-        pass
-
-
 @pytest.fixture(scope="module")
 def lite_site():
     if not (LITE / "lab" / "index.html").exists():
         pytest.fail(f"no JupyterLite site in {LITE}: run `make lite` first")
-    handler = functools.partial(_QuietHandler, directory=str(LITE))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    try:
-        yield f"http://127.0.0.1:{server.server_address[1]}"
-    finally:
-        server.shutdown()
-        server.server_close()
+    with StaticServer(LITE) as base:
+        yield base
 
 
 @pytest.fixture(scope="module")
@@ -118,20 +74,8 @@ def lite_page(lite_site, browser, artifacts):
     ctx.close()
 
 
-class LiteNotebook:
-    def __init__(self, path, page, console, first_entry, run_error, shots):
-        self.path, self.name, self.page, self.console = path, path.stem, page, console
-        self.first_entry, self.run_error, self.shots = first_entry, run_error, shots
-        self.cells = page.evaluate(CELLS_JS)
-        self.views = wait_views(page) if any(c["widgets"] for c in self.cells) else []
-
-    def shot(self, tag, element=None):
-        path = self.shots / f"lite-{self.name}-{tag}.png"
-        try:
-            el = element.as_element() if element is not None else None
-            (el or self.page).screenshot(path=str(path))
-        except Exception:  # scrolled away or detached: the page
-            self.page.screenshot(path=str(path))
+class LiteNotebook(OpenNotebook):
+    app = "lite"
 
 
 @pytest.fixture(scope="module", params=NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
@@ -151,77 +95,35 @@ def nb(request, lite_page, artifacts):
     try:
         page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
         wait_kernel(page, path.name, 60)
-    except Exception as exc:  # reported by test_lite_cells_run_without_errors
+    except Exception as exc:  # reported by test_cells_run_without_errors
         run_error = str(exc).splitlines()[0]
     run_s = time.monotonic() - t0 - kernel_s
     record_timing("lite", path.stem, kernel_s, run_s)
-    opened = LiteNotebook(path, page, console, first_entry, run_error, artifacts)
+    cells = page.evaluate(CELLS_JS)
+    views = wait_views(page) if any(c["widgets"] for c in cells) else []
+    opened = LiteNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
     opened.shot("ran")
     yield opened
     page.evaluate(CLOSE_JS)
     console.dump(artifacts / "console.txt", f"lite {path.stem}", first_entry)
 
 
-def test_lite_cells_run_without_errors(nb):
-    assert nb.run_error is None, f"run-all failed: {nb.run_error}"
-    errors = [f"cell {c['index']} ({c['head']!r}): {e}" for c in nb.cells for e in c["errors"]]
-    assert not errors, "error outputs:\n" + "\n".join(errors)
-    unrun = [f"cell {c['index']} ({c['head']!r})" for c in nb.cells
-             if not c["empty"] and c["count"] is None]
-    assert not unrun, "cells that never ran:\n" + "\n".join(unrun)
-
-
 def test_lite_checked_outputs_as_stored(nb):
     stored = checked_outputs(nb.path)
-    ran = [outputs_text(c["outputs"]) for c in nb.page.evaluate(CHECKED_JS)]
+    ran = [outputs_text(c["outputs"]) for c in nb.cells if c["checked"]]
     assert len(ran) == len(stored), f"{len(stored)} checked cells stored, {len(ran)} in the page"
     differ = [f"checked cell {k}:\n--- stored\n{a}\n--- lite\n{b}"
               for k, (a, b) in enumerate(zip(stored, ran)) if a != b]
     assert not differ, "checked outputs differ from the stored ones:\n" + "\n".join(differ)
 
 
-def test_lite_widgets_render(nb):
-    views = sum(c["widgets"] for c in nb.cells)
-    if not views and not uses_widgets(nb.path):
-        pytest.skip("no widgets in this notebook")
-    assert views, "the source uses widgets but no cell shows a widget view"
-    bad = unrendered(nb.views)
-    assert not bad, "widget views that did not render:\n" + "\n".join(bad)
-
-
-def test_lite_slider_mouse_and_keyboard(nb):
-    outputs = nb.page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
-    with_figure = [outputs.nth(k).element_handle() for k in range(outputs.count())]
-    with_figure = [o for o in with_figure if o.query_selector("canvas, img")]
-    if not with_figure:
-        pytest.skip("no slider beside a figure in this notebook")
-    out = with_figure[0]   # the first explorer: the mouse, then the keyboard
-    sliders = out.query_selector_all(".widget-slider")
-    result = try_sliders(nb.page, sliders, lambda tag, el: nb.shot(f"w0-{tag}", el))
-    log_timing(f"  lite {nb.name} drag: " + "; ".join(result["tried"]))
-    assert result["ok"], "no slider drag changed the figure:\n  " + "\n  ".join(result["tried"])
-    key = press_arrow_key(nb.page, sliders, lambda tag, el: nb.shot(f"w0-{tag}", el))
-    log_timing(f"  lite {nb.name} keyboard: {key['tried']}")
-    assert key["ok"], f"ArrowRight on a focused slider handle: {key['tried']}"
-
-
 def test_lite_play_advances(nb):
-    plays = nb.page.locator(".jupyter-widgets.widget-play")
-    if plays.count() == 0:
-        if needs_play(nb.path):
-            pytest.fail("the notebook builds an animation, but no Play button rendered")
-        pytest.skip("no Play button in this notebook")
-    play = plays.nth(0).element_handle()
+    play = play_buttons(nb.page, nb.path)[0]
     res = press_play(nb.page, play, lambda tag, el: nb.shot(f"play0-{tag}", el))
-    log_timing(f"  lite {nb.name} play: readouts {res['readouts']}")
+    nb.log(f"play: readouts {res['readouts']}")
     assert res["advanced"], f"Play: the iterate counter did not advance ({res['readouts']})"
     if res["has_figure"]:
         assert res["figure_changed"], "Play: counter moved, figure did not"
-
-
-def test_lite_no_console_errors(nb):
-    unexpected = nb.console.unexpected(nb.first_entry)
-    assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)
 
 
 def test_lite_no_request_left_the_machine(nb, lite_page):

@@ -9,15 +9,12 @@ only the first notebook and the 04 (or first animated) one.
 """
 from __future__ import annotations
 
-import functools
-import http.server
 import json
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 
@@ -25,7 +22,7 @@ import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from ._harness import REPO, ConsoleLog, log_timing, needs_play, notebooks
+from ._harness import REPO, ConsoleLog, StaticServer, log_timing, needs_play, notebooks
 
 BUILD = REPO / "tools" / "build_site.py"
 NOTE_CLASS = "planar-arm-kernel-note"
@@ -102,21 +99,8 @@ def site(artifacts):
     assert code == 0, f"build_site failed:\n{output}"
     out = build["work"] / "html"
     manifest = json.loads((out / "site.json").read_text(encoding="utf-8"))
-    handler = functools.partial(_QuietHandler, directory=str(out))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        yield {"out": out, "manifest": manifest, "sources": build["sources"],
-               "base": f"http://127.0.0.1:{server.server_address[1]}"}
-    finally:
-        server.shutdown()
-        server.server_close()
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
+    with StaticServer(out) as base:
+        yield {"out": out, "manifest": manifest, "sources": build["sources"], "base": base}
 
 
 @pytest.fixture(scope="module")
