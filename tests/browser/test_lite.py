@@ -1,0 +1,131 @@
+"""The JupyterLite site (``make lite``: build/lite/) in the browser, as a student meets it.
+
+Serves the built site from 127.0.0.1 with a plain static file server and aborts every request
+to another host (and fails if there was one): the site must run with no network. For each
+notebook: open it, Run All, wait until idle; then no error output, no unexpected console
+errors, every widget view rendered, the checked cells' text equal to the stored outputs,
+a slider moves the figure (by mouse, and by the keyboard's arrow keys), Play advances.
+Each notebook's kernel-ready and Run All times go to timings.txt and the run's summary,
+beside JupyterLab's.
+
+PLANAR_ARM_LITE_DIR (default build/lite) points at another build.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from ._harness import (REPO, ConsoleLog, StaticServer, checked_outputs, log_timing, notebooks,
+                       outputs_text, play_buttons, press_play, record_timing)
+from .test_lab import (CELLS_JS, CLOSE_JS, OPEN_JS, RUN_ALL_JS, OpenNotebook, wait_kernel,
+                       wait_views)
+# Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
+from .test_lab import (test_cells_run_without_errors, test_no_console_errors,  # noqa: F401
+                       test_slider_drag_changes_figure, test_slider_takes_arrow_keys,
+                       test_widgets_render)
+
+LITE = Path(os.environ.get("PLANAR_ARM_LITE_DIR", REPO / "build" / "lite"))
+NOTEBOOKS = notebooks()
+RUN_ALL_TIMEOUT_MS = 240_000
+
+@pytest.fixture(scope="module")
+def lite_site():
+    if not (LITE / "lab" / "index.html").exists():
+        pytest.fail(f"no JupyterLite site in {LITE}: run `make lite` first")
+    with StaticServer(LITE) as base:
+        yield base
+
+
+@pytest.fixture(scope="module")
+def lite_page(lite_site, browser, artifacts):
+    """One lite page for every notebook; requests to other hosts aborted and recorded."""
+    ctx = browser.new_context(viewport={"width": 1400, "height": 1300})
+    elsewhere = []
+
+    def route(r):
+        url = r.request.url
+        if url.startswith((lite_site + "/", "data:", "blob:")):
+            if url.split("?")[0].endswith("/jupyter-lite.json"):
+                # the tests read the app as window.jupyterapp (JupyterLab's own option)
+                resp = r.fetch()
+                config = resp.json()
+                config["jupyter-config-data"]["exposeAppInBrowser"] = True
+                return r.fulfill(response=resp, body=json.dumps(config))
+            return r.continue_()
+        elsewhere.append(url)
+        return r.abort()
+
+    ctx.route("**/*", route)
+    page = ctx.new_page()
+    console = ConsoleLog(page)
+    t0 = time.monotonic()
+    page.goto(f"{lite_site}/lab/index.html")
+    page.wait_for_function(
+        "() => window.jupyterapp && document.querySelector('#jp-main-dock-panel') !== null",
+        timeout=90_000)
+    page.evaluate("async () => { await window.jupyterapp.restored; }")
+    log_timing(f"lite: app loaded in {time.monotonic() - t0:.1f}s")
+    yield page, console, elsewhere
+    console.dump(artifacts / "console.txt", "lite")
+    ctx.close()
+
+
+class LiteNotebook(OpenNotebook):
+    app = "lite"
+
+
+@pytest.fixture(scope="module", params=NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def nb(request, lite_page, artifacts):
+    path = request.param
+    page, console, _ = lite_page
+    first_entry = len(console.entries)
+    t0 = time.monotonic()
+    page.evaluate(OPEN_JS, path.name)
+    try:
+        wait_kernel(page, path.name, timeout_s=120)
+    except Exception:
+        page.screenshot(path=str(artifacts / f"lite-{path.stem}-no-kernel.png"))
+        raise
+    kernel_s = time.monotonic() - t0
+    run_error = None
+    try:
+        page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
+        wait_kernel(page, path.name, 60)
+    except Exception as exc:  # reported by test_cells_run_without_errors
+        run_error = str(exc).splitlines()[0]
+    run_s = time.monotonic() - t0 - kernel_s
+    record_timing("lite", path.stem, kernel_s, run_s)
+    cells = page.evaluate(CELLS_JS)
+    views = wait_views(page) if any(c["widgets"] for c in cells) else []
+    opened = LiteNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
+    opened.shot("ran")
+    yield opened
+    page.evaluate(CLOSE_JS)
+    console.dump(artifacts / "console.txt", f"lite {path.stem}", first_entry)
+
+
+def test_lite_checked_outputs_as_stored(nb):
+    stored = checked_outputs(nb.path)
+    ran = [outputs_text(c["outputs"]) for c in nb.cells if c["checked"]]
+    assert len(ran) == len(stored), f"{len(stored)} checked cells stored, {len(ran)} in the page"
+    differ = [f"checked cell {k}:\n--- stored\n{a}\n--- lite\n{b}"
+              for k, (a, b) in enumerate(zip(stored, ran)) if a != b]
+    assert not differ, "checked outputs differ from the stored ones:\n" + "\n".join(differ)
+
+
+def test_lite_play_advances(nb):
+    play = play_buttons(nb.page, nb.path)[0]
+    res = press_play(nb.page, play, lambda tag, el: nb.shot(f"play0-{tag}", el))
+    nb.log(f"play: readouts {res['readouts']}")
+    assert res["advanced"], f"Play: the iterate counter did not advance ({res['readouts']})"
+    if res["has_figure"]:
+        assert res["figure_changed"], "Play: counter moved, figure did not"
+
+
+def test_lite_no_request_left_the_machine(nb, lite_page):
+    _, _, elsewhere = lite_page  # since the site was opened
+    assert not elsewhere, "requests to other hosts (aborted):\n" + "\n".join(sorted(set(elsewhere)))
