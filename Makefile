@@ -5,6 +5,7 @@ PYTHON   ?= python3
 VENV     ?= .venv
 CHROMIUM ?= /usr/bin/chromium
 NB       ?= 04
+EXPLORER ?= 1
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 
@@ -48,12 +49,13 @@ test-browser: $(STAMP) chromium
 html: $(STAMP)
 	$(BIN)/python tools/build_site.py --clean --out build/html
 
-# One notebook as a clean Voilà app for a lecture: `make present NB=04`.
+# A presenter's page for a lecture, served by Voilà: `make present NB=05` opens on the
+# notebook's explorer in projector mode, its notes one click below; EXPLORER=2 (or a name,
+# EXPLORER=basin_explorer) picks another explorer of the notebook; PORT=8870 another port
+# than Voilà's 8866 (tools/present.py).
 present: $(STAMP)
-	@nb=$$(ls notebooks/$(NB)*.ipynb 2>/dev/null | head -n 1); \
-	test -n "$$nb" || { echo "no notebook matches notebooks/$(NB)*.ipynb" >&2; exit 1; }; \
-	echo "presenting $$nb"; \
-	$(BIN)/voila --Voila.ip=127.0.0.1 $(if $(ROOT_FLAG),--ServerApp.allow_root=True,) "$$nb"
+	$(BIN)/python tools/present.py "$(NB)" "$(EXPLORER)" $(if $(PORT),--port=$(PORT),) \
+	    $(if $(ROOT_FLAG),--allow-root,)
 
 bench: $(STAMP)
 	$(BIN)/python bench/ik_speed.py

@@ -45,7 +45,7 @@ import time
 import ipywidgets as widgets
 import numpy as np
 
-from . import convergence, ik, pinv, plotting, sheet
+from . import convergence, ik, pinv, plotting, screen, sheet
 from ._validate import as_finite, choice, count, positive
 from .arm import PS05_ARM, Arm
 from .transforms import wrap_angle
@@ -64,11 +64,15 @@ PROJECTOR_CSS = """<style>
 .planar-arm-projector .widget-label, .planar-arm-projector .widget-readout,
 .planar-arm-projector .widget-html-content, .planar-arm-projector select,
 .planar-arm-projector .jupyter-button, .planar-arm-projector .widget-checkbox label {
-  font-size: 22px !important; line-height: 30px !important; }
+  font-size: 20px !important; line-height: 26px !important; }
 .planar-arm-projector .widget-slider .noUi-handle { width: 22px !important; height: 22px !important;
   top: -8px !important; }
-.planar-arm-projector .jupyter-widgets.widget-inline-hbox { min-height: 38px; }
-.planar-arm-projector .jupyter-button { height: 40px !important; }
+.planar-arm-projector .jupyter-widgets.widget-inline-hbox { min-height: 32px; }
+.planar-arm-projector .jupyter-button { height: 36px !important; }
+.planar-arm-projector sub, .planar-arm-projector sup { font-size: max(18px, 0.8em); }
+.planar-arm-projector .widget-checkbox, .planar-arm-projector .widget-checkbox label {
+  height: auto !important; white-space: normal !important; }
+.planar-arm-projector .widget-play ~ .widget-slider { width: auto !important; flex: 1 1 0; min-width: 0; }
 </style>"""
 
 
@@ -228,6 +232,7 @@ class FigureView:
 
     def __init__(self, fig):
         self.figure, self.timers = fig, []
+        self.inches, self.dpi = fig.get_size_inches(), fig.dpi  # as designed: resize starts from it
         if isinstance(fig.canvas, widgets.DOMWidget):
             self.mode, self.widget = "ipympl", fig.canvas
             fig.canvas.header_visible = fig.canvas.footer_visible = False
@@ -237,6 +242,28 @@ class FigureView:
             w, h = (fig.get_size_inches() * fig.dpi).round().astype(int)
             self.mode, self.widget = "image", widgets.Image(format="png", width=int(w), height=int(h))
         self.widget.layout.flex = "0 0 auto"
+
+    def resize(self, width, height):
+        """Show the same figure (same artists) at `width` × `height` CSS pixels.
+
+        It is laid out again at its own resolution, so text keeps its size in pixels; below
+        0.6 of its first width, or where that does not fit, its first layout is drawn with
+        fewer pixels per inch instead (text and all shrink together).
+        """
+        fig, (w0, h0) = self.figure, self.inches
+        ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
+        dpi = self.dpi * ratio
+        fig.set_dpi(dpi)
+        fig.set_size_inches(width * ratio / dpi, height * ratio / dpi)
+        if width < 0.6 * w0 * self.dpi or not plotting.relayout(fig):
+            fig.set_dpi(dpi * width / (w0 * self.dpi))
+            fig.set_size_inches(w0, h0)
+            plotting.relayout(fig)
+        if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes the canvas
+            fig.canvas.handle_resize({"width": width, "height": height})
+        else:
+            self.widget.width, self.widget.height = str(int(width)), str(int(height))
+            self.refresh()
 
     def refresh(self):
         """Redraw the figure where it is shown."""
@@ -293,9 +320,11 @@ class Explorer(widgets.VBox):
     view : FigureView
     results : list of IKResult or None
         The runs shown, for the explorers that solve IK.
+    player : Player or None
+        Their player (its row goes under the figure in projector mode).
     """
 
-    results = None
+    results = player = None
 
     @property
     def result(self):
@@ -354,18 +383,45 @@ class Explorer(widgets.VBox):
         self.background = plotting.StaticBackground(fig, static)
 
     def assemble(self, controls, below=(), beside=True):
-        """Controls beside (or above) the figure, then the status line and `below`."""
-        col = widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
-            flex="0 0 auto", margin="0 10px 0 0",
-            min_width=f"calc({self.style.widget_width} + 10px)" if beside else "0"))
-        top = [widgets.HBox([col, self.view.widget], layout=widgets.Layout(
-            flex_flow="row wrap", align_items="flex-start"))] if beside else [col, self.view.widget]
-        css = []
+        """Controls beside (or above) the figure, then the status line and `below`.
+
+        In projector mode the layout fits one screen instead (:meth:`projector_layout`).
+        """
         if self.projector:
-            self.add_class("planar-arm-projector")
-            css = [widgets.HTML(PROJECTOR_CSS)]
-        self.children = css + top + [self.status, *below]
+            self.children = self.projector_layout(controls, below)
+        else:
+            col = self.control_column(controls, beside)
+            top = [widgets.HBox([col, self.view.widget], layout=widgets.Layout(
+                flex_flow="row wrap", align_items="flex-start"))] if beside else [col, self.view.widget]
+            self.children = top + [self.status, *below]
         self.view.refresh()
+
+    def control_column(self, controls, beside, fixed=False):
+        """The controls in a column, as wide as a slider when `beside` the figure (exactly, if `fixed`)."""
+        width = f"calc({self.style.widget_width} + 10px)" if beside else "0"
+        return widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
+            flex="0 0 auto", margin="0 10px 0 0", min_width=width, width=width if fixed else None))
+
+    def projector_layout(self, controls, below):
+        """The children of an explorer that fits one screen of a lecture hall.
+
+        The figure's column holds the figure, the status line and the player (the rest of
+        `below`, a table of iterates, goes under everything); the controls sit beside it, or
+        above it in rows when the figure is more than 2.5 times as wide as tall; and the figure
+        takes the room the screen leaves (:func:`planar_arm.screen.fit_to_room`).
+        """
+        self.add_class("planar-arm-projector")
+        w, h = self.figure.get_size_inches()
+        beside = w < 2.5 * h
+        play = [b for b in below if self.player is not None and b is self.player.widget]
+        column = widgets.VBox([self.view.widget, self.status, *play], layout=widgets.Layout(
+            flex="1 1 0" if beside else "0 0 auto", min_width="0"))
+        column.add_class("planar-arm-figure")
+        top = widgets.Box([self.control_column(controls, beside, fixed=beside), column],
+                          layout=widgets.Layout(flex_flow="row" if beside else "column",
+                                                align_items="flex-start" if beside else "stretch"))
+        return [widgets.HTML(PROJECTOR_CSS, layout=widgets.Layout(display="none")), top,
+                *[b for b in below if b not in play], *screen.fit_to_room(self.view)]
 
     def _repr_mimebundle_(self, **kwargs):
         """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site) an explorer of IK

@@ -28,10 +28,10 @@ from .artists import (ArmArtist, ErrorCurve, IKFigure, IterateArtist, TargetArti
 from .export import PROJECTOR_SIZE, animation, export, frame_indices, run_title, save_gif
 from .lab import LAB_SIZE, BasinPlot, FamilyPlot, plot_basins, plot_family, plot_order, plot_sweep
 from .theme import (PLAIN, PROJECTOR, StaticBackground, Style, finish, freeze_layout, new_figure,
-                    set_projector, style)
+                    relayout, set_projector, style)
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
            "StaticBackground", "finish", "arm_axes", "ArmArtist", "WorkspaceArtist", "TargetArtist",
            "IterateArtist", "ErrorCurve", "VelocityArtist", "IKFigure", "FamilyPlot", "plot_family",
            "LAB_SIZE", "BasinPlot", "plot_basins", "plot_sweep", "plot_order", "PROJECTOR_SIZE", "export",
-           "frame_indices", "run_title", "animation", "save_gif"]
+           "frame_indices", "run_title", "animation", "save_gif", "relayout"]

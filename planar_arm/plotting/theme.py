@@ -11,6 +11,7 @@
 """
 
 import contextlib
+import warnings
 from dataclasses import dataclass
 
 import matplotlib
@@ -23,7 +24,7 @@ from matplotlib.figure import Figure
 from .._validate import positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
-           "StaticBackground", "finish", "style_axes"]
+           "StaticBackground", "relayout", "finish", "style_axes"]
 
 
 @dataclass(frozen=True)
@@ -57,7 +58,7 @@ class Style:
 #: Sizes for a laptop screen.
 PLAIN = Style(font=10, line=3.5, marker=8, scale=1.0, widget_font="13px", widget_width="300px")
 #: Sizes for the back row of a lecture hall.
-PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="22px", widget_width="520px")
+PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="20px", widget_width="340px")
 
 SETTINGS = {"projector": False}
 
@@ -242,6 +243,25 @@ class StaticBackground(martist.Artist):
         for bg in [a for a in fig.artists if isinstance(a, cls)]:
             stack.enter_context(bg.paused())
         return stack
+
+
+def relayout(fig):
+    """Lay `fig` out again for its new size (:func:`freeze_layout`), its cached parts included.
+
+    Constrained layout measures only visible artists, so every :class:`StaticBackground`
+    is paused while it runs (and draws its parts anew afterwards).
+
+    Returns
+    -------
+    bool
+        Whether the axes and their decorations fit into the figure at this size: no axes
+        collapsed by constrained layout, nothing sticking out.
+    """
+    with StaticBackground.paused_in(fig), warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)  # "constrained_layout not applied ..."
+        freeze_layout(fig)
+        decorated = fig.get_tightbbox(fig.canvas.get_renderer())
+    return fig.bbox_inches.padded(0.02).count_contains(decorated.corners()) == 4 and not caught
 
 
 def finish(fig, extra=()):

@@ -1,0 +1,88 @@
+r"""A figure that takes the room it has on screen: as wide as its column, as tall as the screen.
+
+ipympl 0.10 takes a canvas's size from the kernel only (the figure's inches × dpi); the
+page resizes it only while the reader drags its corner. HiDPI it handles itself: the page
+sends its device pixel ratio and the kernel renders that many more pixels. So the page
+must tell the kernel how much room there is. :func:`fit_to_room` adds two hidden widgets
+to an explorer: a :class:`~ipywidgets.Text` that a few lines of JavaScript (run by an
+:class:`~ipywidgets.HTML` widget's image when it loads) keep set to the room left for the
+figure, ``"width height"`` in CSS pixels, on first display and whenever the window or the
+output area changes size; and, on each change, the kernel resizes the same figure (its
+artists stay, they are not rebuilt) and lays it out again.
+
+The room is measured in the page: the width of the figure's column (the element with
+class ``planar-arm-figure``), and the height of the screen (the notebook panel in
+JupyterLab, the window in Voilà) less what that column shows besides the figure.
+"""
+
+import html
+
+import ipywidgets as widgets
+
+__all__ = ["ROOM_JS", "fit_to_room"]
+
+#: Keeps ``.planar-arm-room input`` set to the room for the figure (run as ``this`` = an img).
+ROOM_JS = """
+const start = (img) => {
+  const root = img.closest('.planar-arm');
+  if (!root) return requestAnimationFrame(() => start(img));
+  const room = root.querySelector('.planar-arm-room input');
+  const column = root.querySelector('.planar-arm-figure');
+  const panel = root.closest('.jp-WindowedPanel-outer, .jp-Notebook');
+  let sent = '';
+  const measure = () => {
+    const figure = column.firstElementChild.getBoundingClientRect();
+    const box = column.getBoundingClientRect(), top = root.getBoundingClientRect().top;
+    const screen = panel ? panel.clientHeight : window.innerHeight;
+    const above = (box.top - top) + (panel ? 0 : Math.min(48, top + window.scrollY));
+    const w = Math.floor(column.clientWidth - 4);
+    const h = Math.floor(screen - above - 16 - (box.height - figure.height));
+    if (w > 0 && h > 0 && `${w} ${h}` !== sent) {
+      sent = room.value = `${w} ${h}`;
+      room.dispatchEvent(new Event('input', {bubbles: true}));
+    }
+  };
+  new ResizeObserver(measure).observe(root.parentElement);
+  window.addEventListener('resize', measure);
+  measure();
+};
+start(this);
+"""
+
+_PIXEL = "data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7"
+
+
+def fit_to_room(view, smallest=0.45):
+    """Widgets that keep `view`'s figure as large as the room on screen allows, at its aspect ratio.
+
+    Parameters
+    ----------
+    view : planar_arm.widgets.FigureView
+        Its widget must sit first in a column with class ``planar-arm-figure``.
+    smallest : float
+        The narrowest figure, as a fraction of its first width, however little room there is
+        (below about 0.4 the race's three panels no longer fit their tick labels).
+
+    Returns
+    -------
+    list of ipywidgets.Widget
+        Hidden; put them into the explorer's layout.
+    """
+    w, h = view.figure.get_size_inches()
+    aspect, narrowest = w / h, smallest * w * view.figure.dpi
+    room = widgets.Text(layout=widgets.Layout(display="none"))
+    room.add_class("planar-arm-room")
+
+    def resize(change):
+        try:
+            width, height = (float(v) for v in change["new"].split())
+        except ValueError:
+            return
+        width = max(narrowest, min(width, height * aspect))
+        view.resize(width, width / aspect)
+
+    room.observe(resize, "value")
+    script = widgets.HTML(f'<img src="{_PIXEL}" alt="" style="display:none" '
+                          f'onload="{html.escape(ROOM_JS)}">', layout=widgets.Layout(display="none"))
+    return [script, room]
+

@@ -1,0 +1,98 @@
+"""Figures sized to the room on screen (planar_arm.screen), headless: set the room as the page would."""
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from PIL import Image
+
+from planar_arm import plotting, screen, widgets
+
+
+def room_of(w):
+    """The hidden Text the page writes the room into."""
+    return next(c for c in w.children if "planar-arm-room" in c._dom_classes)
+
+
+def png_size(w):
+    return Image.open(io.BytesIO(w.view.widget.value)).size
+
+
+def pixels(fig):
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).astype(int)
+
+
+@pytest.fixture(scope="module")
+def race():
+    return widgets.race(projector=True)
+
+
+def test_the_figure_takes_the_width_it_is_given_at_its_aspect_ratio(race):
+    (w0, h0), dpi = race.figure.get_size_inches(), race.figure.dpi
+    room_of(race).value = "900 600"                       # width-limited: 900 / 3.07 < 600
+    assert png_size(race) == (900, round(900 * h0 / w0))
+    assert race.view.widget.width == "900"
+    room_of(race).value = "2000 300"                      # height-limited
+    assert png_size(race) == (round(300 * w0 / h0), 300)
+    room_of(race).value = "100 50"                        # never narrower than 0.45 of its first width
+    assert png_size(race)[0] == round(0.45 * w0 * dpi)
+    assert_allclose(np.divide(*race.figure.get_size_inches()), w0 / h0)
+
+
+def test_a_room_that_is_not_two_numbers_changes_nothing(race):
+    room_of(race).value = "800 400"
+    before = race.figure.get_size_inches()
+    room_of(race).value = "wide"
+    assert_allclose(race.figure.get_size_inches(), before)
+
+
+def test_a_resized_figure_keeps_its_artists_and_updates_in_place(race):
+    links = race.arm_artists[0].links
+    room_of(race).value = "1000 700"
+    race.sliders["x"].value = 6.0
+    assert race.arm_artists[0].links is links and race.figure.axes[0].lines
+    assert_allclose(race.results[0].target, [6.0, 10.0])
+    assert_allclose(race.arm_artists[0].end_point, race.results[0].positions[-1][:2], atol=1e-9)
+
+
+def test_a_resized_figure_is_laid_out_again_decorations_keep_their_size():
+    w = widgets.ik_explorer(projector=True)
+    left = lambda: w.figure.axes[0].get_position().x0 * w.figure.get_size_inches()[0]  # noqa: E731
+    before = left()
+    room_of(w).value = f"{2 * w.figure.get_size_inches()[0] * w.figure.dpi:.0f} 2000"
+    assert left() == pytest.approx(before, abs=0.1)      # inches of margin for the tick labels
+    cached = pixels(w.figure)                            # the static parts' cache, redrawn
+    with w.background.paused():                          # drawn as ordinary artists
+        differ = np.any(pixels(w.figure) != cached, axis=-1)
+    assert differ.mean() < 0.005
+
+
+def test_a_small_room_draws_the_first_layout_with_fewer_pixels_per_inch():
+    w = widgets.family_explorer(projector=True)       # its legend and fonts need the room
+    first = [ax.get_position().bounds for ax in w.figure.axes]
+    (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
+    room_of(w).value = f"{0.55 * w0 * dpi:.0f} 2000"
+    assert_allclose(w.figure.get_size_inches(), (w0, h0))
+    assert w.figure.dpi == pytest.approx(0.55 * dpi, rel=1e-3)
+    assert_allclose([ax.get_position().bounds for ax in w.figure.axes], first, atol=0.01)  # laid out anew
+    room_of(w).value = f"{w0 * dpi + 200:.0f} 2000"    # more room than designed: same text, more room
+    assert w.figure.dpi == dpi and w.figure.get_size_inches()[0] > w0
+
+
+def test_projector_layout_has_the_figure_column_and_the_room_script():
+    w = widgets.ik_explorer(projector=True)
+    top = w.children[1]
+    column = top.children[1]
+    assert "planar-arm-figure" in column._dom_classes
+    assert column.children[:2] == (w.view.widget, w.status)
+    assert w.play in column.children[2].children           # the Play row under the figure
+    assert w.table not in column.children and w.table in w.children
+    assert "ResizeObserver" in w.children[-2].value and "onload" in w.children[-2].value
+    assert screen.ROOM_JS.strip().endswith("start(this);")
+    plain = widgets.ik_explorer()
+    assert not any("planar-arm-room" in c._dom_classes for c in plain.children)
