@@ -253,11 +253,12 @@ class FigureView:
         fig, (w0, h0) = self.figure, self.inches
         ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
         dpi = self.dpi * ratio
+        # inches first, then dpi: every size the page is told on the way is the last one
+        fig.set_size_inches(width * ratio / dpi, height * ratio / dpi, forward=False)
         fig.set_dpi(dpi)
-        fig.set_size_inches(width * ratio / dpi, height * ratio / dpi)
         if width < 0.6 * w0 * self.dpi or not plotting.relayout(fig):
+            fig.set_size_inches(w0, h0, forward=False)
             fig.set_dpi(dpi * width / (w0 * self.dpi))
-            fig.set_size_inches(w0, h0)
             plotting.relayout(fig)
         if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes the canvas
             fig.canvas.handle_resize({"width": width, "height": height})

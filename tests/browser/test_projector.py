@@ -20,6 +20,7 @@ carry twice as many pixels as it takes CSS pixels, i.e. stay sharp.
 """
 from __future__ import annotations
 
+import base64
 import importlib.util
 import json
 import sys
@@ -174,10 +175,18 @@ REPAINT_JS = """() => document.querySelectorAll('.planar-arm canvas').forEach((c
   c.style.opacity = c.style.opacity === '0.999' ? '1' : '0.999'; })"""
 
 
+# What the figure's canvas holds, read back (to tell a stale composite from a wrong picture).
+CANVAS_JS = """() => { const c = document.querySelector('.planar-arm .jupyter-matplotlib-canvas-div canvas');
+  return c ? c.toDataURL('image/png') : null; }"""
+
+
 def shoot(page, path):
     page.evaluate(REPAINT_JS)
     page.wait_for_timeout(250)
     page.screenshot(path=str(path))
+    url = page.evaluate(CANVAS_JS)
+    if url:
+        path.with_name(path.stem + "-canvas.png").write_bytes(base64.b64decode(url.split(",", 1)[1]))
 
 
 def measure_both(page, app, name):
