@@ -12,6 +12,7 @@ NB       ?= 04
 # The Pyodide 0.27.7 wheels for `make lite`; empty: ../shared/pyodide-0.27.7 when that
 # folder exists, else fetched from Pyodide's release (hashes checked either way).
 PYODIDE_DIR ?=
+EXPLORER ?= 1
 BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 TESTED  = $(VENV)/.installed-test
@@ -91,12 +92,13 @@ site: html lite
 	cp -r build/lite build/site/lite
 	touch build/site/.nojekyll  # GitHub Pages: serve the files as they are
 
-# One notebook as a clean Voilà app for a lecture: `make present NB=04`.
+# A presenter's page for a lecture, served by Voilà: `make present NB=05` opens on the
+# notebook's explorer in projector mode, its notes one click below; EXPLORER=2 (or a name,
+# EXPLORER=basin_explorer) picks another explorer of the notebook; PORT=8870 another port
+# than Voilà's 8866 (tools/present.py).
 present: $(STAMP)
-	@nb=$$(ls notebooks/$(NB)*.ipynb 2>/dev/null | head -n 1); \
-	test -n "$$nb" || { echo "no notebook matches notebooks/$(NB)*.ipynb" >&2; exit 1; }; \
-	echo "presenting $$nb"; \
-	$(BIN)/voila --Voila.ip=127.0.0.1 $(if $(ROOT_FLAG),--ServerApp.allow_root=True,) "$$nb"
+	$(BIN)/python tools/present.py "$(NB)" "$(EXPLORER)" $(if $(PORT),--port=$(PORT),) \
+	    $(if $(ROOT_FLAG),--allow-root,)
 
 bench: $(STAMP)
 	$(BIN)/python bench/ik_speed.py
