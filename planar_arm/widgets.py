@@ -253,8 +253,11 @@ class FigureView:
         fig, (w0, h0) = self.figure, self.inches
         ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
         dpi = self.dpi * ratio
+        # Whole pixels, and a millionth of one more: Agg truncates the size in pixels
+        # (matplotlib < 3.9 with no tolerance), so 919.9999… would lose a column.
+        width, height = round(width), round(height)
         # inches first, then dpi: every size the page is told on the way is the last one
-        fig.set_size_inches(width * ratio / dpi, height * ratio / dpi, forward=False)
+        fig.set_size_inches((width * ratio + 1e-6) / dpi, (height * ratio + 1e-6) / dpi, forward=False)
         fig.set_dpi(dpi)
         if width < 0.6 * w0 * self.dpi or not plotting.relayout(fig):
             fig.set_size_inches(w0, h0, forward=False)
