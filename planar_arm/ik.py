@@ -422,7 +422,8 @@ def _free_angles(arm):
 
 def _wrap_free_angles(q, free_angles):
     """Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable."""
-    q[..., free_angles] = wrap_angle(q[..., free_angles])
+    for j in free_angles:           # joint by joint: each one's values are contiguous in the fast path
+        q[..., j] = wrap_angle(q[..., j])
 
 
 def _aim(arm, t):
