@@ -163,6 +163,35 @@ class OpenNotebook:
             self.page.screenshot(path=str(path))
 
 
+def open_and_run(page, path, app, artifacts, kernel_timeout_s=90, run_all_timeout_ms=RUN_ALL_TIMEOUT_MS,
+                 mark=lambda what: None):
+    """Open the notebook at `path` in the Lab-like `app` ("lab", "lite"), wait for its kernel,
+    Run All and wait for the widget views; records the kernel and Run All times.
+    Returns (cells, views, run_error); a failed Run All is reported, not raised."""
+    t0 = time.monotonic()
+    page.evaluate(OPEN_JS, path.name)
+    mark("opened")
+    try:
+        wait_kernel(page, path.name, kernel_timeout_s)
+    except Exception:
+        page.screenshot(path=str(artifacts / f"{app}-{path.stem}-no-kernel.png"))
+        raise
+    mark("kernel")
+    kernel_s = time.monotonic() - t0
+    run_error = None
+    try:
+        page.evaluate(RUN_ALL_JS, run_all_timeout_ms)
+        wait_kernel(page, path.name, 60)
+    except Exception as exc:  # reported by test_cells_run_without_errors
+        run_error = str(exc).splitlines()[0]
+    mark("run-all")
+    record_timing(app, path.stem, kernel_s, time.monotonic() - t0 - kernel_s)
+    cells = page.evaluate(CELLS_JS)
+    views = wait_views(page) if any(c["widgets"] for c in cells) else []
+    mark("rendered")
+    return cells, views, run_error
+
+
 @pytest.fixture(scope="module")
 def lab_page(lab, new_context):
     """One Lab page for every notebook of the run: Lab boots once (the costly part)."""
@@ -186,26 +215,7 @@ def nb(request, lab, lab_page, artifacts):
     t0 = time.monotonic()
     marks = []
     mark = lambda what: marks.append(f"{what} {time.monotonic() - t0:.1f}s")  # noqa: E731
-    page.evaluate(OPEN_JS, path.name)
-    mark("opened")
-    try:
-        wait_kernel(page, path.name)
-    except Exception:
-        page.screenshot(path=str(artifacts / f"lab-{path.stem}-no-kernel.png"))
-        raise
-    mark("kernel")
-    kernel_s = time.monotonic() - t0
-    run_error = None
-    try:
-        page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
-        wait_kernel(page, path.name, 60)
-    except Exception as exc:  # reported by test_cells_run_without_errors
-        run_error = str(exc).splitlines()[0]
-    mark("run-all")
-    record_timing("lab", path.stem, kernel_s, time.monotonic() - t0 - kernel_s)
-    cells = page.evaluate(CELLS_JS)
-    views = wait_views(page) if any(c["widgets"] for c in cells) else []
-    mark("rendered")
+    cells, views, run_error = open_and_run(page, path, "lab", artifacts, mark=mark)
     opened = OpenNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
     opened.shot("ran")
     yield opened

@@ -20,9 +20,8 @@ from pathlib import Path
 import pytest
 
 from ._harness import (REPO, ConsoleLog, StaticServer, checked_outputs, log_timing, notebooks,
-                       outputs_text, play_buttons, press_play, record_timing)
-from .test_lab import (CELLS_JS, CLOSE_JS, OPEN_JS, RUN_ALL_JS, OpenNotebook, wait_kernel,
-                       wait_views)
+                       outputs_text, play_buttons, press_play)
+from .test_lab import CLOSE_JS, OpenNotebook, open_and_run
 # Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
 from .test_lab import (test_cells_run_without_errors, test_no_console_errors,  # noqa: F401
                        test_slider_drag_changes_figure, test_slider_takes_arrow_keys,
@@ -83,24 +82,8 @@ def nb(request, lite_page, artifacts):
     path = request.param
     page, console, _ = lite_page
     first_entry = len(console.entries)
-    t0 = time.monotonic()
-    page.evaluate(OPEN_JS, path.name)
-    try:
-        wait_kernel(page, path.name, timeout_s=120)
-    except Exception:
-        page.screenshot(path=str(artifacts / f"lite-{path.stem}-no-kernel.png"))
-        raise
-    kernel_s = time.monotonic() - t0
-    run_error = None
-    try:
-        page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
-        wait_kernel(page, path.name, 60)
-    except Exception as exc:  # reported by test_cells_run_without_errors
-        run_error = str(exc).splitlines()[0]
-    run_s = time.monotonic() - t0 - kernel_s
-    record_timing("lite", path.stem, kernel_s, run_s)
-    cells = page.evaluate(CELLS_JS)
-    views = wait_views(page) if any(c["widgets"] for c in cells) else []
+    cells, views, run_error = open_and_run(page, path, "lite", artifacts, kernel_timeout_s=120,
+                                            run_all_timeout_ms=RUN_ALL_TIMEOUT_MS)
     opened = LiteNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
     opened.shot("ran")
     yield opened
