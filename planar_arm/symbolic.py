@@ -98,14 +98,6 @@ def trig_simplify(expr):
     return result[0] / result[1]
 
 
-def _column(values):
-    return sp.ImmutableMatrix(list(values))
-
-
-def _length(l1):
-    return sp.sympify(l1)
-
-
 # ---- Problem 1: forward kinematics ---------------------------------------------------
 
 def rot(a):
@@ -139,7 +131,7 @@ def trans(l):
 
 def chain(l1=L1):
     r"""The four factors :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`, base first."""
-    return (rot(A1), trans(_length(l1)), rot(A2), trans(L2))
+    return (rot(A1), trans(sp.sympify(l1)), rot(A2), trans(L2))
 
 
 @lru_cache(maxsize=None)
@@ -324,9 +316,8 @@ def right_pinv(jacobian=None):
 # ---- Problem 3b: the error function and its gradient --------------------------------
 
 def _target(t):
-    if t is None:
-        return (TX, TY)
-    return tuple(sp.nsimplify(v) for v in t)
+    """The target as a column: the symbols (t_x, t_y) for None, else exact numbers."""
+    return sp.ImmutableMatrix([TX, TY] if t is None else [sp.nsimplify(v) for v in t])
 
 
 @lru_cache(maxsize=None)
@@ -342,7 +333,7 @@ def E(t=TARGET, l1=L1):
     >>> numeric(E())([np.pi / 2, 0, 8]).round(9)
     np.float64(44.5)
     """
-    e = _column(_target(t)) - K(l1)
+    e = _target(t) - K(l1)
     return sp.Rational(1, 2) * (e.T @ e)[0, 0]
 
 
@@ -367,7 +358,7 @@ def grad_E_chain_rule(t=TARGET, l1=L1):
     With :math:`f(x) = \tfrac12\lVert x\rVert^2` (so :math:`Df = x^T`) and :math:`g = t - K`
     (so :math:`Dg = -J`): :math:`DE = (t-K)^T(-J)`, and the gradient is its transpose.
     """
-    return sp.ImmutableMatrix(-J(l1).T @ (_column(_target(t)) - K(l1)))
+    return sp.ImmutableMatrix(-J(l1).T @ (_target(t) - K(l1)))
 
 
 # ---- numbers ----------------------------------------------------------------------------
@@ -379,11 +370,10 @@ def _lambdified(expr):
         raise ValueError(f"numeric() needs an expression in α1, α2, l2 only; "
                          f"it also has {sorted(map(str, free))}")
     if isinstance(expr, sp.MatrixBase):
-        shape = expr.shape if expr.shape[1] != 1 else (expr.shape[0],)
-        entries = [sp.lambdify((A1, A2, L2), e, "numpy") for e in expr]
+        shape, entries = (expr.shape if expr.shape[1] != 1 else (expr.shape[0],)), list(expr)
     else:
-        shape, entries = (), [sp.lambdify((A1, A2, L2), expr, "numpy")]
-    return shape, entries
+        shape, entries = (), [expr]
+    return shape, [sp.lambdify((A1, A2, L2), e, "numpy") for e in entries]
 
 
 def numeric(expr):
