@@ -108,9 +108,9 @@ def _grid(rows, indent="  ", left=()):
                                         for i, (c, w) in enumerate(zip(r, widths))).rstrip() for r in rows)
 
 
-def _matrix(M, rows=None, cols=None, decimals=6):
+def _matrix(M, rows=None, cols=None):
     """A matrix, with row and column labels if given."""
-    cells = [[_num(v, decimals) for v in row] for row in M]
+    cells = [[_num(v) for v in row] for row in M]
     if rows is None:
         return _grid(cells)
     return _grid([[""] + list(cols)] + [[r] + c for r, c in zip(rows, cells)])
@@ -262,27 +262,22 @@ def _parser():
     common.add_argument("--json", action="store_true", help="print JSON instead of a table")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    def command(name, build, show, help):
+    def command(name, build, show, help, joints=False, pose=False):
+        """A subcommand; `joints`: it takes q as one positional argument per joint; `pose`: --pose."""
         p = commands.add_parser(name, parents=[common], help=help, description=help)
         p.set_defaults(build=build, show=show)
+        if joints:
+            for j in ARM.joints:
+                p.add_argument(j.name, type=float, metavar=j.name.upper(),
+                               help=f"{j.label} in {'degrees' if j.kind == 'revolute' else 'length units'}")
+            p.set_defaults(joint_names=[j.name for j in ARM.joints])
+        if pose:
+            p.add_argument("--pose", action="store_true", help="the 3×3 Jacobian of the pose (x, y, θ)")
         return p
 
-    def joints(p):
-        for j in ARM.joints:
-            p.add_argument(j.name, type=float, metavar=j.name.upper(),
-                           help=f"{j.label} in {'degrees' if j.kind == 'revolute' else 'length units'}")
-        p.set_defaults(joint_names=[j.name for j in ARM.joints])
-
-    def pose(p):
-        p.add_argument("--pose", action="store_true", help="the 3×3 Jacobian of the pose (x, y, θ)")
-
-    joints(command("fk", _fk, _show_fk, "forward kinematics: K(q) = (x, y) and θ"))
-    p = command("jacobian", _jacobian, _show_jacobian, "the Jacobian J = ∂K/∂q at q")
-    joints(p)
-    pose(p)
-    p = command("pinv", _pinv, _show_pinv, "a pseudo-inverse J⁺ of the Jacobian at q")
-    joints(p)
-    pose(p)
+    command("fk", _fk, _show_fk, "forward kinematics: K(q) = (x, y) and θ", joints=True)
+    command("jacobian", _jacobian, _show_jacobian, "the Jacobian J = ∂K/∂q at q", joints=True, pose=True)
+    p = command("pinv", _pinv, _show_pinv, "a pseudo-inverse J⁺ of the Jacobian at q", joints=True, pose=True)
     methods = ("right", "left", "svd", "damped")
     p.add_argument("--method", choices=methods, default="right",
                    help="; ".join(f"{m}: {_FORMULA[m]}" for m in methods) + " (default: right)")
