@@ -35,12 +35,11 @@ from functools import partial
 import numpy as np
 
 from . import ik, pinv, sheet
-from .arm import PS05_ARM
 
 __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "check_newton_step",
            "check_gradient", "check_gradient_step", "check_pose_jacobian"]
 
-ARM = PS05_ARM
+ARM = sheet.ARM
 _JOINTS = ("α1", "α2", "l2")
 _DEG = 180.0 / np.pi
 
@@ -70,8 +69,8 @@ class CheckResult:
     what: str
     reasons: tuple = ()
     slips: tuple = ()
-    expected: np.ndarray = field(default=None, repr=False)
-    answer: np.ndarray = field(default=None, repr=False)
+    expected: np.ndarray = None
+    answer: np.ndarray = None
 
     @property
     def headline(self):
@@ -82,10 +81,7 @@ class CheckResult:
         """The whole verdict as text."""
         return "\n".join([self.headline] + [f"  • {r}" for r in self.reasons])
 
-    def __str__(self):
-        return self.message
-
-    def __repr__(self):
+    def __repr__(self):            # str() falls back on it too
         return self.message
 
     def _repr_html_(self):
@@ -191,8 +187,8 @@ class Problem:
 # ---- numbers: formatting, precision, closeness ----------------------------------------------
 
 def _fmt(x):
-    x = float(x)
-    return "nan" if np.isnan(x) else f"{x + 0.0:.6g}"
+    """`x` with 6 significant digits, -0 as 0 (NaN as nan)."""
+    return f"{float(x) + 0.0:.6g}"
 
 
 def _fmt_array(a):
