@@ -85,15 +85,14 @@ def trig_simplify(expr):
         return sp.factor(sp.simplify(expr))
     c = {a: sp.Dummy(f"c_{a}") for a in angles}
     s = {a: sp.Dummy(f"s_{a}") for a in angles}
-    num, den = sp.fraction(sp.together(expr))
+    unit_circles = [c[a] ** 2 + s[a] ** 2 - 1 for a in angles]
+    back = {c[a]: sp.cos(a) for a in angles} | {s[a]: sp.sin(a) for a in angles}
     result = []
-    for part in (num, den):
+    for part in sp.fraction(sp.together(expr)):        # numerator, then denominator
         p = sp.expand(sp.expand_trig(part))
         p = p.subs({sp.cos(a): c[a] for a in angles}).subs({sp.sin(a): s[a] for a in angles})
-        gens = [s[a] for a in angles] + [c[a] for a in angles] + sorted(p.free_symbols - set(c.values())
-                                                                        - set(s.values()), key=str)
-        _, p = sp.reduced(p, [c[a] ** 2 + s[a] ** 2 - 1 for a in angles], *gens, order="lex")
-        back = {**{c[a]: sp.cos(a) for a in angles}, **{s[a]: sp.sin(a) for a in angles}}
+        gens = [s[a] for a in angles] + [c[a] for a in angles] + sorted(p.free_symbols - set(back), key=str)
+        _, p = sp.reduced(p, unit_circles, *gens, order="lex")
         result.append(sp.trigsimp(sp.factor(p).subs(back)))
     return result[0] / result[1]
 
