@@ -228,7 +228,7 @@ def _sheet(args):
 def _show_sheet(d):
     rows, notes = [["", "quantity", "the sheet prints", "computed", ""]], []
     for r in d["numbers"]:
-        decimals = int(sheet.PRINTED[r["name"]].decimals)
+        decimals = sheet.PRINTED[r["name"]].decimals
         note = ""
         if r["slip"]:
             notes.append(textwrap.fill(f"[{len(notes) + 1}] {r['name']}, {r['what']}: {r['slip']}", 100,

@@ -162,6 +162,6 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
     roots = np.unique(np.array([b - np.sqrt(disc), b + np.sqrt(disc)]))
     lo, hi = limits
     roots = roots[(roots >= lo - 1e-12) & (roots <= hi + 1e-12)]
-    elbow = p[None, :] - roots[:, None] * u[None, :]
+    elbow = p - roots[:, None] * u          # one row per root
     a1 = np.arctan2(elbow[:, 1], elbow[:, 0])
     return np.stack([wrap(a1), wrap(theta - a1), roots], axis=-1)

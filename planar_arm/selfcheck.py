@@ -222,7 +222,7 @@ def _decimals(x):
 
 def _written(a):
     """Per entry of a float array: how many decimals it was written with."""
-    return np.vectorize(_decimals, otypes=[int])(a) if a.size else np.zeros(a.shape, int)
+    return np.vectorize(_decimals, otypes=[int])(a)
 
 
 def _difference(a, b, angle):
@@ -244,12 +244,12 @@ def _tolerance(answer, expected, min_decimals):
     return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * np.abs(expected)) * (1 + 1e-9) + 1e-12, written
 
 
-def _close(a, b, angle, scale, min_decimals=1):
+def _close(a, b, angle, scale):
     """Loose agreement, used to recognise a slip: `a` may be rounded (at the decimals it was written
-    with, at least `min_decimals`) or carry rounded intermediates (a relative 1e-4); `b` is the exact
-    value of the slip."""
+    with, at least 1) or carry rounded intermediates (a relative 1e-4); `b` is the exact value of the
+    slip."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    written = np.clip(_written(a), min_decimals, 12)
+    written = np.clip(_written(a), 1, 12)
     tol = np.maximum(0.75 * 10.0 ** -written, np.maximum(1e-4 * np.abs(b), 1e-6 * scale)) + 1e-9
     return np.abs(_difference(a, b, angle)) <= tol
 
