@@ -24,6 +24,27 @@ re-solve use ``continuous_update=False``; the joint and iteration sliders follow
 mouse. Nothing raises into the notebook: a failed event says why in the status line
 and keeps the last good drawing.
 
+The explorers' parameters, where they take them (each gives its own further ones):
+
+arm : Arm
+    The arm; default the sheet's, :data:`planar_arm.PS05_ARM`.
+q0_deg : sequence of float, shape (n,)
+    The joint sliders' start (the IK start q0), angles in degrees; default the sheet's
+    (90°, 0°, 8). It must lie within the joint limits.
+target : sequence of float, optional
+    t = (x, y), or (x, y, θ in degrees) with ``pose=True``; default the sheet's (5, 10)
+    (θ = 0°).
+pose : bool
+    Solve for the full pose (x, y, θ).
+method : {"newton", "gradient"}
+alpha, alpha_newton, alpha_gradient : float, optional
+    Step sizes in [1e-4, 2]; default the sheet's: 0.1 for Newton, 0.01 for gradient descent
+    (with α = 1 Newton needs ≈ 10 steps, with 0.1 ≈ 150).
+max_iter : int
+    Iteration cap, 1…5000.
+projector : bool, optional
+    Projector mode; default :func:`planar_arm.plotting.set_projector`'s setting.
+
 Examples
 --------
 >>> w = ik_explorer()
@@ -129,18 +150,16 @@ class Controls:
     def __init__(self, style):
         self.style, self.sliders = style, {}
 
-    def layout(self, width=None):
-        return widgets.Layout(width=width or self.style.widget_width)
-
-    def description_style(self):
-        return {"description_width": "150px" if self.style is plotting.PROJECTOR else "80px"}
+    def look(self, width=None):
+        """The keywords every control shares: its description's width and its own (a slider's)."""
+        return dict(style={"description_width": "150px" if self.style is plotting.PROJECTOR else "80px"},
+                    layout=widgets.Layout(width=width or self.style.widget_width))
 
     def slider(self, key, description, value, lo, hi, step, continuous, fmt=".1f", log=False):
         """A FloatSlider (or FloatLogSlider) on [lo, hi] under `key`; `value` must lie in it."""
         if not lo <= value <= hi:
             raise ValueError(f"{key} = {value:g} is outside the slider's range [{lo:g}, {hi:g}]")
-        kw = dict(description=description, continuous_update=continuous, readout_format=fmt,
-                  style=self.description_style(), layout=self.layout())
+        kw = dict(description=description, continuous_update=continuous, readout_format=fmt, **self.look())
         if log:
             s = widgets.FloatLogSlider(value=value, base=10, min=math.log10(lo), max=math.log10(hi),
                                        step=0.01, **kw)
@@ -152,8 +171,7 @@ class Controls:
     def int_slider(self, key, description, value, lo, hi, continuous, width=None):
         """An IntSlider on [lo, hi] under `key`."""
         s = widgets.IntSlider(value=value, min=lo, max=hi, description=description,
-                              continuous_update=continuous, style=self.description_style(),
-                              layout=self.layout(width))
+                              continuous_update=continuous, **self.look(width))
         self.sliders[key] = s
         return s
 
@@ -162,8 +180,7 @@ class Controls:
         return self.slider(key, description, positive(value, key), 1e-4, 2.0, None, False, ".3g", log=True)
 
     def dropdown(self, options, value, description):
-        return widgets.Dropdown(options=options, value=value, description=description,
-                                style=self.description_style(), layout=self.layout())
+        return widgets.Dropdown(options=options, value=value, description=description, **self.look())
 
     def method(self, method):
         """Newton or gradient descent (the value is a key of ik.METHOD_NAMES)."""
@@ -171,7 +188,7 @@ class Controls:
 
     def checkbox(self, value, description):
         return widgets.Checkbox(value=bool(value), description=description, indent=False,
-                                layout=self.layout())
+                                layout=self.look()["layout"])
 
     def joints(self, arm, q_deg, continuous, what="q0_deg"):
         """One slider per joint of `arm`, degrees for angles; `q_deg` is checked against the limits."""
@@ -509,77 +526,11 @@ class Player:
         self.play.interval = int(np.clip(6000 / max(n, 1), 50, 250))
 
 
-class Runs:
-    """The IK runs of an explorer: solved from its controls, drawn, shown at iteration k.
-
-    Parameters
-    ----------
-    explorer : Explorer
-        With ``target_sliders``, ``start_sliders``, ``sliders["max_iter"]``, ``player``,
-        ``table`` and ``pose_target``.
-    runs : callable
-        ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
-    report : callable
-        ``report(results)`` -> the status line's text.
-    cached_runs : bool
-        Whether the explorer's cached background holds what the runs draw (their paths), so
-        that a new solve must redraw it.
-
-    Attributes
-    ----------
-    drawing
-        Anything with ``set_results(results)`` and ``show(k)`` (an IKFigure, a FamilyPlot);
-        set by the explorer function once the first runs are solved.
-    """
-
-    def __init__(self, explorer, runs, report, cached_runs=False):
-        self.w, self.runs, self.report, self.drawing = explorer, runs, report, None
-        self.cached_runs = cached_runs
-
-    def compute(self):
-        """Solve every run for the current controls (nothing drawn yet)."""
-        w = self.w
-        t, q0, cap = target_of(w), w.controls.q(w.arm), w.sliders["max_iter"].value
-        return [ik.solve(w.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
-                for m, a, inv in self.runs()]
-
-    def draw(self, results):
-        """Show `results`, at their last iterate."""
-        w = self.w
-        self.drawing.set_results(results)
-        if self.cached_runs and w.background is not None:
-            w.background.invalidate()
-        w.results = results
-        n = max(r.nit for r in results)
-        with w.quiet():
-            w.player.set_range(n)
-        w.say(self.report(results), "ok" if all(r.success for r in results) else "warn")
-        self.show(n)
-
-    def solve(self):
-        """Solve for the current controls and show the runs."""
-        self.draw(self.compute())
-
-    def show(self, k):
-        self.drawing.show(k)
-        self.w.table.show(self.w.results, k)
-        if self.w.view is not None:
-            self.w.view.refresh()
-
-
 def messages(results):
     """The status line of IK runs: each run's message."""
     if len(results) == 1:
         return results[0].message
     return [f"{ik.METHOD_NAMES[r.method]}: {r.message}" for r in results]
-
-
-def target_of(w):
-    """t from an IK explorer's sliders: (x, y), or (x, y, θ) with θ in radians."""
-    t = [s.value for s in w.target_sliders]
-    if w.pose_target:
-        t[2] = np.radians(t[2])
-    return np.array(t)
 
 
 # ---- forward kinematics -------------------------------------------------------------
@@ -591,13 +542,10 @@ def fk_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
 
     Parameters
     ----------
-    arm : Arm
-    q0_deg : sequence of float, shape (n,)
-        The sliders' start, angles in degrees; default the sheet's (90°, 0°, 8).
+    arm, q0_deg, projector
+        As in the module's list.
     frames : bool
         Draw the frames at the start (a checkbox toggles them).
-    projector : bool, optional
-        Projector mode; default :func:`planar_arm.plotting.set_projector`'s setting.
 
     Returns
     -------
@@ -661,14 +609,12 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
 
     Parameters
     ----------
-    arm : Arm
-    q0_deg : sequence of float
-        The sliders' start (degrees for angles).
+    arm, q0_deg, projector
+        As in the module's list.
     pose : bool
         Start with the pose Jacobian (3×3).
     scale : float
         s above.
-    projector : bool, optional
 
     Returns
     -------
@@ -734,6 +680,10 @@ def show_jacobian(w):
 
 
 # ---- inverse kinematics -------------------------------------------------------------
+#: The IK explorers' step size per method, at the start and on a method change: the sheet's.
+SHEET_ALPHA = {"newton": sheet.ALPHA_NEWTON, "gradient": sheet.ALPHA_GRADIENT}
+
+
 def checked_target(target, pose):
     """The explorer's target: (x, y), or (x, y, θ in degrees) with pose; default the sheet's."""
     if target is None:
@@ -748,75 +698,116 @@ def checked_target(target, pose):
     return t
 
 
-def add_ik_parts(w, pose, target, q0_deg, max_iter):
-    """An IK explorer's target, start and cap sliders, its player and its run table."""
-    c, r = w.controls, 1.1 * w.arm.reach
-    w.pose_target = bool(pose)
-    t = checked_target(target, w.pose_target)
-    w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
-                        c.slider("y", "y", t[1], -r, r, 0.1, False)]
-    if w.pose_target:
-        w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
-    w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
-    max_iter = count(max_iter, "max_iter", 1)
-    if max_iter > 5000:
-        raise ValueError(f"max_iter must be at most 5000, got {max_iter}")
-    c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
-    w.table = RunTable(w.arm, w.style)
-    w.player = Player(c, lambda k: w.safely(w.runs.show, k))
-    w.play = w.player.play
+class Runs:
+    """The IK runs of an explorer: the controls they are solved from, solved, drawn, shown at k.
 
+    Made for an explorer `w`, it adds to it the target t (``w.target_sliders``: x, y and,
+    with `pose`, θ in degrees), the start q0 (``w.start_sliders``), the cap
+    (``w.sliders["max_iter"]``), the run table (``w.table``) and the player (``w.player``,
+    ``w.play``); a change of t, q0 or the cap re-solves (:meth:`solve`). :meth:`start`
+    solves the first runs and draws them.
 
-def start_runs(w, runs, report, drawing, cached_runs=False):
-    """Solve the first runs (a ValueError if the arguments do not solve), draw them; returns them.
-
-    `drawing(results)` makes the drawing the runs are shown in; `cached_runs` as for :class:`Runs`.
+    Attributes
+    ----------
+    runs : callable
+        ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
+    report : callable
+        ``report(results)`` -> the status line's text.
+    drawing
+        Anything with ``set_results(results)`` and ``show(k)`` (an IKFigure, a FamilyPlot).
+    cached_runs : bool
+        Whether the explorer's cached background holds what the runs draw (their paths), so
+        that a new solve must redraw it.
     """
-    w.runs = Runs(w, runs, report, cached_runs)
-    try:
-        results = w.runs.compute()
-    except Exception as err:
-        raise ValueError(str(err)) from None
-    w.runs.drawing = drawing(results)
-    w.runs.draw(results)
-    return results
 
+    def __init__(self, w, pose, target, q0_deg, max_iter):
+        self.w, w.runs, w.pose_target = w, self, bool(pose)
+        c, r = w.controls, 1.1 * w.arm.reach
+        t = checked_target(target, w.pose_target)
+        w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
+                            c.slider("y", "y", t[1], -r, r, 0.1, False)]
+        if w.pose_target:
+            w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
+        w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
+        max_iter = count(max_iter, "max_iter", 1)
+        if max_iter > 5000:
+            raise ValueError(f"max_iter must be at most 5000, got {max_iter}")
+        c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
+        w.table = RunTable(w.arm, w.style)
+        w.player = Player(c, lambda k: w.safely(self.show, k))
+        w.play = w.player.play
+        w.watch([*w.target_sliders, *w.start_sliders, w.sliders["max_iter"]], self.solve)
 
-def default_alpha(method):
-    return sheet.ALPHA_NEWTON if method == "newton" else sheet.ALPHA_GRADIENT
+    def start(self, runs, report, drawing, cached_runs=False):
+        """Solve the first runs (a ValueError if the arguments do not solve) and draw them.
+
+        `drawing(results)` makes the drawing they are shown in; the rest as the attributes.
+        """
+        self.runs, self.report, self.cached_runs = runs, report, cached_runs
+        try:
+            results = self.compute()
+        except Exception as err:
+            raise ValueError(str(err)) from None
+        self.drawing = drawing(results)
+        self.draw(results)
+
+    def target(self):
+        """t from the target sliders: (x, y), or (x, y, θ) with θ in radians."""
+        t = [s.value for s in self.w.target_sliders]
+        if self.w.pose_target:
+            t[2] = np.radians(t[2])
+        return np.array(t)
+
+    def compute(self):
+        """Solve every run for the current controls (nothing drawn yet)."""
+        w = self.w
+        t, q0, cap = self.target(), w.controls.q(w.arm), w.sliders["max_iter"].value
+        return [ik.solve(w.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
+                for m, a, inv in self.runs()]
+
+    def draw(self, results):
+        """Show `results`, at their last iterate."""
+        w = self.w
+        self.drawing.set_results(results)
+        if self.cached_runs and w.background is not None:
+            w.background.invalidate()
+        w.results = results
+        n = max(r.nit for r in results)
+        with w.quiet():
+            w.player.set_range(n)
+        w.say(self.report(results), "ok" if all(r.success for r in results) else "warn")
+        self.show(n)
+
+    def solve(self):
+        """Solve for the current controls and show the runs."""
+        self.draw(self.compute())
+
+    def show(self, k):
+        self.drawing.show(k)
+        self.w.table.show(self.w.results, k)
+        if self.w.view is not None:
+            self.w.view.refresh()
 
 
 def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG,
                 alpha=None, max_iter=500, inverse="auto", projector=None):
     r"""Numerical IK, live: Newton's :math:`\Delta q = J^+ e` or gradient descent's :math:`\Delta q = J^T e`.
 
-    Controls: the target t (x, y — and θ with ``pose=True``), the start q0, the step size
-    α (log slider), the iteration cap, the method and Newton's inverse. Each change
-    re-solves (:func:`planar_arm.ik.solve`). Play (or the iteration slider) walks through
-    k = 0…n: the arm at :math:`q_k`, ghosts of the earlier iterates, the end-effector's
-    path, the error curve, and :math:`q_k`, :math:`\Delta q_k` in degrees. The status line
-    says how the run ended (``result.message``); a combination that cannot be solved
-    (say ``inverse="inv"`` for the 2×3 position Jacobian) is reported there and the
-    last good drawing stays.
+    Controls: the target t, the start q0, the step size α (log slider; a new method takes
+    its default), the iteration cap, the method and Newton's inverse. Each change re-solves
+    (:func:`planar_arm.ik.solve`). Play (or the iteration slider) walks through k = 0…n:
+    the arm at :math:`q_k`, ghosts of the earlier iterates, the end-effector's path, the
+    error curve, and :math:`q_k`, :math:`\Delta q_k` in degrees. The status line says how
+    the run ended (``result.message``); a combination that cannot be solved (say
+    ``inverse="inv"`` for the 2×3 position Jacobian) is reported there and the last good
+    drawing stays.
 
     Parameters
     ----------
-    method : {"newton", "gradient"}
-    pose : bool
-        Solve for the full pose (x, y, θ).
-    arm : Arm
-    target : sequence of float, optional
-        (x, y), or (x, y, θ in degrees) with pose; default the sheet's (5, 10) (θ = 0°).
-    q0_deg : sequence of float
-        The start, angles in degrees; default the sheet's (90°, 0°, 8).
-    alpha : float, optional
-        Step size in [1e-4, 2]; default the sheet's: 0.1 for Newton, 0.01 for gradient descent
-        (with α = 1 Newton needs ≈ 10 steps, with 0.1 ≈ 150).
-    max_iter : int
-        Iteration cap, 1…5000.
+    method, pose, arm, target, q0_deg, alpha, max_iter, projector
+        As in the module's list.
     inverse : {"auto", "right", "svd", "damped", "inv"}
         Newton's pseudo-inverse ("auto": J⁻¹ for a square J, else the right pseudo-inverse).
-    projector : bool, optional
 
     Returns
     -------
@@ -837,43 +828,45 @@ def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=s
     choice(method, "method", ik.METHODS)
     choice(inverse, "inverse", [v for _, v in INVERSE_OPTIONS])
     w = Explorer(arm, projector)
-    add_ik_parts(w, pose, target, q0_deg, max_iter)
-    c = w.controls
-    w.method, w.inverse = c.method(method), c.dropdown(INVERSE_OPTIONS, inverse, "J⁺ by")
-    w.inverse.disabled = method != "newton"
-    alpha_slider = c.alpha_slider("alpha", "step α", default_alpha(method) if alpha is None else alpha)
+    runs = Runs(w, pose, target, q0_deg, max_iter)
+    controls = ik_controls(w, method, alpha, inverse)
     w.ik_figure = f = plotting.IKFigure(arm, ("",), projector=projector)
     w.arm_artist, w.iterates, w.target_artist = f.arm_artists[0], f.iterates[0], f.targets[0]
     w.error_curve = f.error_curve
-    start_runs(w, lambda: [(w.method.value, w.sliders["alpha"].value, w.inverse.value)], messages,
+    runs.start(lambda: [(w.method.value, w.sliders["alpha"].value, w.inverse.value)], messages,
                lambda results: f)
-
-    def method_changed():
-        with w.quiet():
-            alpha_slider.value = default_alpha(w.method.value)
-            w.inverse.disabled = w.method.value != "newton"
-        w.runs.solve()
-
-    w.watch([w.method], method_changed)
-    w.watch([*w.target_sliders, *w.start_sliders, alpha_slider, w.sliders["max_iter"], w.inverse],
-            w.runs.solve)
     w.show_figure(f.figure, f.static)
-    w.assemble([c.heading("target t"), *w.target_sliders, c.heading("start q0"), *w.start_sliders,
-                c.heading("solver"), w.method, w.inverse, alpha_slider, w.sliders["max_iter"]],
-               [w.player.widget, w.table])
+    w.assemble(controls, [w.player.widget, w.table])
     return w
 
 
-def add_race_parts(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter):
-    """The race's controls (target, start, both step sizes, cap), grouped; returns the groups.
+def ik_controls(w, method, alpha, inverse):
+    """The IK explorer's solver controls (method, J⁺ by, α), connected; the control column."""
+    c = w.controls
+    w.method, w.inverse = c.method(method), c.dropdown(INVERSE_OPTIONS, inverse, "J⁺ by")
+    w.inverse.disabled = method != "newton"
+    alpha_slider = c.alpha_slider("alpha", "step α", SHEET_ALPHA[method] if alpha is None else alpha)
+    w.watch([w.method], lambda: ik_method_changed(w))
+    w.watch([alpha_slider, w.inverse], w.runs.solve)
+    return [c.heading("target t"), *w.target_sliders, c.heading("start q0"), *w.start_sliders,
+            c.heading("solver"), w.method, w.inverse, alpha_slider, w.sliders["max_iter"]]
 
-    The runs are Newton's and gradient descent's from the same start, ``w.runs.runs``.
-    """
-    add_ik_parts(w, pose, target, q0_deg, max_iter)
+
+def ik_method_changed(w):
+    """A new method: its own step size, J⁺ by … only for Newton; then solve."""
+    with w.quiet():
+        w.sliders["alpha"].value = SHEET_ALPHA[w.method.value]
+        w.inverse.disabled = w.method.value != "newton"
+    w.runs.solve()
+
+
+def race_controls(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter):
+    """The race's runs (:class:`Runs`, both step sizes), for :func:`race_runs`; the controls, grouped."""
+    Runs(w, pose, target, q0_deg, max_iter)
     c = w.controls
     alphas = [c.alpha_slider("alpha_newton", "α Newton", alpha_newton),
               c.alpha_slider("alpha_gradient", "α gradient", alpha_gradient)]
-    w.watch([*w.target_sliders, *w.start_sliders, *alphas, w.sliders["max_iter"]], lambda: w.runs.solve())
+    w.watch(alphas, w.runs.solve)
     groups = [widgets.VBox([c.heading("target t"), *w.target_sliders]),
               widgets.VBox([c.heading("start q0"), *w.start_sliders]),
               widgets.VBox([c.heading("step sizes"), *alphas, w.sliders["max_iter"]])]
@@ -881,6 +874,7 @@ def add_race_parts(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_it
 
 
 def race_runs(w):
+    """Newton's and gradient descent's runs from the same start, each at its step size."""
     return [("newton", w.sliders["alpha_newton"].value, "auto"),
             ("gradient", w.sliders["alpha_gradient"].value, "auto")]
 
@@ -895,10 +889,8 @@ def race(pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newto
 
     Parameters
     ----------
-    pose, arm, target, q0_deg, max_iter, projector
-        As for :func:`ik_explorer`.
-    alpha_newton, alpha_gradient : float
-        The step sizes; default the sheet's 0.1 and 0.01.
+    pose, arm, target, q0_deg, alpha_newton, alpha_gradient, max_iter, projector
+        As in the module's list.
 
     Returns
     -------
@@ -914,10 +906,10 @@ def race(pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newto
     ([153, 42], 153)
     """
     w = Explorer(arm, projector)
-    controls = add_race_parts(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
+    controls = race_controls(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
     w.ik_figure = f = plotting.IKFigure(arm, ("Newton", "gradient descent"), projector=projector)
     w.arm_artists = f.arm_artists
-    start_runs(w, lambda: race_runs(w), messages, lambda results: f)
+    w.runs.start(lambda: race_runs(w), messages, lambda results: f)
     w.show_figure(f.figure, f.static)
     w.assemble(controls, [w.player.widget, w.table], beside=False)
     return w
@@ -957,16 +949,9 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
 
     Parameters
     ----------
-    arm : Arm
-        The sheet's arm (the family is its closed form).
-    target : sequence of float, shape (2,)
-        Default the sheet's (5, 10).
-    q0_deg : sequence of float, shape (3,)
-        The start (α1, α2 in degrees, l2); default the sheet's (90°, 0°, 8).
-    alpha_newton, alpha_gradient : float
-        Step sizes in [1e-4, 2]; default the sheet's 0.1 and 0.01.
-    projector : bool, optional
-    max_iter : int, default 500
+    arm, target, q0_deg, alpha_newton, alpha_gradient, projector, max_iter
+        As in the module's list; `arm` is the sheet's (the family is its closed form), `target`
+        a position (x, y).
 
     Returns
     -------
@@ -982,17 +967,21 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
     [5.004, 7.244]
     """
     w = Explorer(arm, projector)
-    controls = add_race_parts(w, False, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
+    controls = race_controls(w, False, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
     fig = plotting.new_figure(plotting.LAB_SIZE, projector)
 
     def drawing(results):
         w.family_plot = plotting.plot_family(results[0].target, results, fig=fig, projector=projector)
         return w.family_plot
 
-    start_runs(w, lambda: race_runs(w), lambda results: family_report(w, results), drawing, cached_runs=True)
+    w.runs.start(lambda: race_runs(w), lambda results: family_report(w, results), drawing, cached_runs=True)
     w.show_figure(fig, w.family_plot.static)      # all but the markers at k and the "k = …" label
     w.assemble(controls, [w.player.widget, w.table], beside=False)
     return w
+
+
+#: The basin explorer's step size per method, at the start and on a method change.
+BASIN_ALPHA = {"newton": 1.0, "gradient": sheet.ALPHA_GRADIENT}
 
 
 def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=None, by="branch", l2=8.0,
@@ -1003,31 +992,27 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     (:func:`planar_arm.convergence.basin_map`) on every change of the method, the step
     size α or l2, and drawn into the same image (:meth:`~planar_arm.plotting.BasinPlot.update`).
     "colour by" switches between the branch reached, the iterations taken and the kind of
-    failure. The status line gives the shares and the time taken. At step sizes where
-    most starts fail, every start runs the whole cap, so the cap is kept modest.
+    failure. The status line gives the shares and the time taken. Where most starts fail,
+    each runs the whole cap: the cap is kept modest.
 
     Parameters
     ----------
-    arm : Arm
-    target : sequence of float, shape (2,)
-    method : {"newton", "gradient"}
+    arm, target, method, projector
+        As in the module's list; `target` a position (x, y).
     alpha : float, optional
         Default 1 for Newton, 0.01 for gradient descent (and on a method change); the slider
         spans [0.05, 2.5] for Newton and [0.001, 0.1] for gradient descent (:data:`ALPHA_RANGES`).
     by : {"branch", "nit", "failure"}
     l2 : float
         The starts' l2, in [5, 10].
-    n : int, default 100
-        Grid points per axis (about 0.2 s an event at 100 when most starts converge).
-    max_iter : int, default 100
-    projector : bool, optional
+    n, max_iter : int
+        Grid points per axis (about 0.2 s an event at 100 when most starts converge); the cap.
 
     Returns
     -------
     Explorer
-        With ``sliders`` (``"alpha"`` (log), ``"l2"``), ``method`` and ``colour_by``
-        (Dropdowns), ``map`` (the last convergence.BasinMap solved), ``seconds`` (how long
-        that took), ``basin_plot`` (plotting.BasinPlot).
+        With ``sliders`` (``"alpha"`` (log), ``"l2"``), ``method`` and ``colour_by`` (Dropdowns),
+        ``map`` (the last convergence.BasinMap), ``seconds`` (its time), ``basin_plot`` (plotting.BasinPlot).
 
     Examples
     --------
@@ -1039,18 +1024,7 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     ('gradient', 0.01)
     """
     w = Explorer(arm, projector)
-    choice(method, "method", ik.METHODS)
-    choice(by, "by", convergence.BASIN_VIEWS)
-    w.target, w.n = convergence.as_position(target), count(n, "n", 2)
-    w.max_iter = count(max_iter, "max_iter", 1)
-    alpha = basin_alpha(method) if alpha is None else positive(alpha, "alpha")
-    c = w.controls
-    w.method = c.method(method)
-    alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
-    l2_value = float(as_finite(l2, "l2"))
-    l2_slider = c.slider("l2", "start l2", l2_value, *arm.joints[2].limits, 0.05, False, ".2f")
-    w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
-                             by, "colour by")
+    controls = basin_controls(w, target, method, alpha, by, l2, n, max_iter)
     try:
         solve_basins(w)
     except ValueError as err:
@@ -1058,54 +1032,37 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     fig = plotting.new_figure(plotting.LAB_SIZE, projector)
     w.basin_plot = plotting.plot_basins(w.map, by, fig=fig, legend="all", projector=projector)
     w.show_figure(fig)
-    w.watch([w.method], lambda: basin_method_changed(w))
-    w.watch([alpha_slider, l2_slider], lambda: update_basins(w))
-    w.watch([w.colour_by], lambda: recolour_basins(w))
-    report_basins(w)
-    w.assemble([c.heading("solver"), w.method, alpha_slider, c.heading("starts (α1, α2) on a grid, at"),
-                l2_slider, c.heading("view"), w.colour_by])
+    w.assemble(controls)
     return w
 
 
-def basin_alpha(method):
-    """The basin explorer's default step size: 1 for Newton, the sheet's 0.01 for gradient descent."""
-    return 1.0 if method == "newton" else sheet.ALPHA_GRADIENT
+def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
+    """The basin explorer's arguments checked, its controls made and connected; the control column."""
+    choice(method, "method", ik.METHODS)
+    choice(by, "by", convergence.BASIN_VIEWS)
+    w.target, w.n = convergence.as_position(target), count(n, "n", 2)
+    w.max_iter = count(max_iter, "max_iter", 1)
+    alpha = BASIN_ALPHA[method] if alpha is None else positive(alpha, "alpha")
+    c = w.controls
+    w.method = c.method(method)
+    alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
+    l2_slider = c.slider("l2", "start l2", float(as_finite(l2, "l2")), *w.arm.joints[2].limits, 0.05, False,
+                         ".2f")
+    w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
+                             by, "colour by")
+    w.watch([w.method], lambda: basin_method_changed(w))
+    w.watch([alpha_slider, l2_slider], lambda: update_basins(w))
+    w.watch([w.colour_by], lambda: recolour_basins(w))
+    return [c.heading("solver"), w.method, alpha_slider, c.heading("starts (α1, α2) on a grid, at"),
+            l2_slider, c.heading("view"), w.colour_by]
 
 
 def solve_basins(w):
+    """Solve the grid for the current controls; the status line gives the shares and the time."""
     start = time.perf_counter()
-    w.map = convergence.basin_map(w.arm, w.target, l2=w.sliders["l2"].value, n=w.n, method=w.method.value,
-                                  alpha=w.sliders["alpha"].value, max_iter=w.max_iter)
+    w.map = m = convergence.basin_map(w.arm, w.target, l2=w.sliders["l2"].value, n=w.n, method=w.method.value,
+                                      alpha=w.sliders["alpha"].value, max_iter=w.max_iter)
     w.seconds = time.perf_counter() - start
-
-
-def update_basins(w):
-    """Solve the grid for the current controls and show it in the same images."""
-    solve_basins(w)
-    w.basin_plot.update(w.map)
-    report_basins(w)
-    w.view.refresh()
-
-
-def basin_method_changed(w):
-    s, (lo, hi) = w.sliders["alpha"], ALPHA_RANGES[w.method.value]
-    with w.quiet():             # widen first, so that min <= max holds at every step
-        s.min, s.max = min(s.min, math.log10(lo)), max(s.max, math.log10(hi))
-        s.value = basin_alpha(w.method.value)
-        s.min, s.max = math.log10(lo), math.log10(hi)
-    update_basins(w)
-
-
-def recolour_basins(w):
-    # Another colouring has its own colour scale, legend (and colour bar): redraw the same figure.
-    w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
-                                        projector=w.projector)
-    w.cache(w.figure)
-    w.view.refresh()
-
-
-def report_basins(w):
-    m = w.map
     shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
     capped = m.fraction("iteration cap")
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
@@ -1114,3 +1071,28 @@ def report_basins(w):
         text.append(f"most starts ran all {w.max_iter} iterations without converging — that is "
                     "what the time is spent on; try another α")
     w.say(text, "warn" if capped > 0.5 or m.fraction("diverged") > 0.5 else "ok")
+
+
+def update_basins(w):
+    """Solve the grid for the current controls and show it in the same images."""
+    solve_basins(w)
+    w.basin_plot.update(w.map)
+    w.view.refresh()
+
+
+def basin_method_changed(w):
+    """A new method: its own step size and the slider's range for it; then solve."""
+    s, (lo, hi) = w.sliders["alpha"], ALPHA_RANGES[w.method.value]
+    with w.quiet():             # widen first, so that min <= max holds at every step
+        s.min, s.max = min(s.min, math.log10(lo)), max(s.max, math.log10(hi))
+        s.value = BASIN_ALPHA[w.method.value]
+        s.min, s.max = math.log10(lo), math.log10(hi)
+    update_basins(w)
+
+
+def recolour_basins(w):
+    """Another colouring has its own colour scale, legend (and colour bar): redraw the same figure."""
+    w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
+                                        projector=w.projector)
+    w.cache(w.figure)
+    w.view.refresh()
