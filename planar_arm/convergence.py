@@ -30,8 +30,8 @@ from ._validate import as_finite, as_vectors, choice, count, positive
 from .ik import IKResult
 from .transforms import wrap_angle
 
-__all__ = ["BRANCHES", "as_position", "Family", "family_degrees", "Nearest", "nearest_branch", "branch_of",
-           "LABELS", "BASIN_VIEWS", "BasinMap", "basin_map", "basin_labels",
+__all__ = ["BRANCHES", "as_position", "runs_with_history", "Family", "family_degrees", "Nearest",
+           "nearest_branch", "branch_of", "LABELS", "BASIN_VIEWS", "BasinMap", "basin_map", "basin_labels",
            "KINDS", "StepSweep", "step_sweep", "Order", "convergence_order", "predicted_rate"]
 
 #: The two branches of the position family, by the sign of the wrapped α2.
@@ -65,13 +65,24 @@ def _sheet_like(arm):
     return arm
 
 
+def runs_with_history(result, name="result"):
+    """One IKResult or a sequence of them, each a single-start run with its history, as a list."""
+    results = list(result) if isinstance(result, (list, tuple)) else [result]
+    if not results:
+        raise ValueError(f"{name} must hold at least one IKResult")
+    for r in results:
+        if not isinstance(r, IKResult):
+            raise ValueError(f"{name} must be an IKResult or a sequence of them, got {type(r).__name__}")
+        if r.qs is None or np.ndim(r.q) != 1:
+            raise ValueError(f"{name} must come from a single-start solve (ik.solve, ik.newton, "
+                             f"ik.gradient_descent) with its history, got q of shape {np.shape(r.q)}")
+    return results
+
+
 def _single(result, name="result"):
     if not isinstance(result, IKResult):
         raise ValueError(f"{name} must be an IKResult, got {type(result).__name__}")
-    if result.qs is None or np.ndim(result.q) != 1:
-        raise ValueError(f"{name} must come from a single-start solve (ik.solve, ik.newton, "
-                         f"ik.gradient_descent) with its history, got q of shape {np.shape(result.q)}")
-    return result
+    return runs_with_history(result, name)[0]
 
 
 # ---- 1. the solution family ---------------------------------------------------------------
@@ -423,8 +434,14 @@ def _kind(r):
     return "unstable" if r.status == "diverged" else "stuck"
 
 
-def _sigma_max(arm, q, pose):
-    return float(pinv.svd(arm.jacobian(q, pose=pose, check_limits=False)).S[0])
+def _sigma_max(arm, q):
+    """σ_max of the position Jacobian J(q)."""
+    return float(pinv.svd(arm.jacobian(q, check_limits=False)).S[0])
+
+
+def _bound(method, sigma_max):
+    """The local bound on α: 2 for Newton, 2/σ_max² for gradient descent."""
+    return 2.0 if method == "newton" else 2.0 / sigma_max**2
 
 
 def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
@@ -470,9 +487,9 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
                inverse=None, limits="clip"):
     r"""Iterations to converge against α, and the local bound on α, from one start.
 
-    For gradient descent the linearisation :math:`e_{k+1} \approx (I - \alpha J J^T) e_k`
-    is stable when :math:`\alpha < 2/\sigma_{max}^2(J)`; for Newton
-    :math:`e_{k+1} \approx (1 - \alpha)\, e_k`, stable for α < 2. Both are local.
+    For gradient descent the linearisation :math:`e_{k+1} \approx (I - \alpha J J^T) e_k` is
+    stable when :math:`\alpha < 2/\sigma_{max}^2(J)`; for Newton :math:`e_{k+1} \approx (1 - \alpha)\, e_k`,
+    stable for α < 2. Both are local.
 
     Parameters
     ----------
@@ -484,9 +501,8 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     alphas : array_like, shape (k,), optional
         Step sizes > 0. Default 41 on a log scale: for Newton 0.01 to 4; for gradient
         descent 0.01 to 10 times the start's bound 2/σ_max².
-    max_iter : int, default 1000
-    tol, inverse, limits
-        As for :func:`planar_arm.ik.solve`.
+    max_iter, tol, inverse, limits
+        As for :func:`planar_arm.ik.solve` (here `max_iter` 1000).
 
     Returns
     -------
@@ -505,15 +521,14 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     q0 = arm.check(as_vectors(q0, "q0", arm.n), check_limits=limits == "clip")
     if q0.ndim != 1:
         raise ValueError(f"q0 must have shape ({arm.n},), got {q0.shape}")
-    s0 = _sigma_max(arm, q0, False)
-    b0 = 2.0 if method == "newton" else 2.0 / s0**2
-    alphas = _step_sizes(alphas, method, b0)
+    s0 = _sigma_max(arm, q0)
+    alphas = _step_sizes(alphas, method, _bound(method, s0))
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]
     kind = np.array([_kind(r) for r in runs])
     ok = kind == "converged"
     q_solution = runs[int(np.argmax(ok))].q if ok.any() else np.full(3, np.nan)
-    s1 = _sigma_max(arm, q_solution, False) if ok.any() else np.nan
-    b1 = 2.0 if method == "newton" else 2.0 / s1**2
+    s1 = _sigma_max(arm, q_solution) if ok.any() else np.nan
+    b0, b1 = _bound(method, s0), _bound(method, s1)
     branch = np.array([int(_branch_sign(r.q)) if r.success else -1 for r in runs])
     return StepSweep(method, alphas, np.array([r.nit for r in runs]), np.array([r.status for r in runs]),
                      kind, branch, runs, q0, q_solution, s0, s1, b0, b1,

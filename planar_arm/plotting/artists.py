@@ -89,27 +89,25 @@ class ArmArtist:
         self.ax, self.arm = ax, arm
         self._size = 0.06 * arm.reach
         lw, ms = s.line, s.marker
-        kw = dict(alpha=alpha, solid_capstyle="round")
-        z = zorder
-        self.travel = ax.plot([], [], color=TRAVEL, lw=1.4 * lw, zorder=z, alpha=alpha,
-                              solid_capstyle="butt")[0]
-        self.sleeves = ax.plot([], [], color=CYLINDER, lw=1.9 * lw, zorder=z + 0.1, alpha=alpha,
-                               solid_capstyle="butt")[0]
-        self.links = ax.plot([], [], color=color, lw=lw, zorder=z + 0.2, **kw)[0]
-        self.rods = ax.plot([], [], color=ROD, lw=0.7 * lw, zorder=z + 0.3, **kw)[0]
-        self.base = ax.plot([], [], "^", color=color, ms=1.5 * ms, zorder=z + 0.4, alpha=alpha)[0]
-        self.joints = ax.plot([], [], "o", mfc=JOINT_FACE, mec=color, mew=0.5 * lw, ms=ms,
-                              ls="none", zorder=z + 0.5, alpha=alpha)[0]
-        self.gripper = ax.plot([], [], color=GRIPPER, lw=0.7 * lw, zorder=z + 0.6,
-                               solid_joinstyle="miter", alpha=alpha)[0]
-        self.end = ax.plot([], [], "o", color=GRIPPER, ms=0.6 * ms, zorder=z + 0.7, alpha=alpha)[0]
-        self.frame_x = LineCollection([], colors=FRAME_X, linewidths=0.45 * lw, zorder=z + 0.8)
-        self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=z + 0.8)
+
+        def line(z, *fmt, **kw):          # stacked from z = zorder up: the travel at the bottom
+            return ax.plot([], [], *fmt, zorder=zorder + z, alpha=alpha, **kw)[0]
+
+        self.travel = line(0, color=TRAVEL, lw=1.4 * lw, solid_capstyle="butt")
+        self.sleeves = line(0.1, color=CYLINDER, lw=1.9 * lw, solid_capstyle="butt")
+        self.links = line(0.2, color=color, lw=lw, solid_capstyle="round")
+        self.rods = line(0.3, color=ROD, lw=0.7 * lw, solid_capstyle="round")
+        self.base = line(0.4, "^", color=color, ms=1.5 * ms)
+        self.joints = line(0.5, "o", mfc=JOINT_FACE, mec=color, mew=0.5 * lw, ms=ms, ls="none")
+        self.gripper = line(0.6, color=GRIPPER, lw=0.7 * lw, solid_joinstyle="miter")
+        self.end = line(0.7, "o", color=GRIPPER, ms=0.6 * ms)
+        self.frame_x, self.frame_y = (LineCollection([], colors=c, linewidths=0.45 * lw, zorder=zorder + 0.8)
+                                      for c in (FRAME_X, FRAME_Y))
         ax.add_collection(self.frame_x, autolim=False)
         ax.add_collection(self.frame_y, autolim=False)
         n_frames = len(arm.elements) + 1
         self.frame_labels = [ax.text(0, 0, "", fontsize=0.8 * s.font, color="#444444",
-                                     ha="center", va="center", zorder=z + 0.9, clip_on=True)
+                                     ha="center", va="center", zorder=zorder + 0.9, clip_on=True)
                              for _ in range(n_frames)]
         self.show_frames = bool(frames)
         self.update(arm.clip(np.zeros(arm.n)) if q is None else q)
@@ -477,11 +475,6 @@ class IKFigure:
             self.set_result(r, i, show=False)
             ax.title.set_text(f"{ik.METHOD_NAMES.get(r.method, r.method)}, α = {r.alpha:.3g}")
         return self
-
-    @property
-    def nit(self):
-        """The longest run's number of iterations."""
-        return max((r.nit for r in self.results if r is not None), default=0)
 
     def show(self, k):
         """Show every run at iteration k (clipped to each run's length); returns self."""

@@ -14,6 +14,7 @@ from matplotlib.text import Text
 from PIL import Image
 
 from .. import ik
+from ..convergence import runs_with_history
 from .._validate import count, positive
 from .artists import IKFigure
 from .theme import StaticBackground, finish, freeze_layout
@@ -104,20 +105,6 @@ def frame_indices(nit, max_frames=50, hold=0):
 def run_title(result):
     """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
     return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
-
-
-def runs_with_history(result, name="result"):
-    """One IKResult or a sequence of them, each a single-start run with its history, as a list."""
-    results = list(result) if isinstance(result, (list, tuple)) else [result]
-    if not results:
-        raise ValueError(f"{name} must hold at least one IKResult")
-    for r in results:
-        if not isinstance(r, ik.IKResult):
-            raise ValueError(f"{name} must be an IKResult or a sequence of them, got {type(r).__name__}")
-        if r.qs is None or np.ndim(r.q) != 1:
-            raise ValueError(f"{name} must come from a single-start solve (ik.solve, ik.newton, "
-                             f"ik.gradient_descent) with its history, got q of shape {np.shape(r.q)}")
-    return results
 
 
 def ik_figure(results, arm, projector=None):

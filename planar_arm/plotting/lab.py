@@ -16,9 +16,9 @@ from matplotlib.patches import Patch
 from .. import closed_form, ik
 from .._validate import choice
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
-                           convergence_order, family_degrees)
+                           convergence_order, family_degrees, runs_with_history)
 from ..transforms import wrap_angle
-from .export import run_title, runs_with_history
+from .export import run_title
 from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, METHOD_COLOURS, ORANGE, PURPLE, SKY,
                     VERMILLION, YELLOW, new_figure, style, style_axes)
 
