@@ -24,7 +24,7 @@ re-solve use ``continuous_update=False``; the joint and iteration sliders follow
 mouse. Nothing raises into the notebook: a failed event says why in the status line
 and keeps the last good drawing.
 
-The explorers' parameters, where they take them (each gives its own further ones):
+Parameters the explorers share (each explorer's docstring adds its own, and where it differs):
 
 arm : Arm
     The arm; default the sheet's, :data:`planar_arm.PS05_ARM`.
@@ -533,6 +533,17 @@ def messages(results):
     return [f"{ik.METHOD_NAMES[r.method]}: {r.message}" for r in results]
 
 
+def arm_figure(w, title):
+    """The figure of the FK and Jacobian explorers: one axes for the arm over its workspace disc.
+
+    Returns the figure, the axes and the disc (it never changes: for the cached background).
+    """
+    fig = plotting.new_figure((5.0, 5.0), w.projector)
+    ax = fig.add_subplot()
+    plotting.arm_axes(ax, w.arm, title, w.projector)
+    return fig, ax, plotting.WorkspaceArtist(ax, w.arm, w.projector).disc
+
+
 # ---- forward kinematics -------------------------------------------------------------
 def fk_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
     """Forward kinematics, live: sliders α1, α2 (degrees) and l2 (within its limits [5, 10]).
@@ -564,10 +575,7 @@ def fk_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
     w.show_frames = w.controls.checkbox(frames, "frames F0…Fm")
     w.numbers, w.matrices = widgets.HTML(), widgets.HTML()
-    fig = plotting.new_figure((5.0, 5.0), projector)
-    ax = fig.add_subplot()
-    plotting.arm_axes(ax, arm, "forward kinematics K(q)", projector)
-    disc = plotting.WorkspaceArtist(ax, arm, projector).disc
+    fig, ax, disc = arm_figure(w, "forward kinematics K(q)")
     w.arm_artist = plotting.ArmArtist(ax, arm, w.controls.q(arm), frames=frames, projector=projector)
     w.show_figure(fig, [disc])
     w.watch([*sliders, w.show_frames], lambda: show_forward_kinematics(w))
@@ -593,8 +601,7 @@ def show_forward_kinematics(w):
     parts = [operator_html("·").join(matrix_html(A, n) for A, n in zip(factors, names)), operator_html("="),
              matrix_html(F[-1], "product: (x<sub>e</sub>, y<sub>e</sub>, 1) is its last column")]
     w.matrices.value = f"<div style='font-size:{f}'>{''.join(parts)}</div>"
-    if w.view is not None:
-        w.view.refresh()
+    w.view.refresh()
 
 
 # ---- the Jacobian -------------------------------------------------------------------
@@ -634,10 +641,7 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
     w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/∂q")
     w.matrix, w.numbers = widgets.HTML(), widgets.HTML()
-    fig = plotting.new_figure((5.0, 5.0), projector)
-    ax = fig.add_subplot()
-    plotting.arm_axes(ax, arm, f"J's columns (× {scale:g}) and the ellipse", projector)
-    disc = plotting.WorkspaceArtist(ax, arm, projector).disc
+    fig, ax, disc = arm_figure(w, f"J's columns (× {scale:g}) and the ellipse")
     q = w.controls.q(arm)
     w.arm_artist = plotting.ArmArtist(ax, arm, q, projector=projector)
     w.velocity = plotting.VelocityArtist(ax, arm, q, scale=scale, projector=projector)
@@ -675,8 +679,7 @@ def show_jacobian(w):
     else:
         w.say(f"full rank {m}: the end-effector can move in every direction "
               f"(σ{m}/σ1 = {S[-1] / S[0]:.2g})", "ok")
-    if w.view is not None:
-        w.view.refresh()
+    w.view.refresh()
 
 
 # ---- inverse kinematics -------------------------------------------------------------
@@ -686,9 +689,7 @@ SHEET_ALPHA = {"newton": sheet.ALPHA_NEWTON, "gradient": sheet.ALPHA_GRADIENT}
 
 def checked_target(target, pose):
     """The explorer's target: (x, y), or (x, y, θ in degrees) with pose; default the sheet's."""
-    if target is None:
-        target = tuple(sheet.TARGET) + ((0.0,) if pose else ())
-    t = as_finite(target, "target")
+    t = as_finite(sheet.TARGET if target is None else target, "target")
     want = 3 if pose else 2
     if t.shape == (2,) and want == 3:
         t = np.append(t, 0.0)
