@@ -223,9 +223,11 @@ class StatusLine(widgets.HTML):
         super().__init__()
         self.font = style.widget_font         # (an HTML widget's own `style` is its CSS)
 
+    #: Each kind's colour and icon.
+    KINDS = {"ok": ("#1e8449", "✓"), "warn": ("#b9770e", "⚠"), "error": ("#c0392b", "✗"), "info": ("#333", "")}
+
     def say(self, text, kind="info"):
-        color = {"ok": "#1e8449", "warn": "#b9770e", "error": "#c0392b", "info": "#333"}[kind]
-        icon = {"ok": "✓", "warn": "⚠", "error": "✗", "info": ""}[kind]
+        color, icon = self.KINDS[kind]
         lines = text if isinstance(text, (list, tuple)) else [text]
         self.value = (f'<div style="font-size:{self.font};color:{color}">'
                       + "<br>".join(f"{icon} {html.escape(t)}" for t in lines) + "</div>")
