@@ -224,7 +224,8 @@ class StatusLine(widgets.HTML):
         self.font = style.widget_font         # (an HTML widget's own `style` is its CSS)
 
     #: Each kind's colour and icon.
-    KINDS = {"ok": ("#1e8449", "✓"), "warn": ("#b9770e", "⚠"), "error": ("#c0392b", "✗"), "info": ("#333", "")}
+    KINDS = {"ok": ("#1e8449", "✓"), "warn": ("#b9770e", "⚠"), "error": ("#c0392b", "✗"),
+             "info": ("#333", "")}
 
     def say(self, text, kind="info"):
         color, icon = self.KINDS[kind]
@@ -528,6 +529,109 @@ class Player:
         self.play.interval = int(np.clip(6000 / max(n, 1), 50, 250))
 
 
+def checked_target(target, pose):
+    """The explorer's target: (x, y), or (x, y, θ in degrees) with pose; default the sheet's."""
+    t = as_finite(sheet.TARGET if target is None else target, "target")
+    want = 3 if pose else 2
+    if t.shape == (2,) and want == 3:
+        t = np.append(t, 0.0)
+    if t.shape != (want,):
+        raise ValueError(f"target must be (x, y){', θ in degrees' if want == 3 else ''} with pose="
+                         f"{pose}, shape ({want},), got {t.shape}")
+    return t
+
+
+class Runs:
+    """The IK runs of an explorer: the controls they are solved from, solved, drawn, shown at k.
+
+    Made for an explorer `w`, it adds to it the target t (``w.target_sliders``: x, y and,
+    with `pose`, θ in degrees), the start q0 (``w.start_sliders``), the cap
+    (``w.sliders["max_iter"]``), the run table (``w.table``) and the player (``w.player``,
+    ``w.play``); a change of t, q0 or the cap re-solves (:meth:`solve`). :meth:`start`
+    solves the first runs and draws them.
+
+    Attributes
+    ----------
+    runs : callable
+        ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
+    report : callable
+        ``report(results)`` -> the status line's text.
+    drawing
+        Anything with ``set_results(results)`` and ``show(k)`` (an IKFigure, a FamilyPlot).
+    cached_runs : bool
+        Whether the explorer's cached background holds what the runs draw (their paths), so
+        that a new solve must redraw it.
+    """
+
+    def __init__(self, w, pose, target, q0_deg, max_iter):
+        self.w, w.runs, w.pose_target = w, self, bool(pose)
+        c, r = w.controls, 1.1 * w.arm.reach
+        t = checked_target(target, w.pose_target)
+        w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
+                            c.slider("y", "y", t[1], -r, r, 0.1, False)]
+        if w.pose_target:
+            w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
+        w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
+        max_iter = count(max_iter, "max_iter", 1)
+        if max_iter > 5000:
+            raise ValueError(f"max_iter must be at most 5000, got {max_iter}")
+        c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
+        w.table = RunTable(w.arm, w.style)
+        w.player = Player(c, lambda k: w.safely(self.show, k))
+        w.play = w.player.play
+        w.watch([*w.target_sliders, *w.start_sliders, w.sliders["max_iter"]], self.solve)
+
+    def start(self, runs, report, drawing, cached_runs=False):
+        """Solve the first runs (a ValueError if the arguments do not solve) and draw them.
+
+        `drawing(results)` makes the drawing they are shown in; the rest as the attributes.
+        """
+        self.runs, self.report, self.cached_runs = runs, report, cached_runs
+        try:
+            results = self.compute()
+        except Exception as err:
+            raise ValueError(str(err)) from None
+        self.drawing = drawing(results)
+        self.draw(results)
+
+    def target(self):
+        """t from the target sliders: (x, y), or (x, y, θ) with θ in radians."""
+        t = [s.value for s in self.w.target_sliders]
+        if self.w.pose_target:
+            t[2] = np.radians(t[2])
+        return np.array(t)
+
+    def compute(self):
+        """Solve every run for the current controls (nothing drawn yet)."""
+        w = self.w
+        t, q0, cap = self.target(), w.controls.q(w.arm), w.sliders["max_iter"].value
+        return [ik.solve(w.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
+                for m, a, inv in self.runs()]
+
+    def draw(self, results):
+        """Show `results`, at their last iterate."""
+        w = self.w
+        self.drawing.set_results(results)
+        if self.cached_runs and w.background is not None:
+            w.background.invalidate()
+        w.results = results
+        n = max(r.nit for r in results)
+        with w.quiet():
+            w.player.set_range(n)
+        w.say(self.report(results), "ok" if all(r.success for r in results) else "warn")
+        self.show(n)
+
+    def solve(self):
+        """Solve for the current controls and show the runs."""
+        self.draw(self.compute())
+
+    def show(self, k):
+        self.drawing.show(k)
+        self.w.table.show(self.w.results, k)
+        if self.w.view is not None:
+            self.w.view.refresh()
+
+
 def messages(results):
     """The status line of IK runs: each run's message."""
     if len(results) == 1:
@@ -535,6 +639,7 @@ def messages(results):
     return [f"{ik.METHOD_NAMES[r.method]}: {r.message}" for r in results]
 
 
+# ---- forward kinematics -------------------------------------------------------------
 def arm_figure(w, title):
     """The figure of the FK and Jacobian explorers: one axes for the arm over its workspace disc.
 
@@ -546,7 +651,6 @@ def arm_figure(w, title):
     return fig, ax, plotting.WorkspaceArtist(ax, w.arm, w.projector).disc
 
 
-# ---- forward kinematics -------------------------------------------------------------
 def fk_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
     """Forward kinematics, live: sliders α1, α2 (degrees) and l2 (within its limits [5, 10]).
 
@@ -687,109 +791,6 @@ def show_jacobian(w):
 # ---- inverse kinematics -------------------------------------------------------------
 #: The IK explorers' step size per method, at the start and on a method change: the sheet's.
 SHEET_ALPHA = {"newton": sheet.ALPHA_NEWTON, "gradient": sheet.ALPHA_GRADIENT}
-
-
-def checked_target(target, pose):
-    """The explorer's target: (x, y), or (x, y, θ in degrees) with pose; default the sheet's."""
-    t = as_finite(sheet.TARGET if target is None else target, "target")
-    want = 3 if pose else 2
-    if t.shape == (2,) and want == 3:
-        t = np.append(t, 0.0)
-    if t.shape != (want,):
-        raise ValueError(f"target must be (x, y){', θ in degrees' if want == 3 else ''} with pose="
-                         f"{pose}, shape ({want},), got {t.shape}")
-    return t
-
-
-class Runs:
-    """The IK runs of an explorer: the controls they are solved from, solved, drawn, shown at k.
-
-    Made for an explorer `w`, it adds to it the target t (``w.target_sliders``: x, y and,
-    with `pose`, θ in degrees), the start q0 (``w.start_sliders``), the cap
-    (``w.sliders["max_iter"]``), the run table (``w.table``) and the player (``w.player``,
-    ``w.play``); a change of t, q0 or the cap re-solves (:meth:`solve`). :meth:`start`
-    solves the first runs and draws them.
-
-    Attributes
-    ----------
-    runs : callable
-        ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
-    report : callable
-        ``report(results)`` -> the status line's text.
-    drawing
-        Anything with ``set_results(results)`` and ``show(k)`` (an IKFigure, a FamilyPlot).
-    cached_runs : bool
-        Whether the explorer's cached background holds what the runs draw (their paths), so
-        that a new solve must redraw it.
-    """
-
-    def __init__(self, w, pose, target, q0_deg, max_iter):
-        self.w, w.runs, w.pose_target = w, self, bool(pose)
-        c, r = w.controls, 1.1 * w.arm.reach
-        t = checked_target(target, w.pose_target)
-        w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
-                            c.slider("y", "y", t[1], -r, r, 0.1, False)]
-        if w.pose_target:
-            w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
-        w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
-        max_iter = count(max_iter, "max_iter", 1)
-        if max_iter > 5000:
-            raise ValueError(f"max_iter must be at most 5000, got {max_iter}")
-        c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
-        w.table = RunTable(w.arm, w.style)
-        w.player = Player(c, lambda k: w.safely(self.show, k))
-        w.play = w.player.play
-        w.watch([*w.target_sliders, *w.start_sliders, w.sliders["max_iter"]], self.solve)
-
-    def start(self, runs, report, drawing, cached_runs=False):
-        """Solve the first runs (a ValueError if the arguments do not solve) and draw them.
-
-        `drawing(results)` makes the drawing they are shown in; the rest as the attributes.
-        """
-        self.runs, self.report, self.cached_runs = runs, report, cached_runs
-        try:
-            results = self.compute()
-        except Exception as err:
-            raise ValueError(str(err)) from None
-        self.drawing = drawing(results)
-        self.draw(results)
-
-    def target(self):
-        """t from the target sliders: (x, y), or (x, y, θ) with θ in radians."""
-        t = [s.value for s in self.w.target_sliders]
-        if self.w.pose_target:
-            t[2] = np.radians(t[2])
-        return np.array(t)
-
-    def compute(self):
-        """Solve every run for the current controls (nothing drawn yet)."""
-        w = self.w
-        t, q0, cap = self.target(), w.controls.q(w.arm), w.sliders["max_iter"].value
-        return [ik.solve(w.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
-                for m, a, inv in self.runs()]
-
-    def draw(self, results):
-        """Show `results`, at their last iterate."""
-        w = self.w
-        self.drawing.set_results(results)
-        if self.cached_runs and w.background is not None:
-            w.background.invalidate()
-        w.results = results
-        n = max(r.nit for r in results)
-        with w.quiet():
-            w.player.set_range(n)
-        w.say(self.report(results), "ok" if all(r.success for r in results) else "warn")
-        self.show(n)
-
-    def solve(self):
-        """Solve for the current controls and show the runs."""
-        self.draw(self.compute())
-
-    def show(self, k):
-        self.drawing.show(k)
-        self.w.table.show(self.w.results, k)
-        if self.w.view is not None:
-            self.w.view.refresh()
 
 
 def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG,
