@@ -342,13 +342,15 @@ class Explorer(widgets.VBox):
     status : StatusLine
     figure : Figure
     view : FigureView
+    runs : Runs or None
+        For the explorers that solve IK: their runs, solved from the controls.
     results : list of IKResult or None
-        The runs shown, for the explorers that solve IK.
+        The runs shown.
     player : Player or None
         Their player (its row goes under the figure in projector mode).
     """
 
-    results = player = None
+    runs = results = player = None
 
     @property
     def result(self):
@@ -564,7 +566,8 @@ class Runs:
     """
 
     def __init__(self, w, pose, target, q0_deg, max_iter):
-        self.w, w.runs, w.pose_target = w, self, bool(pose)
+        self.w, w.runs = w, self
+        w.pose_target = bool(pose)
         c, r = w.controls, 1.1 * w.arm.reach
         t = checked_target(target, w.pose_target)
         w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
@@ -865,7 +868,7 @@ def ik_method_changed(w):
 
 
 def race_controls(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter):
-    """The race's runs (:class:`Runs`, both step sizes), for :func:`race_runs`; the controls, grouped."""
+    """The race's controls, connected: its :class:`Runs` (t, q0, the cap) and both step sizes; in a row."""
     Runs(w, pose, target, q0_deg, max_iter)
     c = w.controls
     alphas = [c.alpha_slider("alpha_newton", "α Newton", alpha_newton),
