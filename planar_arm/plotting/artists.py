@@ -101,8 +101,8 @@ class ArmArtist:
         self.joints = line(0.5, "o", mfc=JOINT_FACE, mec=color, mew=0.5 * lw, ms=ms, ls="none")
         self.gripper = line(0.6, color=GRIPPER, lw=0.7 * lw, solid_joinstyle="miter")
         self.end = line(0.7, "o", color=GRIPPER, ms=0.6 * ms)
-        self.frame_x, self.frame_y = (LineCollection([], colors=c, linewidths=0.45 * lw, zorder=zorder + 0.8)
-                                      for c in (FRAME_X, FRAME_Y))
+        self.frame_x = LineCollection([], colors=FRAME_X, linewidths=0.45 * lw, zorder=zorder + 0.8)
+        self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=zorder + 0.8)
         ax.add_collection(self.frame_x, autolim=False)
         ax.add_collection(self.frame_y, autolim=False)
         n_frames = len(arm.elements) + 1
