@@ -421,9 +421,16 @@ def _free_angles(arm):
 
 
 def _wrap_free_angles(q, free_angles):
-    """Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable."""
-    for j in free_angles:           # joint by joint: each one's values are contiguous in the fast path
-        q[..., j] = wrap_angle(q[..., j])
+    r"""Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable.
+
+    This is :func:`wrap_angle`, :math:`\pi - ((\pi - a) \bmod 2\pi)`, with the remainder (slow: it
+    costs more than the rest of a fast-path iteration) taken only where :math:`\pi - a` lies outside
+    [0, 2π), the only places where it changes anything."""
+    r = np.pi - q[..., free_angles]
+    outside = (r < 0) | (r >= 2 * np.pi)
+    if outside.any():
+        r[outside] %= 2 * np.pi
+    q[..., free_angles] = np.pi - r
 
 
 def _aim(arm, t):
@@ -477,10 +484,10 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns
     resolved = step(frozen, e, "right" if J.shape[-2] == 2 else "svd")
     lost_rank = np.isnan(resolved).any(axis=-1)          # what is left of J lost rank: the SVD route
-    if np.any(lost_rank):
+    if lost_rank.any():
         resolved[lost_rank] = newton_step(frozen[lost_rank], e[lost_rank], "svd")
     clipped, freed = _distance(arm, target, arm.clip(q + alpha * np.array([dq, resolved])))
-    return np.where((np.any(blocked, axis=-1) & (freed < clipped))[..., None], resolved, dq)
+    return np.where((blocked.any(axis=-1) & (freed < clipped))[..., None], resolved, dq)
 
 
 def _distance(arm, target, q):
@@ -601,13 +608,14 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
         if k == 0:
             bound = DIVERGED * (1 + err)
         code = np.where(err < tol, _CODE["converged"], _CODE["max_iter"] if k == max_iter else -1)
-        code[~((err <= bound) & np.all(np.abs(q) <= DIVERGED, axis=-1))] = _CODE["diverged"]
+        size = np.abs(q)                        # |q|, for the divergence and the stall tests
+        code[~((err <= bound) & (size <= DIVERGED).all(axis=-1))] = _CODE["diverged"]
         if method == "newton":
             e_aim = e if aim is t else error(aim, x)
             dq = _newton_steps(J, e_aim, inverse, damping)
             code[(code < 0) & np.isnan(dq).any(axis=-1)] = _CODE["singular"]
-            blocked = (code < 0) & np.any(arm.limit_side(q) * dq > 0, axis=-1) if clip else False
-            if np.any(blocked):                 # respect_limits only where a joint is blocked
+            blocked = (code < 0) & (arm.limit_side(q) * dq > 0).any(axis=-1) if clip else np.array(False)
+            if blocked.any():                   # respect_limits only where a joint is blocked
                 dq[blocked] = respect_limits(arm, aim, q[blocked], J[blocked], e_aim[blocked], dq[blocked],
                                              alpha, step=_newton_steps)
         else:
@@ -616,7 +624,7 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
         q_next = q + alpha * dq
         if clip:
             q_next = arm.clip(q_next)
-        code[(code < 0) & np.all(np.abs(q_next - q) / (1 + np.abs(q)) < STALL, axis=-1)] = _CODE["stalled"]
+        code[(code < 0) & (np.abs(q_next - q) / (1 + size) < STALL).all(axis=-1)] = _CODE["stalled"]
         _wrap_free_angles(q_next, free_angles)
         if history:
             records.append((going, q, x, err, dq))
@@ -644,7 +652,7 @@ def _newton_steps(J, e, inverse, damping=0.1):
         return newton_step(J, e, inverse, damping)
     lam2 = damping**2 if inverse == "damped" else 0.0
     (a, b), e0, e1 = J.transpose(1, 2, 0), e[:, 0], e[:, 1]       # the rows of J, as n arrays over the starts
-    g00, g01, g11 = sum(a * a) + lam2, sum(a * b), sum(b * b) + lam2
+    g00, g01, g11 = (a * a).sum(axis=0) + lam2, (a * b).sum(axis=0), (b * b).sum(axis=0) + lam2
     det = g00 * g11 - g01 * g01
     u0, u1 = g11 * e0 - g01 * e1, g00 * e1 - g01 * e0                          # adj(G) e
     dq = (a * u0 + b * u1).T / det[:, None]

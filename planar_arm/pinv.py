@@ -272,16 +272,15 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "damped":
         return _right(A, damping**2)
     if method == "right":
-        At = np.swapaxes(A, -1, -2)
-        G = A @ At
-        return At @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])
+        G = A @ A.mT
+        return A.mT @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])
     return _inverse_or_nan(A, RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1])
 
 
 def _inverse_or_nan(M, smallest):
     """M⁻¹ for a stack of square matrices; NaN where |det M| ≤ `smallest` (NaN or inf entries too)."""
-    singular = ~(np.abs(np.linalg.det(M)) > smallest)
-    if not singular.any():
+    invertible = np.abs(np.linalg.det(M)) > smallest
+    if invertible.all():
         return np.linalg.inv(M)
-    singular = singular[..., None, None]
+    singular = ~invertible[..., None, None]
     return np.where(singular, np.nan, np.linalg.inv(np.where(singular, np.eye(M.shape[-1]), M)))
