@@ -616,8 +616,8 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
             code[(code < 0) & np.isnan(dq).any(axis=-1)] = _CODE["singular"]
             blocked = (code < 0) & (arm.limit_side(q) * dq > 0).any(axis=-1) if clip else np.array(False)
             if blocked.any():                   # respect_limits only where a joint is blocked
-                dq[blocked] = respect_limits(arm, aim, q[blocked], J[blocked], e_aim[blocked], dq[blocked],
-                                             alpha, step=_newton_steps)
+                dq[blocked] = respect_limits(arm, aim, *(_rows(a, blocked) for a in (q, J, e_aim, dq)), alpha,
+                                             step=_newton_steps)
         else:
             dq = gradient_step(J, e)
         dq[code >= 0] = np.nan
@@ -634,12 +634,19 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
             continue
         i = going[ended]
         end["q"][i], end["status"][i], end["nit"][i], end["error"][i] = q[ended], code[ended], k, err[ended]
-        q, going, bound = np.asfortranarray(q_next[~ended]), going[~ended], bound[~ended]
+        q, going, bound = _rows(q_next, ~ended), going[~ended], bound[~ended]
         if not going.size:
             return end, records
 
 
 _CODE = {status: i for i, status in enumerate(STATUSES)}
+
+
+def _rows(a, which):
+    """``a[which]`` for the fast path's arrays (starts first, each entry's values over the starts
+    contiguous), in that layout: numpy's own ``a[which]`` would interleave the entries, and every
+    operation mixing the two layouts costs several times more."""
+    return np.moveaxis(np.compress(which, np.moveaxis(a, 0, -1), axis=-1), -1, 0)
 
 
 def _newton_steps(J, e, inverse, damping=0.1):
