@@ -428,8 +428,7 @@ def _wrap_free_angles(q, free_angles):
     [0, 2π), the only places where it changes anything."""
     r = np.pi - q[..., free_angles]
     outside = (r < 0) | (r >= 2 * np.pi)
-    if outside.any():
-        r[outside] %= 2 * np.pi
+    r[outside] %= 2 * np.pi
     q[..., free_angles] = np.pi - r
 
 
@@ -646,7 +645,8 @@ def _rows(a, which):
     """``a[which]`` for the fast path's arrays (starts first, each entry's values over the starts
     contiguous), in that layout: numpy's own ``a[which]`` would interleave the entries, and every
     operation mixing the two layouts costs several times more."""
-    return np.moveaxis(np.compress(which, np.moveaxis(a, 0, -1), axis=-1), -1, 0)
+    starts_last = a.transpose(*range(1, a.ndim), 0)
+    return np.compress(which, starts_last, axis=-1).transpose(a.ndim - 1, *range(a.ndim - 1))
 
 
 def _newton_steps(J, e, inverse, damping=0.1):
