@@ -213,8 +213,8 @@ class Arm:
 
     def limit_side(self, q):
         """Which limit each joint is on or beyond (within 1e-9·(1 + |limit|)): −1 the lower,
-        +1 the upper, 0 neither; int array (..., n)."""
-        return (q >= self._upper_inside).astype(int) - (q <= self._lower_inside)
+        +1 the upper, 0 neither; int8 array (..., n)."""
+        return np.subtract(q >= self._upper_inside, q <= self._lower_inside, dtype=np.int8)
 
     # ---- the chain ---------------------------------------------------------------------
     def _values(self, q):
