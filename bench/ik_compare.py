@@ -55,19 +55,20 @@ def dump(path):
         alpha = 0.005 if method == "gradient" and t.size == 3 else alpha
         r = ik.solve(ARM, t, q0s[i], method, alpha, limits="clip" if i % 5 else "ignore")
         short = r.nit < 60
-        out["solve"].append({"status": r.status, "nit": int(r.nit), "message": r.message, "q": r.q.tolist(),
-                             "qs": r.qs.tolist() if short else None,
+        out["solve"].append({"status": r.status, "nit": int(r.nit), "message": r.message,
+                             "q": r.q.tolist(), "qs": r.qs.tolist() if short else None,
                              "dqs": np.nan_to_num(r.dqs, nan=9e99).tolist() if short else None})
     angles = np.linspace(-np.pi, np.pi, 41, endpoint=False)
     grid = np.array(list(itertools.product(angles, angles, (5.0, 8.0, 10.0))))
     options = [{"method": m, "alpha": a} for m, a in methods] + [
-        {"method": "newton", "alpha": 1.0, "inverse": "svd"}, {"method": "newton", "alpha": 0.5, "inverse": "damped"}]
-    for o, t, limits in itertools.product(options, [[5.0, 10.0], [-5.0, 12.0], [25.0, 3.0], [5.0, 10.0, 0.5]],
-                                          ["clip", "ignore"]):
+        {"method": "newton", "alpha": 1.0, "inverse": "svd"},
+        {"method": "newton", "alpha": 0.5, "inverse": "damped"}]
+    batch_targets = [[5.0, 10.0], [-5.0, 12.0], [25.0, 3.0], [5.0, 10.0, 0.5]]
+    for o, t, limits in itertools.product(options, batch_targets, ["clip", "ignore"]):
         o = dict(o, alpha=0.005 if o["method"] == "gradient" and len(t) == 3 else o["alpha"])
         b = ik.solve_batch(ARM, t, grid, limits=limits, **o)
-        out["batch"].append({"case": f"{o} t={t} {limits}", "status": b.status.tolist(), "nit": b.nit.tolist(),
-                             "q": b.q.tolist()})
+        out["batch"].append({"case": f"{o} t={t} {limits}", "status": b.status.tolist(),
+                             "nit": b.nit.tolist(), "q": b.q.tolist()})
     with open(path, "w") as f:
         json.dump(out, f)
     print(f"dumped {planar_arm.__file__} to {path}")
@@ -95,9 +96,11 @@ def diff(path_a, path_b):
     worst = 0.0
     for x, y in zip(a["batch"], b["batch"]):
         qa, qb = np.array(x["q"]), np.array(y["q"])
-        same_run = (np.array(x["status"]) == np.array(y["status"])) & (np.array(x["nit"]) == np.array(y["nit"]))
+        same_run = ((np.array(x["status"]) == np.array(y["status"]))
+                    & (np.array(x["nit"]) == np.array(y["nit"])))
         equal = np.all((qa == qb) | (np.isnan(qa) & np.isnan(qb)), axis=-1)
-        starts, agree, exact = starts + same_run.size, agree + same_run.sum(), exact + (same_run & equal).sum()
+        starts, agree = starts + same_run.size, agree + same_run.sum()
+        exact += (same_run & equal).sum()
         worst = max(worst, float(np.nanmax(np.where(same_run[:, None], np.abs(qa - qb), 0.0))))
         if not same_run.all():
             print(f"  batch {x['case']}: {int((~same_run).sum())} starts end differently")
