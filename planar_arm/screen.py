@@ -18,8 +18,11 @@ JupyterLab, the window in Voilà) less what that column shows besides the figure
 import html
 
 import ipywidgets as widgets
+from matplotlib.text import Text
 
-__all__ = ["ROOM_JS", "fit_to_room"]
+from . import plotting
+
+__all__ = ["ROOM_JS", "fit_to_room", "smallest_text"]
 
 #: Keeps ``.planar-arm-room input`` set to the room for the figure (run as ``this`` = an img).
 ROOM_JS = """
@@ -66,7 +69,8 @@ def fit_to_room(view, smallest=0.45):
     Returns
     -------
     list of ipywidgets.Widget
-        Hidden; put them into the explorer's layout.
+        Hidden; put them into the explorer's layout. The Text's ``placeholder`` says the
+        figure's smallest text on screen, in CSS pixels (:func:`smallest_text`), for tests.
     """
     w, h = view.figure.get_size_inches()
     aspect, narrowest = w / h, smallest * w * view.figure.dpi
@@ -80,9 +84,22 @@ def fit_to_room(view, smallest=0.45):
             return
         width = max(narrowest, min(width, height * aspect))
         view.resize(width, width / aspect)
+        room.placeholder = f"{smallest_text(view.figure):.1f}"
 
     room.observe(resize, "value")
     script = widgets.HTML(f'<img src="{_PIXEL}" alt="" style="display:none" '
                           f'onload="{html.escape(ROOM_JS)}">', layout=widgets.Layout(display="none"))
     return [script, room]
 
+
+
+def smallest_text(fig):
+    """The size on screen of `fig`'s smallest visible text, in CSS pixels.
+
+    A font size of p points is p × dpi / 72 pixels of the figure's picture, which the page
+    shows at one CSS pixel per device pixel (ipympl's ``device_pixel_ratio``).
+    """
+    ratio = getattr(fig.canvas, "device_pixel_ratio", 1)
+    with plotting.StaticBackground.paused_in(fig):   # its parts are hidden between draws
+        sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    return min(sizes) * fig.dpi / 72 / ratio

@@ -247,8 +247,11 @@ class FigureView:
         """Show the same figure (same artists) at `width` × `height` CSS pixels.
 
         It is laid out again at its own resolution, so text keeps its size in pixels; below
-        0.6 of its first width, or where that does not fit, its first layout is drawn with
-        fewer pixels per inch instead (text and all shrink together).
+        half its first width, or where that does not fit, its first layout is drawn with
+        fewer pixels per inch instead (text and all shrink together). Under ipympl the corner
+        handle stays off (this sizing owns the figure's size), and a second later the page
+        is sent a whole picture: a picture lost among the resizes would otherwise leave the
+        next ones (differences from it) drawn over the old layout.
         """
         fig, (w0, h0) = self.figure, self.inches
         ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
@@ -259,12 +262,15 @@ class FigureView:
         # inches first, then dpi: every size the page is told on the way is the last one
         fig.set_size_inches((width * ratio + 1e-6) / dpi, (height * ratio + 1e-6) / dpi, forward=False)
         fig.set_dpi(dpi)
-        if width < 0.6 * w0 * self.dpi or not plotting.relayout(fig):
+        if width < 0.5 * w0 * self.dpi or not plotting.relayout(fig):
             fig.set_size_inches(w0, h0, forward=False)
             fig.set_dpi(dpi * width / (w0 * self.dpi))
             plotting.relayout(fig)
         if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes the canvas
             fig.canvas.handle_resize({"width": width, "height": height})
+            fig.canvas.send_state("resizable")      # the page turns it on when it connects
+            with contextlib.suppress(RuntimeError):  # no kernel's loop: no page to repaint
+                asyncio.get_running_loop().call_later(1.0, fig.canvas.handle_refresh, {})
         else:
             self.widget.width, self.widget.height = str(int(width)), str(int(height))
             self.refresh()

@@ -73,12 +73,12 @@ def test_a_resized_figure_is_laid_out_again_decorations_keep_their_size():
 
 
 def test_a_small_room_draws_the_first_layout_with_fewer_pixels_per_inch():
-    w = widgets.family_explorer(projector=True)       # its legend and fonts need the room
+    w = widgets.family_explorer(projector=True)       # below half its first width
     first = [ax.get_position().bounds for ax in w.figure.axes]
     (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
-    room_of(w).value = f"{0.55 * w0 * dpi:.0f} 2000"
+    room_of(w).value = f"{0.45 * w0 * dpi:.0f} 2000"
     assert_allclose(w.figure.get_size_inches(), (w0, h0))
-    assert w.figure.dpi == pytest.approx(0.55 * dpi, rel=1e-3)
+    assert w.figure.dpi == pytest.approx(0.45 * dpi, rel=1e-3)
     assert_allclose([ax.get_position().bounds for ax in w.figure.axes], first, atol=0.01)  # laid out anew
     room_of(w).value = f"{w0 * dpi + 200:.0f} 2000"    # more room than designed: same text, more room
     assert w.figure.dpi == dpi and w.figure.get_size_inches()[0] > w0
@@ -96,3 +96,40 @@ def test_projector_layout_has_the_figure_column_and_the_room_script():
     assert screen.ROOM_JS.strip().endswith("start(this);")
     plain = widgets.ik_explorer()
     assert not any("planar-arm-room" in c._dom_classes for c in plain.children)
+
+
+# The rooms the page measured for each projector explorer ("width height" in CSS pixels,
+# .planar-arm-room's value in tests/browser/test_projector.py's projector.txt): Voilà and
+# JupyterLab (side panel collapsed) at 1280×720 and 1920×1080, and Lab at 1400×1000 with the
+# file browser open (the race).
+ROOMS = {"fk_explorer": ["886 668", "1526 1028", "736 547", "1376 907"],
+         "jacobian_explorer": ["886 668", "1526 1028", "736 527", "1376 907"],
+         "ik_explorer": ["886 628", "1526 988", "736 507", "1376 867"],
+         "race": ["1246 464", "1886 824", "1096 343", "1736 703", "964 479"],
+         "family_explorer": ["886 556", "1526 968", "736 409", "1376 821"],
+         "basin_explorer": ["886 622", "1526 1008", "736 501", "1376 887"]}
+MIN_TEXT_PX = 18
+
+
+def fits(fig):
+    """Laid out at its size with nothing outside it and no axes collapsed (plotting.relayout)."""
+    return plotting.relayout(fig)
+
+
+@pytest.mark.parametrize("name", list(ROOMS))
+def test_every_projector_figure_text_is_at_least_18_px_in_the_rooms_of_a_projector(name):
+    kw = {"n": 30} if name == "basin_explorer" else {}
+    w = getattr(widgets, name)(projector=True, **kw)
+    for value in ROOMS[name]:
+        room_of(w).value = value
+        views = ["branch", "nit", "failure"] if name == "basin_explorer" else [None]
+        for by in views:
+            if by is not None:
+                w.colour_by.value = by
+            text = screen.smallest_text(w.figure)
+            print(f"{name} in {value}{f' by {by}' if by else ''}: {png_size(w)}, smallest text {text:.1f} px")
+            assert text >= MIN_TEXT_PX, (name, value, by, text)
+            assert fits(w.figure), (name, value, by)
+            assert float(room_of(w).placeholder) == pytest.approx(text, abs=0.05)
+        if name == "basin_explorer":
+            w.colour_by.value = "branch"

@@ -101,8 +101,8 @@ def seam_path(x, y_deg):
 
 
 # ---- the solution family ---------------------------------------------------------------
-def family_title(t):
-    return f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space"
+def family_title(t, compact=False):
+    return f"K(q) = ({t[0]:g}, {t[1]:g})" if compact else f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space"
 
 
 class FamilyPlot:
@@ -133,7 +133,7 @@ class FamilyPlot:
     """
 
     def __init__(self, fig, target, results, l2=None, projector=None):
-        s = style(projector)
+        s = self.style = style(projector)
         self.fig, self.target, self.l2, self.k, self.results, self.legend = fig, target, l2, None, [], None
         self.axes = tuple(style_axes(ax, projector) for ax in fig.subplots(1, 2, sharex=True))
         self.branches = [self.draw_axes(ax, name, s) for ax, name in zip(self.axes, ("α2", "α1"))]
@@ -148,34 +148,38 @@ class FamilyPlot:
                               for ax in self.axes])
             self.markers.append([ax.plot([], [], marker="o", ms=1.25 * s.marker, mew=0.4 * s.line,
                                          zorder=5, **kw)[0] for ax in self.axes])
-        self.title = fig.suptitle(family_title(target), x=0.01, ha="left", fontsize=1.15 * s.font)
+        self.title = fig.suptitle(family_title(target, s.compact), x=0.01, ha="left", fontsize=1.15 * s.font)
         self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
         self.update(target=target)
         if results:
             self.update(results)
+        tight = dict(handlelength=1.5, columnspacing=1.0) if s.compact else {}
         self.legend = legend(fig, self.legend_handles(s), "lower center", projector,
-                             ncols=4 if fig.get_figwidth() >= 11 else 3)
+                             ncols=4 if fig.get_figwidth() >= 11 and not s.compact else 3, **tight)
 
     def draw_axes(self, ax, name, s):
         """The two branch curves (empty) on `ax`, its labels, limits and l2's limits; the curves."""
         lines = [ax.plot([], [], color=colour, lw=1.35 * s.line, alpha=0.45, solid_capstyle="round",
-                         label=f"solutions, branch {branch}")[0]
+                         label=("" if s.compact else "solutions, ") + f"branch {branch}")[0]
                  for colour, branch in zip(BRANCH_COLOURS, BRANCHES)]
         lo, hi = closed_form.L2_LIMITS
         ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
-               xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1), yticks=np.arange(-180, 181, 45))
-        ax.set_title(f"{name} against l2", fontsize=1.05 * s.font)
+               xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1),
+               yticks=np.arange(-180, 181, 90 if s.compact else 45))
+        ax.set_title("" if s.compact else f"{name} against l2", fontsize=1.05 * s.font)  # compact: the y label
         ax.grid(True, alpha=0.3)
         for edge in (lo, hi):
             ax.axvline(edge, color=GREY, ls=":", lw=0.3 * s.line)
         return lines
 
     def legend_handles(self, s):
+        """Branches, runs, start and end (and, unless compact, the l2 limits' lines)."""
         return self.branches[0] + [p[0] for p in self.paths] + [
             Line2D([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white", mec="0.3",
                    mew=0.5 * s.line, label="start"),
-            Line2D([], [], ls="none", marker="*", ms=1.5 * s.marker, color="0.3", label="landing point"),
-            Line2D([], [], color=GREY, ls=":", lw=0.3 * s.line, label="l2 limits")]
+            Line2D([], [], ls="none", marker="*", ms=1.5 * s.marker, color="0.3",
+                   label="end" if s.compact else "landing point"),
+            Line2D([], [], color=GREY, ls=":", lw=0.3 * s.line, label="l2 limits")][:None if not s.compact else -1]
 
     def check(self, results, t):
         """`results` as a list, each solving t, as many as drawn; raises ValueError otherwise."""
@@ -205,7 +209,7 @@ class FamilyPlot:
             for lines, angles in zip(self.branches, (fam.a2, fam.a1)):
                 for b in range(2):
                     lines[b].set_data(*seam_path(fam.l2, angles[b]))
-            self.title.set_text(family_title(t))
+            self.title.set_text(family_title(t, self.style.compact))
         if results is not None:
             self.results = results
             for j, r in enumerate(results):
@@ -362,8 +366,8 @@ class BasinPlot:
             self.legend = legend(fig, handles, "left center", projector)
         else:
             self.legend = legend(fig, handles, "lower center", projector, ncols=min(len(handles), 4))
-        title(fig, "Basins of attraction: where each start (α1, α2) ends, target "
-              f"({maps[0].target[0]:g}, {maps[0].target[1]:g})", projector)
+        where = "," if s.compact else ": where each start (α1, α2) ends,"
+        title(fig, f"Basins of attraction{where} target ({maps[0].target[0]:g}, {maps[0].target[1]:g})", projector)
 
     def legend_handles(self, maps, every_label, s):
         """The legend's entries; with the iteration view, also its colour bar."""

@@ -45,6 +45,8 @@ class Style:
         CSS font size of the widget controls.
     widget_width : str
         CSS width of a slider.
+    compact : bool
+        Fewer ticks and shorter titles and legends, so that big text fits a small room.
     """
 
     font: float
@@ -53,12 +55,14 @@ class Style:
     scale: float
     widget_font: str
     widget_width: str
+    compact: bool = False
 
 
 #: Sizes for a laptop screen.
 PLAIN = Style(font=10, line=3.5, marker=8, scale=1.0, widget_font="13px", widget_width="300px")
 #: Sizes for the back row of a lecture hall.
-PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="20px", widget_width="340px")
+PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="20px", widget_width="340px",
+                  compact=True)
 
 SETTINGS = {"projector": False}
 

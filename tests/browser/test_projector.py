@@ -96,6 +96,8 @@ MEASURE_JS = """
     const px = parseFloat(getComputedStyle(el).fontSize);
     if (px < minFont) { minFont = px; minWhat = n.textContent.trim().slice(0, 30); }
   }
+  const room = root.querySelector('.planar-arm-room input');
+  const handle = root.querySelector('.jupyter-matplotlib-canvas-div .ui-resizable-handle');
   const area = root.closest('.jp-OutputArea-output') || document.documentElement;
   const ex = box(root);
   ex.shown = bottom - ex.top;  // down to the lowest part that must be seen
@@ -103,7 +105,8 @@ MEASURE_JS = """
           canvasPixels: canvas ? [canvas.width, canvas.height] : null,
           hOverflow: Math.max(0, area.scrollWidth - area.clientWidth,
                               document.documentElement.scrollWidth - window.innerWidth),
-          minFont, minWhat, dpr: window.devicePixelRatio};
+          minFont, minWhat, dpr: window.devicePixelRatio, room: room && room.value,
+          figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle && shown(handle)};
 }
 """ % {"slack": SLACK_PX}
 
@@ -153,7 +156,8 @@ def record(app, name, size, m):
            "room": round(m["vp"]["bottom"] - m["vp"]["top"]),
            "figure_right": round(m["figure"]["right"]) if m["figure"] else None,
            "fits": not m["outside"] and m["hOverflow"] == 0 and not missing,
-           "min_font": m["minFont"], "missing": missing,
+           "min_font": m["minFont"], "figure_text": m["figureText"], "room_css": m["room"],
+           "corner_handle": m["handle"], "missing": missing,
            "outside": m["outside"], "h_overflow": m["hOverflow"], "smallest": m["minWhat"]}
     RESULTS.append(row)
     with open(ARTIFACTS / "projector.txt", "a", encoding="utf-8") as out:
@@ -227,6 +231,8 @@ def check(rows):
             bad.append(f"{where}: {r['height']} px tall in {r['room']} px of screen")
         if r["min_font"] < MIN_FONT_PX:
             bad.append(f"{where}: text of {r['min_font']} px ({r['smallest']!r})")
+        if not r["figure_text"] >= MIN_FONT_PX:
+            bad.append(f"{where}: figure text of {r['figure_text']} px")
     assert not bad, "\n".join(bad)
 
 
