@@ -102,7 +102,8 @@ def seam_path(x, y_deg):
 
 # ---- the solution family ---------------------------------------------------------------
 def family_title(t, compact=False):
-    return f"K(q) = ({t[0]:g}, {t[1]:g})" if compact else f"Solutions of K(q) = ({t[0]:g}, {t[1]:g}) in joint space"
+    solutions = f"K(q) = ({t[0]:g}, {t[1]:g})"
+    return solutions if compact else f"Solutions of {solutions} in joint space"
 
 
 class FamilyPlot:
@@ -166,7 +167,7 @@ class FamilyPlot:
         ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
                xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1),
                yticks=np.arange(-180, 181, 90 if s.compact else 45))
-        ax.set_title("" if s.compact else f"{name} against l2", fontsize=1.05 * s.font)  # compact: the y label
+        ax.set_title("" if s.compact else f"{name} against l2", fontsize=1.05 * s.font)  # else the y label
         ax.grid(True, alpha=0.3)
         for edge in (lo, hi):
             ax.axvline(edge, color=GREY, ls=":", lw=0.3 * s.line)
@@ -174,12 +175,12 @@ class FamilyPlot:
 
     def legend_handles(self, s):
         """Branches, runs, start and end (and, unless compact, the l2 limits' lines)."""
+        limits = [] if s.compact else [Line2D([], [], color=GREY, ls=":", lw=0.3 * s.line, label="l2 limits")]
         return self.branches[0] + [p[0] for p in self.paths] + [
             Line2D([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white", mec="0.3",
                    mew=0.5 * s.line, label="start"),
             Line2D([], [], ls="none", marker="*", ms=1.5 * s.marker, color="0.3",
-                   label="end" if s.compact else "landing point"),
-            Line2D([], [], color=GREY, ls=":", lw=0.3 * s.line, label="l2 limits")][:None if not s.compact else -1]
+                   label="end" if s.compact else "landing point")] + limits
 
     def check(self, results, t):
         """`results` as a list, each solving t, as many as drawn; raises ValueError otherwise."""
@@ -367,7 +368,8 @@ class BasinPlot:
         else:
             self.legend = legend(fig, handles, "lower center", projector, ncols=min(len(handles), 4))
         where = "," if s.compact else ": where each start (α1, α2) ends,"
-        title(fig, f"Basins of attraction{where} target ({maps[0].target[0]:g}, {maps[0].target[1]:g})", projector)
+        t = maps[0].target
+        title(fig, f"Basins of attraction{where} target ({t[0]:g}, {t[1]:g})", projector)
 
     def legend_handles(self, maps, every_label, s):
         """The legend's entries; with the iteration view, also its colour bar."""
