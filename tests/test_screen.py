@@ -112,8 +112,15 @@ MIN_TEXT_PX = 18
 
 
 def fits(fig):
-    """Laid out at its size with nothing outside it and no axes collapsed (plotting.relayout)."""
-    return plotting.relayout(fig)
+    """Laid out at its size with nothing outside it and no axes collapsed (plotting.relayout),
+    and no legend of the figure over an axes' ticks, labels or title."""
+    if not plotting.relayout(fig):
+        return False
+    with plotting.StaticBackground.paused_in(fig):
+        fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        return not any(legend.get_window_extent(renderer).overlaps(ax.get_tightbbox(renderer))
+                       for legend in fig.legends for ax in fig.axes)
 
 
 @pytest.mark.parametrize("name", list(ROOMS))

@@ -360,7 +360,8 @@ class BasinPlot:
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
                    yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:])
             ax.title.set_text(basin_title(m))
-            ax.set_box_aspect(1)           # square, as the ranges are equal (better with a colorbar)
+            if not s.compact:   # square, as the ranges are equal (compact: as the room allows)
+                ax.set_box_aspect(1)
         self.axes[0].set_ylabel("start α2 (degrees)")
         handles = self.legend_handles(maps, every_label, s)
         if len(maps) == 1:      # a square panel leaves room at the side: the legend goes there
