@@ -249,9 +249,10 @@ class FigureView:
         It is laid out again at its own resolution, so text keeps its size in pixels; below
         half its first width, or where that does not fit, its first layout is drawn with
         fewer pixels per inch instead (text and all shrink together). Under ipympl the corner
-        handle stays off (this sizing owns the figure's size), and a second later the page
-        is sent a whole picture: a picture lost among the resizes would otherwise leave the
-        next ones (differences from it) drawn over the old layout.
+        handle stays off (this sizing owns the figure's size), and half a second later the
+        page is told the size once more: it can handle ipympl's resize message before the new
+        size arrives (and size the canvas to the old one); told again, it sizes the canvas and
+        asks for a whole picture (not the difference from one it may have lost).
         """
         fig, (w0, h0) = self.figure, self.inches
         ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
@@ -269,8 +270,9 @@ class FigureView:
         if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes the canvas
             fig.canvas.handle_resize({"width": width, "height": height})
             fig.canvas.send_state("resizable")      # the page turns it on when it connects
-            with contextlib.suppress(RuntimeError):  # no kernel's loop: no page to repaint
-                asyncio.get_running_loop().call_later(1.0, fig.canvas.handle_refresh, {})
+            with contextlib.suppress(RuntimeError):  # no kernel's loop: no page to tell
+                retell = lambda: fig.canvas.manager.resize(*fig.bbox.size)  # noqa: E731
+                asyncio.get_running_loop().call_later(0.5, retell)
         else:
             self.widget.width, self.widget.height = str(int(width)), str(int(height))
             self.refresh()

@@ -97,7 +97,9 @@ MEASURE_JS = """
     if (px < minFont) { minFont = px; minWhat = n.textContent.trim().slice(0, 30); }
   }
   const room = root.querySelector('.planar-arm-room input');
-  const handle = root.querySelector('.jupyter-matplotlib-canvas-div .ui-resizable-handle');
+  // ipympl draws its resize handle into the bottom right corner of its top canvas
+  const top = root.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')[1];
+  const handle = top && top.getContext('2d').getImageData(top.width - 4, top.height - 4, 1, 1).data[3] > 0;
   const area = root.closest('.jp-OutputArea-output') || document.documentElement;
   const ex = box(root);
   ex.shown = bottom - ex.top;  // down to the lowest part that must be seen
@@ -106,7 +108,7 @@ MEASURE_JS = """
           hOverflow: Math.max(0, area.scrollWidth - area.clientWidth,
                               document.documentElement.scrollWidth - window.innerWidth),
           minFont, minWhat, dpr: window.devicePixelRatio, room: room && room.value,
-          figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle && shown(handle)};
+          figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle};
 }
 """ % {"slack": SLACK_PX}
 
@@ -233,6 +235,8 @@ def check(rows):
             bad.append(f"{where}: text of {r['min_font']} px ({r['smallest']!r})")
         if not r["figure_text"] >= MIN_FONT_PX:
             bad.append(f"{where}: figure text of {r['figure_text']} px")
+        if r["corner_handle"]:
+            bad.append(f"{where}: the canvas shows its resize handle (the room sizes the figure)")
     assert not bad, "\n".join(bad)
 
 
