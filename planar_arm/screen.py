@@ -15,6 +15,7 @@ class ``planar-arm-figure``), and the height of the screen (the notebook panel i
 JupyterLab, the window in Voilà) less what that column shows besides the figure.
 """
 
+import contextlib
 import html
 
 import ipywidgets as widgets
@@ -100,6 +101,6 @@ def smallest_text(fig):
     shows at one CSS pixel per device pixel (ipympl's ``device_pixel_ratio``).
     """
     ratio = getattr(fig.canvas, "device_pixel_ratio", 1)
-    with plotting.StaticBackground.paused_in(fig):   # its parts are hidden between draws
+    with getattr(fig, "lock", contextlib.nullcontext()), plotting.StaticBackground.paused_in(fig):
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     return min(sizes) * fig.dpi / 72 / ratio

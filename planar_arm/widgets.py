@@ -252,30 +252,33 @@ class FigureView:
         handle stays off (this sizing owns the figure's size), and half a second later the
         page is told the size once more: it can handle ipympl's resize message before the new
         size arrives (and size the canvas to the old one); told again, it sizes the canvas and
-        asks for a whole picture (not the difference from one it may have lost).
+        asks for a whole picture (not the difference from one it may have lost). No other
+        thread draws the figure meanwhile (:class:`~planar_arm.plotting.theme.LockedFigure`).
         """
         fig, (w0, h0) = self.figure, self.inches
-        ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
-        dpi = self.dpi * ratio
-        # Whole pixels, and a millionth of one more: Agg truncates the size in pixels
-        # (matplotlib < 3.9 with no tolerance), so 919.9999… would lose a column.
-        width, height = round(width), round(height)
-        # inches first, then dpi: every size the page is told on the way is the last one
-        fig.set_size_inches((width * ratio + 1e-6) / dpi, (height * ratio + 1e-6) / dpi, forward=False)
-        fig.set_dpi(dpi)
-        if width < 0.5 * w0 * self.dpi or not plotting.relayout(fig):
-            fig.set_size_inches(w0, h0, forward=False)
-            fig.set_dpi(dpi * width / (w0 * self.dpi))
-            plotting.relayout(fig)
-        if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes the canvas
-            fig.canvas.handle_resize({"width": width, "height": height})
-            fig.canvas.send_state("resizable")      # the page turns it on when it connects
-            with contextlib.suppress(RuntimeError):  # no kernel's loop: no page to tell
-                retell = lambda: fig.canvas.manager.resize(*fig.bbox.size)  # noqa: E731
-                asyncio.get_running_loop().call_later(0.5, retell)
-        else:
-            self.widget.width, self.widget.height = str(int(width)), str(int(height))
-            self.refresh()
+        with getattr(fig, "lock", contextlib.nullcontext()):  # no draw from another thread meanwhile
+            ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
+            dpi = self.dpi * ratio
+            # Whole pixels, and a millionth of one more: Agg truncates the size in pixels
+            # (matplotlib < 3.9 with no tolerance), so 919.9999… would lose a column.
+            width, height = round(width), round(height)
+            # inches first, then dpi: every size the page is told on the way is the last one
+            fig.set_size_inches((width * ratio + 1e-6) / dpi, (height * ratio + 1e-6) / dpi,
+                                forward=False)
+            fig.set_dpi(dpi)
+            if width < 0.5 * w0 * self.dpi or not plotting.relayout(fig):
+                fig.set_size_inches(w0, h0, forward=False)
+                fig.set_dpi(dpi * width / (w0 * self.dpi))
+                plotting.relayout(fig)
+            if self.mode == "ipympl":   # as when the reader drags the corner: ipympl resizes it
+                fig.canvas.handle_resize({"width": width, "height": height})
+                fig.canvas.send_state("resizable")      # the page turns it on when it connects
+                with contextlib.suppress(RuntimeError):  # no kernel's loop: no page to tell
+                    retell = lambda: fig.canvas.manager.resize(*fig.bbox.size)  # noqa: E731
+                    asyncio.get_running_loop().call_later(0.5, retell)
+            else:
+                self.widget.width, self.widget.height = str(int(width)), str(int(height))
+                self.refresh()
 
     def refresh(self):
         """Redraw the figure where it is shown."""

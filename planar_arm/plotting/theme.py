@@ -11,6 +11,7 @@
 """
 
 import contextlib
+import threading
 import warnings
 from dataclasses import dataclass
 
@@ -23,8 +24,8 @@ from matplotlib.figure import Figure
 
 from .._validate import positive
 
-__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
-           "StaticBackground", "relayout", "finish", "style_axes"]
+__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "new_figure",
+           "freeze_layout", "StaticBackground", "relayout", "finish", "style_axes"]
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,23 @@ def is_ipympl():
     return "ipympl" in backend or backend == "widget"
 
 
+class LockedFigure(Figure):
+    """A Figure that one thread at a time draws: ``with fig.lock:`` keeps its draws waiting.
+
+    JupyterLab can send ipympl's requests for a picture to a kernel subshell, whose thread
+    would otherwise draw the figure (and hide its cached parts) while the main thread lays
+    it out for a new size.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.lock = threading.RLock()
+
+    def draw(self, renderer):
+        with self.lock:
+            super().draw(renderer)
+
+
 def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     """A figure that is not managed by pyplot (so a notebook never shows it twice).
 
@@ -129,11 +147,11 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
 
     Returns
     -------
-    matplotlib.figure.Figure
+    LockedFigure
     """
     s = style(projector)
     w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
-    fig = Figure(figsize=(w * s.scale, h * s.scale), dpi=100)
+    fig = LockedFigure(figsize=(w * s.scale, h * s.scale), dpi=100)
     if is_ipympl() and not offscreen:
         try:
             from ipympl.backend_nbagg import Canvas, FigureManager
