@@ -27,6 +27,7 @@ import sys
 import time
 
 import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from ._harness import (ARTIFACTS, REPO, ConsoleLog, Server, free_port, log_timing, server_env,
                        start_lab, wait_stable)
@@ -167,9 +168,22 @@ def record(app, name, size, m):
     return row
 
 
+# Whether the figure is no wider than the room the page last reported (the kernel has
+# resized it: under load that can take longer than the figure stays still).
+FOLLOWED_JS = """() => { const root = document.querySelector('.planar-arm');
+  const room = root && root.querySelector('.planar-arm-room input');
+  const fig = root && root.querySelector('.jupyter-matplotlib-canvas-div, .widget-image');
+  return !room || !room.value || !fig
+    || fig.getBoundingClientRect().width <= parseFloat(room.value) + 6; }"""
+
+
 def settle(page):
     """Let the figure follow the window: wait until the explorer's figure stops changing."""
     page.wait_for_timeout(300)
+    try:
+        page.wait_for_function(FOLLOWED_JS, timeout=8000)
+    except PlaywrightTimeout:
+        pass                        # measured as it is: the check reports it
     wait_stable(page, page.locator(".planar-arm").first.element_handle(), quiet_ms=700,
                 timeout_ms=8000)
 
