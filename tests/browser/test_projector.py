@@ -27,6 +27,7 @@ import sys
 import time
 
 import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from ._harness import (ARTIFACTS, REPO, ConsoleLog, Server, free_port, log_timing, server_env,
                        start_lab, wait_stable)
@@ -96,6 +97,10 @@ MEASURE_JS = """
     const px = parseFloat(getComputedStyle(el).fontSize);
     if (px < minFont) { minFont = px; minWhat = n.textContent.trim().slice(0, 30); }
   }
+  const room = root.querySelector('.planar-arm-room input');
+  // ipympl draws its resize handle into the bottom right corner of its top canvas
+  const top = root.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')[1];
+  const handle = top && top.getContext('2d').getImageData(top.width - 4, top.height - 4, 1, 1).data[3] > 0;
   const area = root.closest('.jp-OutputArea-output') || document.documentElement;
   const ex = box(root);
   ex.shown = bottom - ex.top;  // down to the lowest part that must be seen
@@ -103,7 +108,8 @@ MEASURE_JS = """
           canvasPixels: canvas ? [canvas.width, canvas.height] : null,
           hOverflow: Math.max(0, area.scrollWidth - area.clientWidth,
                               document.documentElement.scrollWidth - window.innerWidth),
-          minFont, minWhat, dpr: window.devicePixelRatio};
+          minFont, minWhat, dpr: window.devicePixelRatio, room: room && room.value,
+          figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle};
 }
 """ % {"slack": SLACK_PX}
 
@@ -153,7 +159,8 @@ def record(app, name, size, m):
            "room": round(m["vp"]["bottom"] - m["vp"]["top"]),
            "figure_right": round(m["figure"]["right"]) if m["figure"] else None,
            "fits": not m["outside"] and m["hOverflow"] == 0 and not missing,
-           "min_font": m["minFont"], "missing": missing,
+           "min_font": m["minFont"], "figure_text": m["figureText"], "room_css": m["room"],
+           "corner_handle": m["handle"], "missing": missing,
            "outside": m["outside"], "h_overflow": m["hOverflow"], "smallest": m["minWhat"]}
     RESULTS.append(row)
     with open(ARTIFACTS / "projector.txt", "a", encoding="utf-8") as out:
@@ -161,9 +168,22 @@ def record(app, name, size, m):
     return row
 
 
+# Whether the figure is no wider than the room the page last reported (the kernel has
+# resized it: under load that can take longer than the figure stays still).
+FOLLOWED_JS = """() => { const root = document.querySelector('.planar-arm');
+  const room = root && root.querySelector('.planar-arm-room input');
+  const fig = root && root.querySelector('.jupyter-matplotlib-canvas-div, .widget-image');
+  return !room || !room.value || !fig
+    || fig.getBoundingClientRect().width <= parseFloat(room.value) + 6; }"""
+
+
 def settle(page):
     """Let the figure follow the window: wait until the explorer's figure stops changing."""
     page.wait_for_timeout(300)
+    try:
+        page.wait_for_function(FOLLOWED_JS, timeout=8000)
+    except PlaywrightTimeout:
+        pass                        # measured as it is: the check reports it
     wait_stable(page, page.locator(".planar-arm").first.element_handle(), quiet_ms=700,
                 timeout_ms=8000)
 
@@ -227,6 +247,10 @@ def check(rows):
             bad.append(f"{where}: {r['height']} px tall in {r['room']} px of screen")
         if r["min_font"] < MIN_FONT_PX:
             bad.append(f"{where}: text of {r['min_font']} px ({r['smallest']!r})")
+        if not r["figure_text"] >= MIN_FONT_PX:
+            bad.append(f"{where}: figure text of {r['figure_text']} px")
+        if r["corner_handle"]:
+            bad.append(f"{where}: the canvas shows its resize handle (the room sizes the figure)")
     assert not bad, "\n".join(bad)
 
 
