@@ -1110,7 +1110,8 @@ def basin_method_changed(w):
 
 def recolour_basins(w):
     """Another colouring has its own colour scale, legend (and colour bar): redraw the same figure."""
-    w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
-                                        projector=w.projector)
+    with w.figure.lock:              # no draw from another thread while the plot is rebuilt
+        w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
+                                            projector=w.projector)
     w.cache(w.figure)
     w.view.refresh()
