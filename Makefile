@@ -71,8 +71,11 @@ chromium:
 # Every notebook in JupyterLab and in the lite site (run all, drag a slider, arrow keys,
 # press Play, no JS errors; lite: no request leaves the machine), one Voilà page and the
 # static site, in headless chromium; screenshots and timings in artifacts/browser/.
-test-browser: $(TESTED) chromium lite
-	PLANAR_ARM_BROWSER=1 $(BIN)/python -m pytest tests/browser --browser -q -rfEs
+# `make lite` runs in the background while the JupyterLab tests run (tests/browser/test_lite.py
+# waits for it; its output goes to artifacts/browser/build_lite.log).
+test-browser: $(TESTED) chromium
+	PLANAR_ARM_BROWSER=1 PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
+	    $(BIN)/python -m pytest tests/browser --browser -q -rfEs
 
 # The course as a static site in build/html/: every notebook executed, the iterate
 # animations embedded so they play offline.

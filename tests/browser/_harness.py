@@ -288,15 +288,16 @@ def start_lab(root: Path, home: Path, log: Path) -> tuple[Server, str, str]:
     return server, base, token
 
 
-def start_voila(notebook: Path, home: Path, log: Path) -> tuple[Server, str]:
+def start_voila_tree(root: Path, home: Path, log: Path) -> tuple[Server, str]:
+    """Voila serving a folder: /voila/render/NAME.ipynb runs one notebook in a fresh
+    kernel; returns (server, base_url)."""
     port = free_port()
     argv = [sys.executable, "-m", "voila", "--no-browser", "--Voila.ip=127.0.0.1",
-            f"--port={port}", "--ServerApp.allow_root=True", str(notebook)]
-    server = Server(argv, server_env(home), log, cwd=notebook.parent)
-    base = f"http://127.0.0.1:{port}"
-    # Voila's "/" starts a kernel and runs the notebook: wait for its banner instead.
+            f"--port={port}", "--ServerApp.allow_root=True", str(root)]
+    server = Server(argv, server_env(home), log, cwd=root)
+    # Voila answers once it prints its banner
     server.wait_until(lambda: "running at" in server.log(), "voila", "voila", 60)
-    return server, base
+    return server, f"http://127.0.0.1:{port}"
 
 
 def delete_sessions(base: str, token: str) -> None:
@@ -393,6 +394,26 @@ def wait_stable(page, scope, quiet_ms: int = 400, timeout_ms: int = 6000) -> lis
         elif (time.monotonic() - since) * 1000 >= quiet_ms:
             break
     return last
+
+
+# A round trip to the current notebook's kernel (JupyterLab's page only).
+KERNEL_ROUND_TRIP_JS = """
+async () => {
+  const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+  const session = w && w.sessionContext && w.sessionContext.session;
+  if (!session || !session.kernel) return false;
+  await session.kernel.requestKernelInfo();
+  return true;
+}
+"""
+
+
+def kernel_caught_up(page) -> bool:
+    """Wait for the current notebook's kernel to answer a kernel_info request. It handles
+    its shell messages in order, so by then it has handled every widget message the page
+    sent before (a new room for a figure, say), however busy the machine. False where the
+    page has no JupyterLab notebook (Voila)."""
+    return page.evaluate(KERNEL_ROUND_TRIP_JS)
 
 
 def readout(slider) -> str:

@@ -8,7 +8,9 @@ They need chromium and Playwright and take one to three minutes, so plain ``pyte
 
 Environment: PLANAR_ARM_NOTEBOOKS_DIR (default notebooks/) to run them on other
 notebooks, PLANAR_ARM_ARTIFACTS (default artifacts/browser/) for the screenshots and
-server logs, PLANAR_ARM_CHROMIUM (default /usr/bin/chromium).
+server logs, PLANAR_ARM_CHROMIUM (default /usr/bin/chromium), PLANAR_ARM_LITE_BUILD (a
+command that builds the lite site, run in the background: ``make test-browser`` sets it to
+``make lite``; see test_lite).
 """
 from __future__ import annotations
 
@@ -18,8 +20,9 @@ from pathlib import Path
 
 import pytest
 
-from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, TIMINGS, VIEWPORT, copy_notebooks,
-                       delete_sessions, start_lab, timing_table)
+from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, TIMINGS, VIEWPORT, ConsoleLog,
+                       copy_notebooks, delete_sessions, start_lab, start_voila_tree,
+                       timing_table)
 
 HERE = Path(__file__).resolve().parent
 BUDGET_S = 480  # the whole browser run (Lab, Voila, static site, lite) within 8 minutes
@@ -52,18 +55,21 @@ def pytest_sessionstart(session):
 
 
 def pytest_collection_finish(session):
-    # The site build (kernels, no browser) overlaps the Lab tests, which mostly wait.
+    # The builds that the selected tests need (test_site's static site, test_lite's lite
+    # site: kernels and pip, no browser) start at once and overlap the Lab tests, which
+    # run first and mostly wait.
     if _selected(session.config) and not session.config.option.collectonly:
+        building = []
         for item in session.items:
-            if item.module.__name__.endswith("test_site"):
-                item.module.start_build()
-                session.config._planar_arm_site = item.module
-                break
+            module = item.module
+            if hasattr(module, "start_build") and module not in building:
+                module.start_build()
+                building.append(module)
+        session.config._planar_arm_builds = building
 
 
 def pytest_sessionfinish(session, exitstatus):
-    module = getattr(session.config, "_planar_arm_site", None)
-    if module is not None:
+    for module in getattr(session.config, "_planar_arm_builds", []):
         module.stop_build()
 
 
@@ -105,14 +111,48 @@ def browser():
 
 
 @pytest.fixture(scope="session")
-def lab(tmp_path_factory, artifacts):
-    """One JupyterLab for every notebook, serving a copy of notebooks/."""
+def served_root(tmp_path_factory) -> Path:
+    """The one folder the run's Lab and Voila serve: a copy of notebooks/ (test_projector
+    adds its one-explorer notebooks to it)."""
+    return copy_notebooks(tmp_path_factory.mktemp("served-root"))
+
+
+@pytest.fixture(scope="session")
+def lab(served_root, tmp_path_factory, artifacts):
+    """One JupyterLab for the whole run (every notebook, the projector checks)."""
     home = tmp_path_factory.mktemp("lab-home")
-    root = copy_notebooks(tmp_path_factory.mktemp("lab-root"))
-    server, base, token = start_lab(root, home, artifacts / "jupyterlab.log")
+    server, base, token = start_lab(served_root, home, artifacts / "jupyterlab.log")
     try:
         yield {"base": base, "token": token,
                "delete_sessions": lambda: delete_sessions(base, token)}
+    finally:
+        server.stop()
+
+
+@pytest.fixture(scope="session")
+def lab_page(lab, new_context):
+    """One Lab page for the whole run: Lab boots once (the costly part). Yields (page,
+    console); the console log is the page's, so a test reads it from its own first entry."""
+    ctx = new_context()
+    page = ctx.new_page()
+    console = ConsoleLog(page)
+    page.goto(f"{lab['base']}/lab?token={lab['token']}&reset")
+    page.wait_for_function(
+        "() => window.jupyterapp && window.jupyterapp.shell && "
+        "document.querySelector('#jp-main-dock-panel') !== null", timeout=90_000)
+    page.evaluate("async () => { await window.jupyterapp.restored; }")
+    yield page, console
+    ctx.close()
+
+
+@pytest.fixture(scope="session")
+def voila(served_root, tmp_path_factory, artifacts) -> str:
+    """One Voila (tree mode) for the whole run; its base URL:
+    /voila/render/NAME.ipynb runs a notebook of `served_root` in a fresh kernel."""
+    server, base = start_voila_tree(served_root, tmp_path_factory.mktemp("voila-home"),
+                                    artifacts / "voila.log")
+    try:
+        yield base
     finally:
         server.stop()
 

@@ -1,8 +1,8 @@
 """Every notebook in JupyterLab, as a student meets it: run all, move a slider, press Play.
 
-One Lab server and one Lab page for the whole run; each notebook is opened in it once and
-shared by the checks below (pytest runs them notebook by notebook, in this order), then
-closed and its kernel shut down.
+One Lab server and one Lab page for the whole run (conftest's ``lab`` and ``lab_page``);
+each notebook is opened in it once and shared by the checks below (pytest runs them
+notebook by notebook, in this order), then closed and its kernel shut down.
 """
 from __future__ import annotations
 
@@ -10,9 +10,8 @@ import time
 
 import pytest
 
-from ._harness import (ConsoleLog, explorer_sliders, log_timing, notebooks, play_buttons,
-                       press_arrow_key, press_play, record_timing, try_sliders, unrendered,
-                       uses_widgets)
+from ._harness import (explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
+                       press_play, record_timing, try_sliders, unrendered, uses_widgets)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -190,21 +189,6 @@ def open_and_run(page, path, app, artifacts, kernel_timeout_s=90, run_all_timeou
     views = wait_views(page) if any(c["widgets"] for c in cells) else []
     mark("rendered")
     return cells, views, run_error
-
-
-@pytest.fixture(scope="module")
-def lab_page(lab, new_context):
-    """One Lab page for every notebook of the run: Lab boots once (the costly part)."""
-    ctx = new_context()
-    page = ctx.new_page()
-    console = ConsoleLog(page)
-    page.goto(f"{lab['base']}/lab?token={lab['token']}&reset")
-    page.wait_for_function(
-        "() => window.jupyterapp && window.jupyterapp.shell && "
-        "document.querySelector('#jp-main-dock-panel') !== null", timeout=90_000)
-    page.evaluate("async () => { await window.jupyterapp.restored; }")
-    yield page, console
-    ctx.close()
 
 
 @pytest.fixture(scope="module", params=NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])

@@ -8,12 +8,17 @@ a slider moves the figure (by mouse, and by the keyboard's arrow keys), Play adv
 Each notebook's kernel-ready and Run All times go to timings.txt and the run's summary,
 beside JupyterLab's.
 
-PLANAR_ARM_LITE_DIR (default build/lite) points at another build.
+PLANAR_ARM_LITE_DIR (default build/lite) points at another build. PLANAR_ARM_LITE_BUILD, a
+shell command that builds build/lite (``make test-browser`` sets it to ``make lite``), runs
+in the background from the start of the run (conftest), beside the Lab tests; the site is
+served once it has finished (its output goes to build_lite.log in the artifacts folder).
 """
 from __future__ import annotations
 
 import json
 import os
+import subprocess
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,9 +35,54 @@ from .test_lab import (test_cells_run_without_errors, test_no_console_errors,  #
 LITE = Path(os.environ.get("PLANAR_ARM_LITE_DIR", REPO / "build" / "lite"))
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 240_000
+BUILD_TIMEOUT_S = 900
+
+_BUILD: dict = {}
+
+
+def start_build() -> None:
+    """Start PLANAR_ARM_LITE_BUILD in the background, if it is set (and PLANAR_ARM_LITE_DIR
+    is not); conftest calls this as soon as the run is collected; idempotent."""
+    command = os.environ.get("PLANAR_ARM_LITE_BUILD")
+    if _BUILD or not command or "PLANAR_ARM_LITE_DIR" in os.environ:
+        return
+    log = tempfile.TemporaryFile("w+", encoding="utf-8")
+    _BUILD.update(command=command, log=log, t0=time.monotonic(),
+                  proc=subprocess.Popen(command, shell=True, cwd=REPO, stdout=log,
+                                        stderr=subprocess.STDOUT, start_new_session=True))
+
+
+def stop_build() -> None:
+    """End a build that no test waited for (a run cut short)."""
+    if _BUILD and _BUILD["proc"].poll() is None:
+        os.killpg(_BUILD["proc"].pid, 9)
+        _BUILD["proc"].wait(timeout=10)
+
+
+def await_build(artifacts) -> None:
+    """Wait for the background build (if one was started); fail if it failed."""
+    if not _BUILD:
+        return
+    if "code" not in _BUILD:
+        try:
+            _BUILD["code"] = _BUILD["proc"].wait(timeout=BUILD_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            stop_build()
+            _BUILD["code"] = f"not done after {BUILD_TIMEOUT_S} s"
+        _BUILD["log"].seek(0)
+        _BUILD["output"] = _BUILD["log"].read()
+        _BUILD["log"].close()
+        (artifacts / "build_lite.log").write_text(_BUILD["output"], encoding="utf-8")
+        lines = _BUILD["output"].strip().splitlines() or ["no output"]
+        log_timing(f"lite build ({_BUILD['command']}) in the background, awaited "
+                   f"{time.monotonic() - _BUILD['t0']:.1f}s after its start: {lines[-1]}")
+    assert _BUILD["code"] == 0, (f"{_BUILD['command']} failed ({_BUILD['code']}):\n"
+                                 + _BUILD["output"][-4000:])
+
 
 @pytest.fixture(scope="module")
-def lite_site():
+def lite_site(artifacts):
+    await_build(artifacts)
     if not (LITE / "lab" / "index.html").exists():
         pytest.fail(f"no JupyterLite site in {LITE}: run `make lite` first")
     with StaticServer(LITE) as base:

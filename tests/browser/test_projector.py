@@ -13,8 +13,9 @@ top of the screen, the test asserts:
   viewport's (what lies below them, the table of iterates or the FK's matrices, is not);
 * no text in it is smaller than 18 px.
 
-One Voilà server (tree mode) and one Lab page serve every explorer. The measurements go
-to ``projector.txt`` and the screenshots to ``projector-*.png`` in the artifacts folder.
+The run's one Voilà server (tree mode) and one Lab page (conftest's) serve every explorer.
+The measurements go to ``projector.txt`` and the screenshots to ``projector-*.png`` in the
+artifacts folder.
 A last check opens one explorer on a HiDPI screen (device scale factor 2): the canvas must
 carry twice as many pixels as it takes CSS pixels, i.e. stay sharp.
 """
@@ -23,13 +24,12 @@ from __future__ import annotations
 import base64
 import importlib.util
 import json
-import sys
 import time
 
 import pytest
 
-from ._harness import (ARTIFACTS, REPO, ConsoleLog, Server, free_port, log_timing, server_env,
-                       start_lab, wait_stable)
+from ._harness import (ARTIFACTS, REPO, VIEWPORT, ConsoleLog, kernel_caught_up, log_timing,
+                       wait_stable)
 
 EXPLORERS = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer",
              "basin_explorer"]
@@ -133,16 +133,6 @@ def write_presenter_page(folder, nb="05"):
     return f"{path.stem}-present.ipynb"
 
 
-def start_voila_tree(root, home, log):
-    """Voilà serving a folder: /voila/render/NAME.ipynb runs one notebook in a fresh kernel."""
-    port = free_port()
-    argv = [sys.executable, "-m", "voila", "--no-browser", "--Voila.ip=127.0.0.1",
-            f"--port={port}", "--ServerApp.allow_root=True", str(root)]
-    server = Server(argv, server_env(home), log, cwd=root)
-    server.wait_until(lambda: "running at" in server.log(), "voila", "voila", 60)
-    return server, f"http://127.0.0.1:{port}"
-
-
 RESULTS: list[dict] = []
 
 
@@ -164,6 +154,7 @@ def record(app, name, size, m):
 def settle(page):
     """Let the figure follow the window: wait until the explorer's figure stops changing."""
     page.wait_for_timeout(300)
+    kernel_caught_up(page)  # in Lab: the kernel has resized the figure, however slow it is
     wait_stable(page, page.locator(".planar-arm").first.element_handle(), quiet_ms=700,
                 timeout_ms=8000)
 
@@ -231,20 +222,18 @@ def check(rows):
 
 
 @pytest.fixture(scope="module")
-def explorer_notebooks(tmp_path_factory):
-    folder = write_notebooks(tmp_path_factory.mktemp("projector-root"))
+def explorer_notebooks(served_root):
+    """The explorers' notebooks and the presenter's page, in the folder that the run's
+    one Lab and one Voila serve (conftest)."""
+    folder = write_notebooks(served_root)
     write_presenter_page(folder)
     return folder
 
 
 @pytest.fixture(scope="module")
-def voila(explorer_notebooks, tmp_path_factory, artifacts):
-    server, base = start_voila_tree(explorer_notebooks, tmp_path_factory.mktemp("voila-home"),
-                                    artifacts / "voila-projector.log")
-    try:
-        yield base
-    finally:
-        server.stop()
+def voila(voila, explorer_notebooks):
+    """The run's Voila (conftest's), once it has the explorers' notebooks to serve."""
+    return voila
 
 
 def open_voila(ctx, base, name):
@@ -271,22 +260,15 @@ def test_voila_projector_fits(name, voila, new_context):
 
 
 @pytest.fixture(scope="module")
-def lab_projector(explorer_notebooks, tmp_path_factory, new_context, artifacts):
-    server, base, token = start_lab(explorer_notebooks, tmp_path_factory.mktemp("lab-home"),
-                                    artifacts / "jupyterlab-projector.log")
-    try:
-        ctx = new_context()
-        page = ctx.new_page()
-        console = ConsoleLog(page)
-        page.set_viewport_size({"width": VIEWPORTS[0][0], "height": VIEWPORTS[0][1]})
-        page.goto(f"{base}/lab?token={token}&reset")
-        page.wait_for_function("() => window.jupyterapp && window.jupyterapp.shell", timeout=90_000)
-        page.evaluate("async () => { await window.jupyterapp.restored;"
-                      " window.jupyterapp.shell.collapseLeft(); }")
-        yield page, console
-        ctx.close()
-    finally:
-        server.stop()
+def lab_projector(explorer_notebooks, lab_page):
+    """The run's Lab page (conftest's), at the first viewport with the side panel
+    collapsed; given back as it was."""
+    page, console = lab_page
+    page.set_viewport_size({"width": VIEWPORTS[0][0], "height": VIEWPORTS[0][1]})
+    page.evaluate("() => window.jupyterapp.shell.collapseLeft()")
+    yield page, console
+    page.evaluate("() => window.jupyterapp.shell.expandLeft()")
+    page.set_viewport_size(VIEWPORT)
 
 
 RUN_JS = """

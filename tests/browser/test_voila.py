@@ -1,7 +1,8 @@
 """One notebook served by Voila as a lecture app: widgets render, a slider moves the figure.
 
 The notebook is 04_* (``make present NB=04``), or the first widget notebook if there is
-no 04; a copy of it is served, never the stored one.
+no 04; a copy of it is served (by the run's one Voila, conftest's ``voila``), never the
+stored one.
 """
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ import time
 
 import pytest
 
-from ._harness import (ConsoleLog, copy_notebooks, first_widget_notebook, press_play,
-                       WIDGET_TROUBLE, log_timing, start_voila, try_sliders)
+from ._harness import (ConsoleLog, first_widget_notebook, press_play, WIDGET_TROUBLE,
+                       log_timing, try_sliders)
 
 NOTEBOOK = first_widget_notebook()
 pytestmark = pytest.mark.skipif(NOTEBOOK is None, reason="no widget notebook yet")
@@ -20,34 +21,28 @@ VOILA_CELL_ERROR = "There was an error when executing cell"
 
 
 @pytest.fixture(scope="module")
-def voila_page(tmp_path_factory, new_context, artifacts):
-    root = copy_notebooks(tmp_path_factory.mktemp("voila-root"))
-    home = tmp_path_factory.mktemp("voila-home")
-    server, base = start_voila(root / NOTEBOOK.name, home, artifacts / "voila.log")
+def voila_page(voila, new_context, artifacts):
+    ctx = new_context()
+    page = ctx.new_page()
+    console = ConsoleLog(page)
+    t0 = time.monotonic()
+    page.goto(f"{voila}/voila/render/{NOTEBOOK.name}", timeout=120_000)
     try:
-        ctx = new_context()
-        page = ctx.new_page()
-        console = ConsoleLog(page)
-        t0 = time.monotonic()
-        page.goto(base + "/", timeout=120_000)
-        try:
-            # Voila streams the outputs while the kernel runs the notebook, then the
-            # widget manager renders the views.
-            page.wait_for_selector(".widget-slider .noUi-handle", timeout=120_000)
-            page.wait_for_function(
-                "() => !document.body.innerText.includes('Loading widget')",
-                timeout=30_000)
-            page.wait_for_load_state("load")
-            page.wait_for_timeout(800)
-        finally:
-            page.screenshot(path=str(artifacts / f"voila-{NOTEBOOK.stem}-loaded.png"),
-                            full_page=True)
-        log_timing(f"voila {NOTEBOOK.stem}: rendered {time.monotonic() - t0:.1f}s")
-        yield page, console
-        console.dump(artifacts / "console.txt", f"voila {NOTEBOOK.stem}")
-        ctx.close()
+        # Voila streams the outputs while the kernel runs the notebook, then the
+        # widget manager renders the views.
+        page.wait_for_selector(".widget-slider .noUi-handle", timeout=120_000)
+        page.wait_for_function(
+            "() => !document.body.innerText.includes('Loading widget')",
+            timeout=30_000)
+        page.wait_for_load_state("load")
+        page.wait_for_timeout(800)
     finally:
-        server.stop()
+        page.screenshot(path=str(artifacts / f"voila-{NOTEBOOK.stem}-loaded.png"),
+                        full_page=True)
+    log_timing(f"voila {NOTEBOOK.stem}: rendered {time.monotonic() - t0:.1f}s")
+    yield page, console
+    console.dump(artifacts / "console.txt", f"voila {NOTEBOOK.stem}")
+    ctx.close()
 
 
 def shooter(page, artifacts, prefix):
