@@ -396,11 +396,15 @@ class Explorer(widgets.VBox):
             self.busy = False
 
     def safely(self, fn, *args):
-        """Run an event handler; on any failure say why and keep the last drawing."""
+        """Run an event handler; on any failure say why and keep the last drawing.
+
+        The handler holds the figure's lock: ipympl may draw the figure from another thread
+        (ipykernel's subshell), and a picture taken halfway through an update would mix two."""
         if self.busy:
             return False
         try:
-            fn(*args)
+            with getattr(self.figure, "lock", contextlib.nullcontext()):
+                fn(*args)
             return True
         except Exception as err:  # the widget's edge: a message, never a traceback
             self.say(f"{err} — the drawing still shows the last valid state", "error")
@@ -1110,8 +1114,7 @@ def basin_method_changed(w):
 
 def recolour_basins(w):
     """Another colouring has its own colour scale, legend (and colour bar): redraw the same figure."""
-    with w.figure.lock:              # no draw from another thread while the plot is rebuilt
-        w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
-                                            projector=w.projector)
+    w.basin_plot = plotting.plot_basins(w.map, w.colour_by.value, fig=w.figure, legend="all",
+                                        projector=w.projector)
     w.cache(w.figure)
     w.view.refresh()
