@@ -15,7 +15,6 @@ class ``planar-arm-figure``), and the height of the screen (the notebook panel i
 JupyterLab, the window in Voilà) less what that column shows besides the figure.
 """
 
-import contextlib
 import html
 
 import ipywidgets as widgets
@@ -93,7 +92,6 @@ def fit_to_room(view, smallest=0.45):
     return [script, room]
 
 
-
 def smallest_text(fig):
     """The size on screen of `fig`'s smallest visible text, in CSS pixels.
 
@@ -101,6 +99,6 @@ def smallest_text(fig):
     shows at one CSS pixel per device pixel (ipympl's ``device_pixel_ratio``).
     """
     ratio = getattr(fig.canvas, "device_pixel_ratio", 1)
-    with getattr(fig, "lock", contextlib.nullcontext()), plotting.StaticBackground.paused_in(fig):
+    with plotting.drawing_lock(fig), plotting.StaticBackground.paused_in(fig):
         sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     return min(sizes) * fig.dpi / 72 / ratio

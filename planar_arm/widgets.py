@@ -276,7 +276,7 @@ class FigureView:
         thread draws the figure meanwhile (:class:`~planar_arm.plotting.theme.LockedFigure`).
         """
         fig, (w0, h0) = self.figure, self.inches
-        with getattr(fig, "lock", contextlib.nullcontext()):  # no draw from another thread meanwhile
+        with plotting.drawing_lock(fig):
             ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen
             dpi = self.dpi * ratio
             # Whole pixels, and a millionth of one more: Agg truncates the size in pixels
@@ -403,7 +403,7 @@ class Explorer(widgets.VBox):
         if self.busy:
             return False
         try:
-            with getattr(self.figure, "lock", contextlib.nullcontext()):
+            with plotting.drawing_lock(self.figure):
                 fn(*args)
             return True
         except Exception as err:  # the widget's edge: a message, never a traceback

@@ -27,11 +27,11 @@ from .artists import (ArmArtist, ErrorCurve, IKFigure, IterateArtist, TargetArti
                       WorkspaceArtist, arm_axes)
 from .export import PROJECTOR_SIZE, animation, export, frame_indices, run_title, save_gif
 from .lab import LAB_SIZE, BasinPlot, FamilyPlot, plot_basins, plot_family, plot_order, plot_sweep
-from .theme import (PLAIN, PROJECTOR, StaticBackground, Style, finish, freeze_layout, new_figure,
-                    relayout, set_projector, style)
+from .theme import (PLAIN, PROJECTOR, StaticBackground, Style, drawing_lock, finish, freeze_layout,
+                    new_figure, relayout, set_projector, style)
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "freeze_layout",
            "StaticBackground", "finish", "arm_axes", "ArmArtist", "WorkspaceArtist", "TargetArtist",
            "IterateArtist", "ErrorCurve", "VelocityArtist", "IKFigure", "FamilyPlot", "plot_family",
            "LAB_SIZE", "BasinPlot", "plot_basins", "plot_sweep", "plot_order", "PROJECTOR_SIZE", "export",
-           "frame_indices", "run_title", "animation", "save_gif", "relayout"]
+           "frame_indices", "run_title", "animation", "save_gif", "relayout", "drawing_lock"]

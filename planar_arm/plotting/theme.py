@@ -24,8 +24,8 @@ from matplotlib.figure import Figure
 
 from .._validate import positive
 
-__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "new_figure",
-           "freeze_layout", "StaticBackground", "relayout", "finish", "style_axes"]
+__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
+           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "style_axes"]
 
 
 @dataclass(frozen=True)
@@ -127,6 +127,12 @@ class LockedFigure(Figure):
     def draw(self, renderer):
         with self.lock:
             super().draw(renderer)
+
+
+def drawing_lock(fig):
+    """``with drawing_lock(fig):`` no other thread draws `fig` meanwhile. A :class:`LockedFigure`'s
+    lock; for any other figure (or None) there is nothing to hold."""
+    return getattr(fig, "lock", contextlib.nullcontext())
 
 
 def new_figure(figsize=(6, 6), projector=None, offscreen=False):
