@@ -522,14 +522,13 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     if q0.ndim != 1:
         raise ValueError(f"q0 must have shape ({arm.n},), got {q0.shape}")
     s0 = _sigma_max(arm, q0)
-    b0 = _bound(method, s0)
-    alphas = _step_sizes(alphas, method, b0)
+    alphas = _step_sizes(alphas, method, _bound(method, s0))
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]
     kind = np.array([_kind(r) for r in runs])
     ok = kind == "converged"
     q_solution = runs[int(np.argmax(ok))].q if ok.any() else np.full(3, np.nan)
     s1 = _sigma_max(arm, q_solution) if ok.any() else np.nan
-    b1 = _bound(method, s1)
+    b0, b1 = _bound(method, s0), _bound(method, s1)
     branch = np.array([int(_branch_sign(r.q)) if r.success else -1 for r in runs])
     return StepSweep(method, alphas, np.array([r.nit for r in runs]), np.array([r.status for r in runs]),
                      kind, branch, runs, q0, q_solution, s0, s1, b0, b1,
