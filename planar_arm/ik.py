@@ -412,24 +412,25 @@ def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
             q = arm.clip(q)
         if (np.abs(q - q_k) / (1 + np.abs(q_k))).max() < STALL:
             return "stalled", history
-        _wrap_free_angles(q, free_angles)
+        q[free_angles] = wrap_angle(q[free_angles])
 
 
 def _free_angles(arm):
-    """The revolute joints without limits, by index: the loops keep them in (−π, π] (see below)."""
+    """The revolute joints without limits, by index: the loops keep them in (−π, π] with
+    :func:`wrap_angle`, so that printed degrees stay readable."""
     return np.flatnonzero(arm.revolute_mask & np.all(np.isinf(arm.limits), axis=-1))
 
 
 def _wrap_free_angles(q, free_angles):
-    r"""Wrap those joints of q (..., n) to (−π, π] in place, so that printed degrees stay readable.
-
-    This is :func:`wrap_angle`, :math:`\pi - ((\pi - a) \bmod 2\pi)`, with the remainder (slow: it
-    costs more than the rest of a fast-path iteration) taken only where :math:`\pi - a` lies outside
-    [0, 2π), the only places where it changes anything."""
-    r = np.pi - q[..., free_angles]
-    outside = (r < 0) | (r >= 2 * np.pi)
-    r[outside] %= 2 * np.pi
-    q[..., free_angles] = np.pi - r
+    r"""The fast path's :func:`wrap_angle` of those joints of q (B, n), in place: one joint's
+    values (contiguous) at a time, and the remainder (slow: it costs more than the rest of an
+    iteration) taken only where :math:`\pi - a` lies outside [0, 2π), the only places where it
+    changes anything."""
+    for j in free_angles:
+        r = np.pi - q[:, j]
+        outside = (r < 0) | (r >= 2 * np.pi)
+        r[outside] %= 2 * np.pi
+        q[:, j] = np.pi - r
 
 
 def _aim(arm, t):
