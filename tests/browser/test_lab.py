@@ -10,8 +10,9 @@ import time
 
 import pytest
 
-from ._harness import (explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
-                       press_play, record_timing, try_sliders, unrendered, uses_widgets)
+from ._harness import (explorer_sliders, fingerprint, log_timing, notebooks, play_buttons,
+                       press_arrow_key, press_play, record_timing, try_sliders, unrendered,
+                       uses_widgets, wait_changed, wait_stable)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -320,8 +321,27 @@ async ([root, ms, after]) => {
 """
 
 
+def revisit(page, play, root) -> list[str]:
+    """Step the iteration slider next to `play` one value away and back with the keyboard; the
+    figure's fingerprint once it has settled on the value it started from."""
+    handle = play.evaluate_handle(
+        "(p) => p.parentElement.querySelector('.widget-slider .noUi-handle')").as_element()
+    at_min = handle.evaluate(
+        "(h) => h.getAttribute('aria-valuenow') === h.getAttribute('aria-valuemin')")
+    away, back = ("ArrowRight", "ArrowLeft") if at_min else ("ArrowLeft", "ArrowRight")
+    page.keyboard.press("Escape")  # command mode, as after Run All
+    handle.focus()
+    before = fingerprint(root)
+    page.keyboard.press(away)
+    wait_changed(page, root, before, 8000)
+    page.keyboard.press(back)
+    return wait_stable(page, root, quiet_ms=1500)
+
+
 def test_play_frame_rate(nb):
-    """Frames shown per second while Play runs, and how late the picture follows the slider."""
+    """Frames shown per second while Play runs, how late the picture follows the slider, and
+    that once Play stops the picture shows the slider's value: the same picture as when the
+    slider is stepped away from that value and back."""
     plays = nb.page.locator(".jupyter-widgets.widget-play")
     if plays.count() == 0:
         pytest.skip("no Play button in this notebook")
@@ -338,3 +358,7 @@ def test_play_frame_rate(nb):
         nb.log(line)
         print(f"\n{nb.path.stem} {line}")
         assert res["fps"] > 0, f"Play {k}: the figure never changed while playing"
+        shown = wait_stable(nb.page, root, quiet_ms=1500)
+        assert revisit(nb.page, play, root) == shown, (
+            f"Play {k}: after Play stopped at k = {res['readout']} the figure showed another iterate "
+            "than the one it shows when the slider is stepped away from k and back")
