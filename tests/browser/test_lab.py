@@ -10,9 +10,9 @@ import time
 
 import pytest
 
-from ._harness import (explorer_sliders, fingerprint, log_timing, notebooks, play_buttons,
-                       press_arrow_key, press_play, record_timing, try_sliders, unrendered,
-                       uses_widgets, wait_changed, wait_stable)
+from ._harness import (explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
+                       press_play, record_timing, try_sliders, unrendered, uses_widgets,
+                       wait_changed, wait_stable)
 
 NOTEBOOKS = notebooks()
 RUN_ALL_TIMEOUT_MS = 150_000
@@ -321,8 +321,9 @@ async ([root, ms, after]) => {
 """
 
 
-def revisit(page, play, root) -> list[str]:
-    """Step the iteration slider next to `play` one value away and back with the keyboard; the
+def revisit(page, play, root, shown: list[str]) -> tuple[bool, list[str]]:
+    """Step the iteration slider next to `play` one value away from the picture `shown` and
+    back, with the keyboard. Returns whether the step away changed the figure, and the
     figure's fingerprint once it has settled on the value it started from."""
     handle = play.evaluate_handle(
         "(p) => p.parentElement.querySelector('.widget-slider .noUi-handle')").as_element()
@@ -331,11 +332,10 @@ def revisit(page, play, root) -> list[str]:
     away, back = ("ArrowRight", "ArrowLeft") if at_min else ("ArrowLeft", "ArrowRight")
     page.keyboard.press("Escape")  # command mode, as after Run All
     handle.focus()
-    before = fingerprint(root)
     page.keyboard.press(away)
-    wait_changed(page, root, before, 8000)
+    moved = wait_changed(page, root, shown, 8000)
     page.keyboard.press(back)
-    return wait_stable(page, root, quiet_ms=1500)
+    return moved, wait_stable(page, root, quiet_ms=1500)
 
 
 def test_play_frame_rate(nb):
@@ -359,6 +359,8 @@ def test_play_frame_rate(nb):
         print(f"\n{nb.path.stem} {line}")
         assert res["fps"] > 0, f"Play {k}: the figure never changed while playing"
         shown = wait_stable(nb.page, root, quiet_ms=1500)
-        assert revisit(nb.page, play, root) == shown, (
+        moved, again = revisit(nb.page, play, root, shown)
+        assert moved, f"Play {k}: a keyboard step of the iteration slider did not change the figure"
+        assert again == shown, (
             f"Play {k}: after Play stopped at k = {res['readout']} the figure showed another iterate "
             "than the one it shows when the slider is stepped away from k and back")
