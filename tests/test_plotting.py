@@ -233,3 +233,30 @@ def test_export_of_a_live_widget_figure_keeps_its_axes(tmp_path):
     assert pixels.shape == (720, 1280)
     assert (pixels[:, :80] < 160).sum() > 500          # the y tick labels of the arm panel
 
+
+
+@pytest.mark.parametrize("projector", [False, True])
+def test_error_curves_keep_out_of_the_legend_of_several_runs(projector):
+    # Gradient descent toward (−10.5, 10) stalls at ‖e‖ ≈ 5.6 for all 500 iterations: without
+    # room above the curves it runs straight through the legend in the top right corner.
+    t = np.array([-10.5, 10.0])
+    runs = [ik.newton(ARM, t, Q0, alpha=0.1), ik.gradient_descent(ARM, t, Q0)]
+    assert runs[1].status == "max_iter" and runs[1].errors.min() > 1
+    f = plotting.IKFigure(ARM, ("Newton", "gradient descent"), projector=projector).set_results(runs)
+    plotting.finish(f.figure)
+    f.figure.canvas.draw()
+    ax, renderer = f.axes[-1], f.figure.canvas.get_renderer()
+    box = ax.get_legend().get_window_extent(renderer)
+    assert ax.get_window_extent(renderer).contains(box.x1 - 1, box.y1 - 1)
+    for line in f.error_curve.lines:
+        xy = ax.transData.transform(line.get_xydata())
+        along = np.linspace(0, 1, 50)[:, None, None]       # points along every segment
+        points = (xy[:-1] + along * (xy[1:] - xy[:-1])).reshape(-1, 2)
+        inside = (points[:, 0] >= box.x0) & (points[:, 0] <= box.x1) & (points[:, 1] >= box.y0)
+        assert not inside.any(), f"{line.get_label()} runs through the legend"
+
+
+def test_one_error_curve_has_no_legend_and_fills_the_height():
+    f = plotting.IKFigure(ARM, ("",)).set_results([ik.newton(ARM, T, Q0, alpha=0.1)])
+    assert f.axes[-1].get_legend() is None
+    assert f.axes[-1].get_ylim() == (1e-7, 100.0)          # ‖e0‖ = 9.4: the next decade above 2‖e0‖

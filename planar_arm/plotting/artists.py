@@ -277,6 +277,8 @@ class ErrorCurve:
     r"""The error :math:`\lVert t - K(q_k) \rVert` against k on a log axis, for one or more runs.
 
     A dot and a vertical cursor mark the current iteration; a dotted line the tolerance.
+    With several runs a legend names them in the top right corner, and the y axis reaches
+    high enough that no curve runs through it.
 
     Parameters
     ----------
@@ -303,8 +305,11 @@ class ErrorCurve:
         for label, color in zip(labels, colors):
             self.lines.append(ax.plot([], [], color=color, lw=0.6 * s.line, label=label)[0])
             self.markers.append(ax.plot([], [], "o", color=color, ms=0.9 * s.marker)[0])
+        #: The share of the height (in decades) the curves may fill: the legend takes the top quarter.
+        self.room = 1.0
         if len(self.lines) > 1:
             ax.legend(loc="upper right", fontsize=0.85 * s.font, frameon=False)
+            self.room = 0.75
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
@@ -321,15 +326,19 @@ class ErrorCurve:
         # Round limits that change rarely, so the cached axes stay valid: 1, 2, 5 × 10^k
         # iterations and whole decades (from just below tol: a quadratic tail may drop out
         # of sight), kept while the data fit them and fill more than a quarter / 1% of them.
+        # Only the lower `room` of the decades counts: the rest is the legend's.
         xmax, top = self._limits
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
-        if not top / 100 <= every.max() <= top:
-            top = 10.0 ** np.ceil(np.log10(every.max() * 2))
+        low = np.floor(np.log10(result.tol / 5))                # decades
+        ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
+        if not ceiling / 100 <= every.max() <= ceiling:
+            high = np.log10(every.max() * 2)
+            top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
         self._limits = xmax, top
         self.ax.set_xlim(-0.02 * xmax, 1.02 * xmax)
-        self.ax.set_ylim(10.0 ** np.floor(np.log10(result.tol / 5)), top)
+        self.ax.set_ylim(10.0 ** low, top)
         return self
 
     def update(self, k):
