@@ -80,6 +80,7 @@ def runs_with_history(result, name="result"):
 
 
 def _single(result, name="result"):
+    """One IKResult of a single-start run with its history; a sequence of them is refused."""
     if not isinstance(result, IKResult):
         raise ValueError(f"{name} must be an IKResult, got {type(result).__name__}")
     return runs_with_history(result, name)[0]
