@@ -260,3 +260,17 @@ def test_one_error_curve_has_no_legend_and_fills_the_height():
     f = plotting.IKFigure(ARM, ("",)).set_results([ik.newton(ARM, T, Q0, alpha=0.1)])
     assert f.axes[-1].get_legend() is None
     assert f.axes[-1].get_ylim() == (1e-7, 100.0)          # ‖e0‖ = 9.4: the next decade above 2‖e0‖
+
+
+def test_the_error_axis_reaches_below_the_last_error_of_a_fast_run():
+    # Newton with α = 1 ends far below tol: 1.6e-7 from the sheet's start, ~1e-8 for the pose
+    # (5, 10, 5°). The axis must show the last iterate's dot, not stop just below tol.
+    runs = [ik.newton(ARM, T, Q0), ik.newton(ARM, [5.0, 10.0, np.radians(5.0)], Q0)]
+    for r in runs:
+        f = plotting.IKFigure(ARM, ("",)).set_results([r])
+        bottom, top = f.axes[-1].get_ylim()
+        assert bottom <= r.errors.min() / 3 and bottom <= r.tol / 5, (bottom, r.errors.min())
+        assert top >= 2 * r.errors.max()
+    f = plotting.IKFigure(ARM, ("",)).set_results([runs[0]])
+    f.set_results([ik.newton(ARM, T, Q0, alpha=0.1)])   # a slower run: the bottom stays (cache valid)
+    assert f.axes[-1].get_ylim()[0] == 10.0 ** np.floor(np.log10(runs[0].errors.min() / 3))

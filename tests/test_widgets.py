@@ -70,13 +70,32 @@ def test_fk_explorer_l2_slider_is_held_in_its_limits_and_the_prismatic_travel_is
 def test_fk_explorer_frames_toggle_and_label_coinciding_frames_once():
     w = widgets.fk_explorer()
     labels = [t.get_text() for t in w.arm_artist.frame_labels]
-    assert labels == ["F0", "F1", "F2 = F3", "", "F4"]  # at α2 = 0 frames 2 and 3 are one
+    assert labels == ["F0, F1", "", "F2 = F3", "", "F4"]  # one label an origin; at α2 = 0 F2 is F3
     w.show_frames.value = False
     assert not w.arm_artist.frame_x.get_visible()
     w.sliders["a2"].value = 40
     w.show_frames.value = True  # hidden frames are brought up to date when shown again
-    assert [t.get_text() for t in w.arm_artist.frame_labels] == ["F0", "F1", "F2", "F3", "F4"]
+    assert [t.get_text() for t in w.arm_artist.frame_labels] == ["F0, F1", "", "F2, F3", "", "F4"]
     assert_allclose(w.arm_artist.frame_x.get_segments()[-1][0], ARM.position(w.q), atol=1e-12)
+
+
+@pytest.mark.parametrize("projector", [False, True])
+@pytest.mark.parametrize("q_deg", [(90, 0, 8), (30, 45, 7), (0, 180, 10)])
+def test_fk_explorer_frame_labels_keep_off_the_links(q_deg, projector):
+    w = widgets.fk_explorer(q0_deg=q_deg, projector=projector)
+    w.figure.canvas.draw()
+    renderer, ax = w.figure.canvas.get_renderer(), w.arm_artist.ax
+    along = np.linspace(0, 1, 100)[:, None, None]            # points along the link, sleeve and rod
+    points = []
+    for line in (w.arm_artist.links, w.arm_artist.sleeves, w.arm_artist.rods):
+        xy = ax.transData.transform(line.get_xydata())
+        points.append((xy[:-1] + along * (xy[1:] - xy[:-1])).reshape(-1, 2))
+    x, y = np.concatenate(points).T
+    for text in w.arm_artist.frame_labels:
+        if text.get_text():
+            box = text.get_window_extent(renderer)
+            on = (x > box.x0) & (x < box.x1) & (y > box.y0) & (y < box.y1)
+            assert not on.any(), f"{text.get_text()!r} lies on the arm at q = {q_deg}"
 
 
 def test_fk_explorer_rejects_a_start_outside_the_limits():

@@ -22,7 +22,7 @@ from matplotlib.patches import Circle
 from .. import ik, pinv
 from .._validate import as_finite, count, positive
 from .theme import (ARROWS, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK,
-                    PURPLE, ROD, TARGET, TRAVEL, new_figure, style, style_axes)
+                    PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, style, style_axes)
 
 __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
            "ErrorCurve", "VelocityArtist", "IKFigure"]
@@ -167,13 +167,32 @@ class ArmArtist:
         f = 1.3 * self._size
         self.frame_x.set_segments(np.stack([P, P + f * X], axis=1))
         self.frame_y.set_segments(np.stack([P, P + f * Y], axis=1))
-        # Frames that coincide (same origin and axes) share one label: "F2 = F3".
-        spot = np.round(np.hstack([P, X]), 6)
+        # Frames at one origin share one label: "F2 = F3" where they coincide, "F0, F1" where
+        # only their origins do. It goes away from the arm there, its text running outward.
+        origin, spot = np.round(P, 6), np.round(np.hstack([P, X]), 6)
         for k, text in enumerate(self.frame_labels):
-            same = [j for j in range(len(P)) if np.array_equal(spot[j], spot[k])]
-            first = same[0] == k
-            text.set_text(" = ".join(f"F{j}" for j in same) if first else "")
-            text.set_position(P[k] + 1.2 * f * X[k] - 0.55 * f * Y[k])
+            here = np.flatnonzero(np.all(origin == origin[k], axis=1))
+            same = {}                                    # the frames here, grouped by their axes
+            for j in here:
+                same.setdefault(tuple(spot[j]), []).append(f"F{j}")
+            text.set_text(", ".join(" = ".join(names) for names in same.values()) if here[0] == k else "")
+            away = self._away_from_arm(origin, here, Y[here[-1]])
+            text.set_position(P[k] + 0.9 * f * away)
+            text.set_horizontalalignment("left" if away[0] > 0.3 else "right" if away[0] < -0.3 else "center")
+            text.set_verticalalignment("bottom" if away[1] > 0.3 else "top" if away[1] < -0.3 else "center")
+
+
+    @staticmethod
+    def _away_from_arm(origin, here, y):
+        """A unit vector pointing away from the arm parts that meet at the frames `here` (their
+        shared origin): the link or base before, the link after. Where they run straight
+        through, −y of the last frame there."""
+        p = origin[here[0]]
+        before = origin[: here[0]][np.any(origin[: here[0]] != p, axis=1)]
+        after = origin[here[-1] + 1:][np.any(origin[here[-1] + 1:] != p, axis=1)]
+        towards = [before[-1] if len(before) else p - (0.0, 1.0)] + list(after[:1])   # the base is below
+        d = -sum((t - p) / np.hypot(*(t - p)) for t in towards)
+        return d / np.hypot(*d) if np.hypot(*d) > 0.3 else -y
 
 
 class WorkspaceArtist:
@@ -312,7 +331,7 @@ class ErrorCurve:
             self.room = 0.75
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
-        self._limits = (0.0, 0.0)  # x max, y max
+        self._limits = (0.0, 0.0, 0.0)  # x max, y min (its decade), y max
 
     def set_result(self, result, i=0):
         """Plot the errors of `result` as curve `i` and rescale; returns self."""
@@ -324,19 +343,23 @@ class ErrorCurve:
         every = every[np.isfinite(every)]
         n = max(1, max(len(x) - 1 for x in self._errors if x is not None))
         # Round limits that change rarely, so the cached axes stay valid: 1, 2, 5 × 10^k
-        # iterations and whole decades (from just below tol: a quadratic tail may drop out
-        # of sight), kept while the data fit them and fill more than a quarter / 1% of them.
-        # Only the lower `room` of the decades counts: the rest is the legend's.
-        xmax, top = self._limits
+        # iterations and whole decades, kept while the data fit them and fill more than a
+        # quarter / 1% of them. The bottom lies below tol and a third of the smallest error (a
+        # quadratic tail drops fast), down to 1e-16 (round-off), and stays while that needs
+        # at most four decades less. Only the lower `room` of the decades counts: the rest
+        # is the legend's.
+        xmax, low, top = self._limits
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
-        low = np.floor(np.log10(result.tol / 5))                # decades
+        need = np.floor(np.log10(max(min(result.tol / 5, every[every > 0].min() / 3), 1e-16)))
+        if not need - 4 <= low <= need:
+            low = need
         ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
         if not ceiling / 100 <= every.max() <= ceiling:
             high = np.log10(every.max() * 2)
             top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
-        self._limits = xmax, top
+        self._limits = xmax, low, top
         self.ax.set_xlim(-0.02 * xmax, 1.02 * xmax)
         self.ax.set_ylim(10.0 ** low, top)
         return self
@@ -371,7 +394,7 @@ class VelocityArtist:
     ----------
     arrows : matplotlib.quiver.Quiver
     legend : Legend
-        Names the arrows (static: pass it to :func:`finish`).
+        Names the arrows, under the axes (static: pass it to :func:`finish`).
     ellipse, axes_lines : Line2D
     J : ndarray, shape (2, n)
         The Jacobian drawn.
@@ -390,8 +413,9 @@ class VelocityArtist:
         handles = [Line2D([], [], color=c, lw=0.8 * s.line, label=f"∂K/∂{j.label}")
                    for j, c in zip(arm.joints, colors)]
         handles.append(Line2D([], [], color=PURPLE, lw=0.5 * s.line, label="J Δq, ‖Δq‖ ≤ 1"))
-        self.legend = ax.legend(handles=handles, loc="upper right", fontsize=0.8 * s.font,
-                                framealpha=0.85, handlelength=1.2)
+        # Below the axes: inside, wherever it sat, some pose would put the arm or the ellipse under it.
+        self.legend = legend(ax.figure, handles, "lower center", projector, ncols=2 if s.compact else 4,
+                             handlelength=1.2, columnspacing=1.0)
         self.axes_lines = ax.plot([], [], color=PURPLE, lw=0.3 * s.line, ls="--", zorder=8.5)[0]
         phi = np.linspace(0, 2 * np.pi, 73)
         self._circle = np.stack([np.cos(phi), np.sin(phi)])

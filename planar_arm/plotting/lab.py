@@ -20,7 +20,7 @@ from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, a
 from ..transforms import wrap_angle
 from .export import run_title
 from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, METHOD_COLOURS, ORANGE, PURPLE, SKY,
-                    VERMILLION, YELLOW, new_figure, style, style_axes)
+                    VERMILLION, YELLOW, legend, new_figure, style, style_axes)
 
 __all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
            "plot_order"]
@@ -49,12 +49,6 @@ def lab_figure(fig, projector=None):
 def title(fig, text, projector=None):
     """The figure's title in the style's size; returns the Text."""
     return fig.suptitle(text, fontsize=1.15 * style(projector).font)
-
-
-def legend(fig, handles, loc, projector=None, **kwargs):
-    """A figure legend outside the axes, in the style's size."""
-    return fig.legend(handles=handles, loc=f"outside {loc}", frameon=False,
-                      fontsize=0.85 * style(projector).font, **kwargs)
 
 
 def run_colours(results):
@@ -147,8 +141,9 @@ class FamilyPlot:
                                         mec=colour, mew=0.5 * s.line)[0] for ax in self.axes])
             self.ends.append([ax.plot([], [], marker="*", ms=1.5 * s.marker, mew=0.2 * s.line, **kw)[0]
                               for ax in self.axes])
-            self.markers.append([ax.plot([], [], marker="o", ms=1.25 * s.marker, mew=0.4 * s.line,
-                                         zorder=5, **kw)[0] for ax in self.axes])
+            # A ring, so that the landing point's star shows through it at the last iterate.
+            self.markers.append([ax.plot([], [], ls="none", marker="o", ms=1.25 * s.marker, mfc="none",
+                                         mec=colour, mew=0.4 * s.line, zorder=5)[0] for ax in self.axes])
         self.title = fig.suptitle(family_title(target, s.compact), x=0.01, ha="left", fontsize=1.15 * s.font)
         self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
         self.update(target=target)
@@ -164,7 +159,7 @@ class FamilyPlot:
                          label=("" if s.compact else "solutions, ") + f"branch {branch}")[0]
                  for colour, branch in zip(BRANCH_COLOURS, BRANCHES)]
         lo, hi = closed_form.L2_LIMITS
-        ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-180, 180),
+        ax.set(xlabel="l2 (length units)", ylabel=f"{name} (degrees)", ylim=(-192, 192),   # ±180° inside
                xlim=(lo - 0.3, hi + 0.3), xticks=np.arange(lo, hi + 1),
                yticks=np.arange(-180, 181, 90 if s.compact else 45))
         ax.set_title("" if s.compact else f"{name} against l2", fontsize=1.05 * s.font)  # else the y label

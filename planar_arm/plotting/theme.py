@@ -25,7 +25,7 @@ from matplotlib.figure import Figure
 from .._validate import positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
-           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "style_axes"]
+           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes"]
 
 
 @dataclass(frozen=True)
@@ -297,6 +297,15 @@ def finish(fig, extra=()):
     freeze_layout(fig)
     StaticBackground(fig, extra)
     return fig
+
+
+def legend(fig, handles, loc, projector=None, **kwargs):
+    """A figure legend outside the axes (constrained layout makes room for it), in the style's size.
+
+    `loc` is one of matplotlib's "outside" places without the word, e.g. ``"lower center"``.
+    """
+    return fig.legend(handles=handles, loc=f"outside {loc}", frameon=False,
+                      fontsize=0.85 * style(projector).font, **kwargs)
 
 
 def style_axes(ax, projector=None):
