@@ -123,6 +123,15 @@ def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     assert widgets.number(S[0]) in w.numbers.value
 
 
+@pytest.mark.parametrize("projector", [False, True])
+def test_jacobian_explorer_legend_covers_nothing_in_the_axes(projector):
+    w = widgets.jacobian_explorer(projector=projector)      # at q0 the ellipse spans y = 18, x ±10
+    w.figure.canvas.draw()
+    renderer = w.figure.canvas.get_renderer()
+    legend, axes = w.velocity.legend.get_window_extent(renderer), w.arm_artist.ax.get_window_extent(renderer)
+    assert legend.y1 < axes.y0 and w.figure.bbox.contains(legend.x0, legend.y0)
+
+
 def test_jacobian_explorer_warns_near_the_pose_singularity():
     w = widgets.jacobian_explorer(pose=True)
     assert w.J.shape == (3, 3) and "full rank 3" in w.status.value
