@@ -319,8 +319,9 @@ def style_axes(ax, projector=None):
         if axis.get_scale() == "log":
             axis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
             axis.set_major_formatter(ticker.LogFormatterSciNotation())
-        else:       # iterations (against a log error) are whole numbers
-            axis.set_major_locator(ticker.MaxNLocator(5, integer=ax.get_yscale() == "log"))
+        else:       # 1, 2 or 5 × 10^k apart; iterations (against a log error) are whole numbers
+            integer = ax.get_yscale() == "log"
+            axis.set_major_locator(ticker.MaxNLocator(6, steps=[1, 2, 5, 10], integer=integer))
         axis.set_minor_locator(ticker.NullLocator())
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
     ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
