@@ -264,13 +264,13 @@ def test_one_error_curve_has_no_legend_and_fills_the_height():
 
 def test_the_error_axis_reaches_below_the_last_error_of_a_fast_run():
     # Newton with α = 1 ends far below tol: 1.6e-7 from the sheet's start, ~1e-8 for the pose
-    # (5, 10, 5°). The axis must show the last iterate's dot, not stop just below tol.
+    # (5, 10, 5°). The axis must show the last iterate's dot, not stop just below tol: it reaches
+    # the round-off floor. A run that ends near tol keeps the decade just below it.
     runs = [ik.newton(ARM, T, Q0), ik.newton(ARM, [5.0, 10.0, np.radians(5.0)], Q0)]
+    f = plotting.IKFigure(ARM, ("",))
     for r in runs:
-        f = plotting.IKFigure(ARM, ("",)).set_results([r])
-        bottom, top = f.axes[-1].get_ylim()
-        assert bottom <= r.errors.min() / 3 and bottom <= r.tol / 5, (bottom, r.errors.min())
-        assert top >= 2 * r.errors.max()
-    f = plotting.IKFigure(ARM, ("",)).set_results([runs[0]])
-    f.set_results([ik.newton(ARM, T, Q0, alpha=0.1)])   # a slower run: the bottom stays (cache valid)
-    assert f.axes[-1].get_ylim()[0] == 10.0 ** np.floor(np.log10(runs[0].errors.min() / 3))
+        bottom, top = f.set_results([r]).axes[-1].get_ylim()
+        assert bottom == 1e-16 and bottom <= r.errors.min() / 3 and top >= 2 * r.errors.max()
+    slow = ik.newton(ARM, T, Q0, alpha=0.1)
+    assert f.set_results([slow]).axes[-1].get_ylim() == (1e-7, 100.0)
+    assert slow.errors.min() > 3e-7

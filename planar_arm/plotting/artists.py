@@ -331,7 +331,7 @@ class ErrorCurve:
             self.room = 0.75
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
-        self._limits = (0.0, 0.0, 0.0)  # x max, y min (its decade), y max
+        self._limits = (0.0, 0.0)  # x max, y max
 
     def set_result(self, result, i=0):
         """Plot the errors of `result` as curve `i` and rescale; returns self."""
@@ -344,23 +344,22 @@ class ErrorCurve:
         n = max(1, max(len(x) - 1 for x in self._errors if x is not None))
         # Round limits that change rarely, so the cached axes stay valid: 1, 2, 5 × 10^k
         # iterations and whole decades, kept while the data fit them and fill more than a
-        # quarter / 1% of them. The bottom lies below tol and a third of the smallest error (a
-        # quadratic tail drops fast), down to 1e-16 (round-off), and stays while that needs
-        # at most four decades less. Only the lower `room` of the decades counts: the rest
-        # is the legend's.
-        xmax, low, top = self._limits
+        # quarter / 1% of them. The bottom is the decade just below tol, or the round-off
+        # floor 1e-16 where an error lies lower (a quadratic tail drops fast): two levels,
+        # not one per run. Only the lower `room` of the decades counts: the rest is the legend's.
+        xmax, top = self._limits
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
-        need = np.floor(np.log10(max(min(result.tol / 5, every[every > 0].min() / 3), 1e-16)))
-        if not need - 4 <= low <= need:
-            low = need
+        low = np.floor(np.log10(result.tol / 5))                # decades
+        if every[every > 0].min() < 3 * 10.0 ** low:
+            low = -16.0
         ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
         if not ceiling / 100 <= every.max() <= ceiling:
             high = np.log10(every.max() * 2)
             top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
-        self._limits = xmax, low, top
-        self.ax.set_xlim(-0.02 * xmax, 1.02 * xmax)
+        self._limits = xmax, top
+        self.ax.set_xlim(-0.03 * xmax, 1.04 * xmax)      # room for the dot at n = xmax
         self.ax.set_ylim(10.0 ** low, top)
         return self
 
