@@ -61,6 +61,7 @@ import html
 import io
 import math
 import os
+import re
 import time
 
 import ipywidgets as widgets
@@ -216,8 +217,26 @@ class Controls:
         return widgets.HTML(f"<b style='font-size:{self.style.widget_font}'>{text}</b>")
 
 
+#: A run of non-space characters that holds a digit: a number, with what sticks to it ("1e-06)").
+NUMBER = re.compile(r"\S*\d\S*")
+
+
+def unbreakable_numbers(text):
+    """`text` as HTML, each run of non-space characters holding a digit kept on one line.
+
+    A narrow page (a projector's) may otherwise wrap inside a number, as "1e-" / "06".
+
+    Examples
+    --------
+    >>> unbreakable_numbers("tol 1e-06 & more")
+    'tol <span style="white-space:nowrap">1e-06</span> &amp; more'
+    """
+    return NUMBER.sub(lambda m: f'<span style="white-space:nowrap">{m[0]}</span>',
+                      html.escape(text, quote=False))
+
+
 class StatusLine(widgets.HTML):
-    """One or more lines saying what happened, coloured by kind ("ok", "warn", "error", "info")."""
+    """One or more lines saying what happened, each coloured by its kind ("ok", "warn", "error", "info")."""
 
     def __init__(self, style):
         super().__init__()
@@ -228,10 +247,19 @@ class StatusLine(widgets.HTML):
              "info": ("#333", "")}
 
     def say(self, text, kind="info"):
+        """Show `text`: a str, or a list of lines, each a str (of the kind `kind`) or a (str, kind) pair.
+
+        Each line shows its kind's icon in its colour; no number breaks across lines.
+        """
+        lines = [text] if isinstance(text, str) else text
+        lines = [(line, kind) if isinstance(line, str) else line for line in lines]
+        self.value = (f'<div style="font-size:{self.font}">'
+                      + "".join(self.line(t, k) for t, k in lines) + "</div>")
+
+    def line(self, text, kind):
+        """One line's HTML: `text` with the icon and the colour of `kind`."""
         color, icon = self.KINDS[kind]
-        lines = text if isinstance(text, (list, tuple)) else [text]
-        self.value = (f'<div style="font-size:{self.font};color:{color}">'
-                      + "<br>".join(f"{icon} {html.escape(t)}" for t in lines) + "</div>")
+        return f'<div style="color:{color}">{icon} {unbreakable_numbers(text)}</div>'
 
 
 class FigureView:
@@ -572,7 +600,7 @@ class Runs:
     runs : callable
         ``runs()`` -> [(method, alpha, inverse), ...] from the current controls.
     report : callable
-        ``report(results)`` -> the status line's text.
+        ``report(results)`` -> the status line's lines, (text, kind) pairs (:func:`run_line`).
     drawing
         Anything with ``set_results(results)`` and ``show(k)`` (an IKFigure, a FamilyPlot).
     cached_runs : bool
@@ -636,7 +664,7 @@ class Runs:
         n = max(r.nit for r in results)
         with w.quiet():
             w.player.set_range(n)
-        w.say(self.report(results), "ok" if all(r.success for r in results) else "warn")
+        w.say(self.report(results))
         self.show(n)
 
     def solve(self):
@@ -650,11 +678,16 @@ class Runs:
             self.w.view.refresh()
 
 
+def run_line(r, text):
+    """A status line about the run `r`: (text, "ok") if it converged, else (text, "warn")."""
+    return text, "ok" if r.success else "warn"
+
+
 def messages(results):
-    """The status line of IK runs: each run's message."""
+    """The status lines of IK runs: each run's message (after its method's name if there are several)."""
     if len(results) == 1:
-        return results[0].message
-    return [f"{ik.METHOD_NAMES[r.method]}: {r.message}" for r in results]
+        return [run_line(results[0], results[0].message)]
+    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: {r.message}") for r in results]
 
 
 # ---- forward kinematics -------------------------------------------------------------
@@ -734,9 +767,10 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
 
     The arrows are :math:`s\,J_{:,i}` (the end-effector's displacement for a change s of
     joint i) and the ellipse the image of :math:`\lVert\Delta q\rVert \le s`, with
-    semi-axes :math:`s\,\sigma_1, s\,\sigma_2`. The status line warns when J is close to
-    singular (:math:`\sigma_{min} < 10^{-3}\sigma_{max}`) — for the pose Jacobian of the
-    sheet's arm at α2 = ±90°.
+    semi-axes :math:`s\,\sigma_1, s\,\sigma_2`. The status line warns when J is singular
+    (rank-deficient: :math:`\sigma_{min}` is 0 to round-off, below :data:`planar_arm.pinv.RANK_TOL`
+    :math:`\sigma_{max}` — the pose Jacobian of the sheet's arm at α2 = ±90°) or close to it
+    (:math:`\sigma_{min} < 10^{-3}\sigma_{max}`, with the factor J⁻¹ would amplify errors by).
 
     Parameters
     ----------
@@ -763,7 +797,7 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
     """
     w = Explorer(arm, projector)
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
-    w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/∂q")
+    w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/\u2060∂q")   # joined: no break
     w.matrix, w.numbers = widgets.HTML(), widgets.HTML()
     fig, ax, disc = arm_figure(w, f"J's columns (× {scale:g}) and the ellipse")
     q = w.controls.q(arm)
@@ -790,16 +824,21 @@ def show_jacobian(w):
     head = [f"∂/∂{j.label}" for j in w.arm.joints]
     table = matrix_html(J, title, head, ["x", "y", "θ"][:len(J)])
     w.matrix.value = f"<div style='font-size:{f}'>{table}</div>"
+    m = J.shape[0]
+    singular = int(s.rank) < m            # σ_min below pinv.RANK_TOL · σ_max: 0 to round-off
+    ratio, product = (0, 0) if singular else (S[-1] / S[0], np.prod(S))
     sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
     w.numbers.value = (f"<div style='font-size:{f};line-height:1.6'>{sig}<br>"
-                       f"σ<sub>min</sub>/σ<sub>max</sub> = {S[-1] / S[0]:.3g}<br>"
-                       f"w = ∏σ = {np.prod(S):.3g}</div>")
-    m = J.shape[0]
-    if int(s.rank) < m or S[-1] < SINGULAR * S[0]:
-        u = ", ".join(number(v) for v in s.U[:, -1])
+                       f"σ<sub>min</sub>/σ<sub>max</sub> = {ratio:.3g}<br>"
+                       f"w = ∏σ = {product:.3g}</div>")
+    u = ", ".join(number(v) for v in s.U[:, -1])
+    if singular:
+        w.say(f"singular: σ{m} = 0 to round-off (rank {int(s.rank)} < {m}); the end-effector cannot "
+              f"move along ({u}): J⁻¹ does not exist, and J⁺ cuts that direction", "warn")
+    elif S[-1] < SINGULAR * S[0]:
         w.say(f"close to singular: σ{m} = {S[-1]:.2g} ≈ 0 (σ{m}/σ1 = {S[-1] / S[0]:.1g}); "
               f"the end-effector can hardly move along ({u}), and J⁻¹ / J⁺ would amplify "
-              f"errors by {S[0] / max(S[-1], 1e-300):.2g}", "warn")
+              f"errors by {S[0] / S[-1]:.2g}", "warn")
     else:
         w.say(f"full rank {m}: the end-effector can move in every direction "
               f"(σ{m}/σ1 = {S[-1] / S[0]:.2g})", "ok")
@@ -939,7 +978,7 @@ def race(pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newto
 
 # ---- the convergence lab ------------------------------------------------------------
 def family_report(w, results):
-    """Each run's message and where it landed on the family; a word if t is out of reach."""
+    """Each run's message and where it landed on the family; a warning if t is out of reach."""
     lines = []
     for r in results:
         text = f"{ik.METHOD_NAMES[r.method]}: {r.message}"
@@ -948,11 +987,11 @@ def family_report(w, results):
             b = int(convergence.branch_of(r.q, r.target))
             text += (f" — lands on the branch {convergence.BRANCHES[b]} at (α1, α2, l2) = "
                      f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})".replace("-", "−"))
-        lines.append(text)
+        lines.append(run_line(r, text))
     t = results[0].target
     if np.all(np.isnan(convergence.family_degrees(t).a2)):
-        lines.append(f"no solution to draw: t = ({number(t[0])}, {number(t[1])}) is out of reach "
-                     "for every l2 in [5, 10]")
+        lines.append((f"no solution to draw: t = ({number(t[0])}, {number(t[1])}) is out of reach "
+                      "for every l2 in [5, 10]", "warn"))
     return lines
 
 
@@ -1086,13 +1125,16 @@ def solve_basins(w):
                                       alpha=w.sliders["alpha"].value, max_iter=w.max_iter)
     w.seconds = time.perf_counter() - start
     shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
-    capped = m.fraction("iteration cap")
+    converged = float(np.mean(m.result.success))      # the starts labelled with a branch
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
-            f"starts solved at once in {w.seconds:.2f} s (cap {w.max_iter} iterations)", shares]
-    if capped > 0.5:
+            f"starts solved at once in {w.seconds:.2f}\u00a0s (cap {w.max_iter} iterations)",  # no-break space
+            shares]
+    if m.fraction("iteration cap") > 0.5:
         text.append(f"most starts ran all {w.max_iter} iterations without converging — that is "
                     "what the time is spent on; try another α")
-    w.say(text, "warn" if capped > 0.5 or m.fraction("diverged") > 0.5 else "ok")
+    elif converged < 0.5:
+        text.append("no start converges" if converged == 0 else "most starts do not converge")
+    w.say(text, "warn" if converged < 0.5 else "ok")
 
 
 def update_basins(w):

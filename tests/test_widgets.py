@@ -1,5 +1,6 @@
 """The widget factories, headless: build each, move sliders by setting .value, read what is drawn."""
 import base64
+import html
 import io
 import re
 
@@ -25,6 +26,17 @@ def pixels(fig):
 
 def png_size(data):
     return Image.open(io.BytesIO(data)).size
+
+
+def status_text(w):
+    """The status line's text as the reader sees it: one line of text per line, tags dropped."""
+    return html.unescape(re.sub(r"<[^>]+>", "", w.status.value.replace("</div>", "\n")))
+
+
+def status_lines(w):
+    """Each line of the status as (its colour, its text as seen)."""
+    lines = re.findall(r'<div style="color:([^"]+)">(.*?)</div>', w.status.value)
+    return [(color, html.unescape(re.sub(r"<[^>]+>", "", text))) for color, text in lines]
 
 
 @pytest.fixture
@@ -100,18 +112,39 @@ def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     radii = np.linalg.norm(ring, axis=1)
     S = np.linalg.svd(J, compute_uv=False)
     assert_allclose([radii.max(), radii.min()], v.scale * S, rtol=2e-3)
-    assert "full rank 2" in w.status.value
+    assert "full rank 2" in status_text(w)
     assert widgets.number(S[0]) in w.numbers.value
 
 
 def test_jacobian_explorer_warns_near_the_pose_singularity():
     w = widgets.jacobian_explorer(pose=True)
-    assert w.J.shape == (3, 3) and "full rank 3" in w.status.value
+    assert w.J.shape == (3, 3) and "full rank 3" in status_text(w)
+    w.sliders["a2"].value = 89                       # full rank, σ3/σ1 ≈ 1.5e-4
+    assert "close to singular: σ3 = 0.0021 ≈ 0" in status_text(w)
+    assert "would amplify errors by 6.6e+03" in status_text(w)
     w.sliders["a2"].value = 90
-    assert "close to singular" in w.status.value
+    assert "singular: σ3 = 0 to round-off" in status_text(w)
     assert w.svd.S[-1] < 1e-9 * w.svd.S[0]
     w.pose.value = False
-    assert w.J.shape == (2, 3) and "full rank 2" in w.status.value
+    assert w.J.shape == (2, 3) and "full rank 2" in status_text(w)
+
+
+def test_jacobian_explorer_calls_a_rank_deficient_J_singular_without_round_off_figures():
+    w = widgets.jacobian_explorer(q0_deg=(30, 90, 7), pose=True)      # det J = l1 cos α2 = 0
+    assert int(w.svd.rank) == 2 and w.svd.S[-1] < 1e-15 * w.svd.S[0]
+    text = status_text(w)
+    assert text.startswith("⚠ singular: σ3 = 0 to round-off (rank 2 < 3)")
+    assert "J⁻¹ does not exist" in text and "J⁺ cuts that direction" in text
+    u = ", ".join(widgets.number(v) for v in w.svd.U[:, -1])
+    assert f"the end-effector cannot move along ({u})" in text        # the lost direction
+    assert not re.search(r"e[+−-]\d", text) and "close to" not in text
+    assert not re.search(r"e[+−-]\d", w.numbers.value)                 # σ3/σ1 and ∏σ: 0 as well
+
+
+def test_jacobian_explorer_pose_label_keeps_d_theta_by_dq_together():
+    w = widgets.jacobian_explorer()
+    assert w.pose.description == "pose (x, y, θ): J with the row ∂θ/\u2060∂q"
+    assert w.pose.description.replace("\u2060", "") == "pose (x, y, θ): J with the row ∂θ/∂q"
 
 
 # ---- inverse kinematics -------------------------------------------------------------
@@ -120,7 +153,7 @@ def test_ik_explorer_defaults_are_the_sheets_newton_run(ik_w):
     assert (r.method, r.alpha, r.nit, r.status) == ("newton", 0.1, 153, "converged")
     assert_allclose(r.qs[0], Q0)
     assert_allclose(r.target, sheet.TARGET)
-    assert "converged in 153 iterations" in ik_w.status.value
+    assert "converged in 153 iterations" in status_text(ik_w)
     assert ik_w.play.max == ik_w.sliders["k"].max == 153
     assert ik_w.sliders["k"].value == 153
     assert len(ik_w.iterates.path.get_xdata()) == r.nit + 1
@@ -164,7 +197,7 @@ def test_ik_explorer_resolves_on_every_heavy_control(ik_w):
     assert_allclose(ik_w.result.qs[0], ARM.from_degrees([90, 0, 6]))
     ik_w.sliders["max_iter"].value = 3
     assert ik_w.result.nit == 3 and ik_w.result.status == "max_iter"
-    assert "iteration cap reached" in ik_w.status.value and ik_w.play.max == 3
+    assert "iteration cap reached" in status_text(ik_w) and ik_w.play.max == 3
 
 
 def test_ik_explorer_method_change_takes_the_sheets_step_size(ik_w):
@@ -180,7 +213,7 @@ def test_ik_explorer_method_change_takes_the_sheets_step_size(ik_w):
 def test_ik_explorer_out_of_reach_says_so(ik_w):
     ik_w.sliders["x"].value = 21.0
     assert ik_w.result.status == "out_of_reach"
-    assert "out of reach" in ik_w.status.value
+    assert "out of reach" in status_text(ik_w)
     assert ik_w.play.max == ik_w.result.nit
     assert len(ik_w.iterates.path.get_xdata()) == ik_w.result.nit + 1
 
@@ -189,7 +222,7 @@ def test_ik_explorer_keeps_the_last_good_drawing_when_a_combination_is_invalid(i
     before, end = ik_w.result, ik_w.arm_artist.end_point.copy()
     ik_w.inverse.value = "inv"  # J is 2×3: no plain inverse
     assert ik_w.result is before
-    assert "needs a square Jacobian" in ik_w.status.value and "last valid state" in ik_w.status.value
+    assert "needs a square Jacobian" in status_text(ik_w) and "last valid state" in status_text(ik_w)
     assert_allclose(ik_w.arm_artist.end_point, end)
     ik_w.inverse.value = "svd"
     assert ik_w.result is not before and ik_w.result.inverse == "svd" and ik_w.result.success
@@ -201,7 +234,7 @@ def test_no_event_handler_raises_into_the_notebook(ik_w, monkeypatch):
     monkeypatch.setattr(ik, "solve", broken)
     before = ik_w.result
     ik_w.sliders["x"].value = 1.0
-    assert "solver exploded" in ik_w.status.value and ik_w.result is before
+    assert "solver exploded" in status_text(ik_w) and ik_w.result is before
 
 
 def test_ik_explorer_pose_and_the_singular_start():
@@ -210,7 +243,7 @@ def test_ik_explorer_pose_and_the_singular_start():
     w.sliders["theta"].value = 20
     assert_allclose(w.result.target[2], np.radians(20))
     w.sliders["a2"].value = 90  # det J = l1 cos α2 = 0
-    assert w.result.status == "singular" and "singular Jacobian" in w.status.value
+    assert w.result.status == "singular" and "singular Jacobian" in status_text(w)
     assert w.play.max == 1 and w.result.nit == 0  # a slider needs max > min; k stays 0
     assert "theta" not in widgets.ik_explorer().sliders
 
@@ -231,7 +264,7 @@ def test_race_steps_both_runs_with_one_play():
     newton, gradient = w.results
     assert (newton.method, newton.nit, gradient.method, gradient.nit) == ("newton", 153, "gradient", 42)
     assert w.play.max == 153
-    assert "Newton: converged in 153" in w.status.value and "gradient descent: converged in 42" in w.status.value
+    assert "Newton: converged in 153" in status_text(w) and "gradient descent: converged in 42" in status_text(w)
     w.sliders["k"].value = 30
     assert_allclose(w.arm_artists[0].end_point, ARM.position(newton.qs[30]), atol=1e-9)
     assert_allclose(w.arm_artists[1].end_point, ARM.position(gradient.qs[30]), atol=1e-9)
@@ -240,6 +273,39 @@ def test_race_steps_both_runs_with_one_play():
     assert w.ik_figure.labels[1].get_text() == "k = 42 (done)"
     w.sliders["alpha_newton"].value = 1.0
     assert w.results[0].nit <= 12 and w.play.max == 42
+
+
+def test_race_colours_each_run_by_its_own_outcome():
+    w = widgets.race(target=(-10.5, 10))          # Newton converges, gradient descent meets the cap
+    newton, gradient = w.results
+    assert (newton.status, gradient.status) == ("converged", "max_iter")
+    ok, warn = widgets.StatusLine.KINDS["ok"][0], widgets.StatusLine.KINDS["warn"][0]
+    assert status_lines(w) == [(ok, f"✓ Newton: {newton.message}"), (warn, f"⚠ gradient descent: {gradient.message}")]
+    w.sliders["x"].value = 5.0                      # the sheet's target: both converge, both lines are ok
+    assert [color for color, _ in status_lines(w)] == [ok, ok]
+
+
+def test_family_explorer_colours_each_run_and_warns_that_nothing_can_be_drawn():
+    w = widgets.family_explorer(target=(-10.5, 10))
+    ok, warn = widgets.StatusLine.KINDS["ok"][0], widgets.StatusLine.KINDS["warn"][0]
+    (c1, newton), (c2, gradient) = status_lines(w)
+    assert (c1, c2) == (ok, warn)
+    assert newton.startswith("✓ Newton: converged in 156") and "lands on the branch α2 ≥ 0" in newton
+    assert gradient.startswith("⚠ gradient descent: iteration cap reached")
+    w.sliders["x"].value, w.sliders["y"].value = 22.0, 0.0
+    assert status_lines(w)[-1] == (warn, "⚠ no solution to draw: t = (22, 0) is out of reach for every l2 in [5, 10]")
+
+
+def test_status_line_numbers_do_not_break_across_lines():
+    w = widgets.race(target=(-10.5, 10))
+    assert w.results[1].message.endswith("is still above tol 1e-06")
+    assert 'tol <span style="white-space:nowrap">1e-06</span></div>' in w.status.value
+    for number in re.findall(r"\S*\d\S*", status_text(w)):   # every number sits in a span of its own
+        assert f'<span style="white-space:nowrap">{number}</span>' in w.status.value
+    line = widgets.StatusLine(plotting.PLAIN)
+    line.say("5 < 6 & ‖e‖ = 2.4e-07 <b>", "error")                  # escaped, then the numbers held
+    assert line.value.count("<span") == 3 and '<span style="white-space:nowrap">2.4e-07</span>' in line.value
+    assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == "✗ 5 < 6 & ‖e‖ = 2.4e-07 <b>"
 
 
 # ---- persistence, drawing, display --------------------------------------------------
@@ -385,9 +451,9 @@ def test_family_explorer_draws_both_runs_on_the_closed_form_family(family_w):
         for line, expected in zip(drawn, history_in_degrees(r)):
             assert_allclose(line, expected)                   # no seam crossing: the history itself
     assert_family_of(w, sheet.TARGET)
-    assert "Newton: converged in 153" in w.status.value
-    assert "gradient descent: converged in 42" in w.status.value
-    assert "(102.9°, −100.9°, 7.244)" in w.status.value      # where gradient descent lands
+    assert "Newton: converged in 153" in status_text(w)
+    assert "gradient descent: converged in 42" in status_text(w)
+    assert "(102.9°, −100.9°, 7.244)" in status_text(w)      # where gradient descent lands
     assert w.play.max == w.sliders["k"].max == 153
     assert [t.get_text() for t in w.family_plot.legend.texts[2:4]] == ["Newton, α = 0.1",
                                                                      "gradient descent, α = 0.01"]
@@ -439,7 +505,7 @@ def test_family_explorer_with_full_newton_steps_lands_at_the_lower_limit():
     assert_allclose(ARM.to_degrees(newton.q), [90.021, -90.021, 5.004], atol=1e-3)
     assert_allclose(ARM.to_degrees(gradient.q), [102.944, -100.934, 7.244], atol=1e-3)
     assert list(convergence.branch_of(np.stack([newton.q, gradient.q]), sheet.TARGET)) == [1, 1]
-    assert w.status.value.count("lands on the branch α2 &lt; 0") == 2
+    assert status_text(w).count("lands on the branch α2 < 0") == 2
 
 
 @pytest.mark.parametrize("events, says", [
@@ -452,7 +518,7 @@ def test_family_explorer_reports_bad_input_without_raising(family_w, events, say
     w = family_w
     for key, value in events:
         w.sliders[key].value = value
-    assert says in w.status.value and "Traceback" not in w.status.value
+    assert says in status_text(w) and "Traceback" not in status_text(w)
     for drawn, r in zip(drawn_paths(w), w.results):     # whatever happened, the paths are the runs'
         assert len(drawn[0][~np.isnan(drawn[0][:, 1])]) >= r.nit + 1
     w.sliders["k"].value = 0
@@ -464,7 +530,7 @@ def test_family_explorer_keeps_the_last_drawing_when_an_event_fails(family_w, mo
     paths = [p.copy() for pair in drawn_paths(w) for p in pair]
     monkeypatch.setattr(ik, "solve", lambda *a, **k: (_ for _ in ()).throw(RuntimeError("solver exploded")))
     w.sliders["x"].value = 1.0
-    assert "solver exploded" in w.status.value and "last valid state" in w.status.value
+    assert "solver exploded" in status_text(w) and "last valid state" in status_text(w)
     assert w.results is before
     for old, new in zip(paths, [p for pair in drawn_paths(w) for p in pair]):
         assert_allclose(new, old)
@@ -489,8 +555,8 @@ def test_basin_explorer_shows_the_batched_map_and_the_time(basin_w):
     assert_array_equal(w.basin_plot.images[0].get_array(), m.label)
     single = ik.solve(ARM, sheet.TARGET, ARM.from_degrees([m.a1[5], m.a2[7], 8.0]), "newton", 1.0, max_iter=100)
     assert m.result.status[7, 5] == single.status and m.nit[7, 5] == single.nit
-    assert re.search(r"24 × 24 starts solved at once in \d+\.\d\d s \(cap 100 iterations\)", w.status.value)
-    assert "% branch α2 ≥ 0" in w.status.value
+    assert re.search(r"24 × 24 starts solved at once in \d+\.\d\d\xa0s \(cap 100 iterations\)", status_text(w))
+    assert "% branch α2 ≥ 0" in status_text(w)
     assert w.sliders["alpha"].continuous_update is False and w.sliders["l2"].continuous_update is False
     assert isinstance(w.sliders["alpha"], widgets.widgets.FloatLogSlider)
 
@@ -543,8 +609,16 @@ def test_basin_explorer_says_when_most_starts_fail(basin_w, method, alpha):
     w.sliders["alpha"].value = alpha
     assert w.map.alpha == pytest.approx(alpha)
     assert w.map.fraction("iteration cap") + w.map.fraction("diverged") > 0.5
-    assert "most starts ran all 100 iterations" in w.status.value or "diverged" in w.status.value
-    assert "⚠" in w.status.value
+    assert "most starts ran all 100 iterations" in status_text(w) or "diverged" in status_text(w)
+    assert "⚠" in status_text(w)
+
+
+def test_basin_explorer_warns_when_no_start_can_converge():
+    w = widgets.basin_explorer(target=(21, 0), n=10)          # beyond the reach 20 from everywhere
+    assert w.map.counts == {"out of reach": 100}
+    warn = widgets.StatusLine.KINDS["warn"][0]
+    assert [color for color, _ in status_lines(w)] == [warn] * 3
+    assert "⚠ 100% out of reach\n⚠ no start converges" in status_text(w) and "✓" not in status_text(w)
 
 
 def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypatch):
@@ -552,7 +626,7 @@ def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypa
     before, shown = w.map, w.basin_plot.images[0].get_array().copy()
     monkeypatch.setattr(convergence, "basin_map", lambda *a, **k: (_ for _ in ()).throw(MemoryError("too big")))
     w.sliders["alpha"].value = 0.7
-    assert "too big" in w.status.value and w.map is before
+    assert "too big" in status_text(w) and w.map is before
     assert_array_equal(w.basin_plot.images[0].get_array(), shown)
 
 
