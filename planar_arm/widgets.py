@@ -797,7 +797,8 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
     """
     w = Explorer(arm, projector)
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
-    w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/\u2060∂q")   # joined: no break
+    # a word joiner (U+2060) after the slash: the label never breaks inside ∂θ/∂q
+    w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/\u2060∂q")
     w.matrix, w.numbers = widgets.HTML(), widgets.HTML()
     fig, ax, disc = arm_figure(w, f"J's columns (× {scale:g}) and the ellipse")
     q = w.controls.q(arm)
@@ -1126,9 +1127,9 @@ def solve_basins(w):
     w.seconds = time.perf_counter() - start
     shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
     converged = float(np.mean(m.result.success))      # the starts labelled with a branch
+    took = f"{w.seconds:.2f}\u00a0s"                  # a no-break space: the time keeps its unit
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
-            f"starts solved at once in {w.seconds:.2f}\u00a0s (cap {w.max_iter} iterations)",  # no-break space
-            shares]
+            f"starts solved at once in {took} (cap {w.max_iter} iterations)", shares]
     if m.fraction("iteration cap") > 0.5:
         text.append(f"most starts ran all {w.max_iter} iterations without converging — that is "
                     "what the time is spent on; try another α")
