@@ -181,7 +181,6 @@ class ArmArtist:
             text.set_horizontalalignment("left" if away[0] > 0.3 else "right" if away[0] < -0.3 else "center")
             text.set_verticalalignment("bottom" if away[1] > 0.3 else "top" if away[1] < -0.3 else "center")
 
-
     @staticmethod
     def _away_from_arm(origin, here, y):
         """A unit vector pointing away from the arm parts that meet at the frames `here` (their
