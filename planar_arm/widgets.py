@@ -111,6 +111,17 @@ def number(v):
     return "0" if text in ("-0", "") else text.replace("-", "−")
 
 
+def fixed(v):
+    """A table entry with exactly 3 decimals (no −0), so that a column's decimal points line up.
+
+    Examples
+    --------
+    >>> fixed(-0.0001), fixed(90.2), fixed(-90.19912)
+    ('0.000', '90.200', '−90.199')
+    """
+    return f"{round(float(v), 3) + 0.0:.3f}".replace("-", "−")
+
+
 def matrix_html(M, title="", head=None, rows=None):
     """An HTML table for the matrix M in brackets under a title; optional column and row headings."""
     M = np.atleast_2d(M)
@@ -526,7 +537,7 @@ class RunTable(widgets.HTML):
             name = ik.METHOD_NAMES[r.method] if len(results) > 1 else ""
             head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
             for cells, a, b in zip(rows, row.q, [None] * len(row.q) if row.dq is None else row.dq):
-                cells += [number(a), "—" if b is None else number(b)]
+                cells += [fixed(a), "—" if b is None else fixed(b)]
             x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
             foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
                         f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")

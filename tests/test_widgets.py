@@ -200,11 +200,13 @@ def test_ik_explorer_iteration_slider_shows_q_k(ik_w, k):
     assert len(ik_w.iterates.ghost_lines.get_segments()) == min(k, ik_w.iterates.ghosts)
     assert_allclose(ik_w.error_curve.markers[0].get_xydata()[0], [k, r.errors[k]])
     a1, a2, l2 = ARM.to_degrees(r.qs[k])
-    assert widgets.number(a1) in ik_w.table.value and widgets.number(l2) in ik_w.table.value
+    assert widgets.fixed(a1) in ik_w.table.value and widgets.fixed(l2) in ik_w.table.value
     if k < r.nit:
-        assert widgets.number(ARM.to_degrees(r.dqs[k])[0]) in ik_w.table.value
+        assert widgets.fixed(ARM.to_degrees(r.dqs[k])[0]) in ik_w.table.value
     else:
         assert "—" in ik_w.table.value  # no step after the last iterate
+    cells = re.findall(r"<td[^>]*>([^<]*)</td>", ik_w.table.value)
+    assert len(cells) == 2 * ARM.n and all(re.fullmatch(r"−?\d+\.\d{3}|—", c) for c in cells), cells
     assert f"k = {k}" == ik_w.ik_figure.labels[0].get_text()
 
 
@@ -212,7 +214,7 @@ def test_ik_explorer_first_step_matches_the_sheet(ik_w):
     ik_w.sliders["k"].value = 0
     dq = ARM.to_degrees(ik.newton_step(ARM.jacobian(Q0), np.subtract(sheet.TARGET, (0, 18))))
     assert_allclose(dq[:2], [-13.290, -5.907], atol=1e-3)
-    assert widgets.number(dq[0]) in ik_w.table.value
+    assert widgets.fixed(dq[0]) in ik_w.table.value
 
 
 def test_ik_explorer_resolves_on_every_heavy_control(ik_w):
