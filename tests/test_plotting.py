@@ -274,3 +274,11 @@ def test_the_error_axis_reaches_below_the_last_error_of_a_fast_run():
     slow = ik.newton(ARM, T, Q0, alpha=0.1)
     assert f.set_results([slow]).axes[-1].get_ylim() == (1e-7, 100.0)
     assert slow.errors.min() > 3e-7
+
+
+def test_the_tolerance_line_is_labelled_and_follows_tol():
+    f = plotting.IKFigure(ARM, ("",)).set_results([ik.newton(ARM, T, Q0, tol=1e-4)])
+    label = f.error_curve.tol_label
+    assert label.get_text() == "tol"
+    assert label.get_position()[1] == 1e-4 == f.error_curve.tol_line.get_ydata()[0]
+    assert label in f.static                                   # drawn once, with the cached axes

@@ -309,6 +309,8 @@ class ErrorCurve:
     ----------
     lines, markers : list of Line2D
     cursor, tol_line : Line2D
+    tol_label : Text
+        "tol" above the tolerance's line.
     """
 
     def __init__(self, ax, labels=(None,), colors=CURVES, projector=None):
@@ -318,6 +320,8 @@ class ErrorCurve:
         ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
         ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
         self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
+        self.tol_label = ax.text(0.01, 1e-6, "tol", transform=ax.get_yaxis_transform(), ha="left",
+                                 va="bottom", fontsize=0.85 * s.font, color="#666666")
         self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
         self.lines, self.markers = [], []
         for label, color in zip(labels, colors):
@@ -338,6 +342,7 @@ class ErrorCurve:
         self._errors[i] = e
         self.lines[i].set_data(np.arange(len(e)), e)
         self.tol_line.set_ydata([result.tol, result.tol])
+        self.tol_label.set_y(result.tol)
         every = np.concatenate([x for x in self._errors if x is not None] + [[result.tol]])
         every = every[np.isfinite(every)]
         n = max(1, max(len(x) - 1 for x in self._errors if x is not None))
@@ -486,6 +491,7 @@ class IKFigure:
             self.iterates.append(IterateArtist(ax, arm, color=color, projector=projector))
             self.arm_artists.append(ArmArtist(ax, arm, projector=projector))
         self.error_curve = ErrorCurve(self.axes[-1], titles if n > 1 else (None,), projector=projector)
+        self.static.append(self.error_curve.tol_label)
         if self.axes[-1].get_legend():
             self.static.append(self.axes[-1].get_legend())
         self.results = [None] * n
