@@ -506,11 +506,13 @@ class Explorer(widgets.VBox):
     def _repr_mimebundle_(self, **kwargs):
         """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site) an explorer of IK
         runs shows its iterates as an animation that plays offline without a kernel
-        (``to_jshtml``, at most 30 frames)."""
+        (``to_jshtml``, at most 24 frames)."""
         if os.environ.get("PLANAR_ARM_STATIC") != "1" or self.results is None:
             return super()._repr_mimebundle_(**kwargs)
-        anim = plotting.animation(self.results, self.arm, max_frames=30)
-        anim.ik_figure.figure.set_dpi(72)          # ≈ 60 kB a frame: a page stays light
+        anim = plotting.animation(self.results, self.arm, max_frames=24)
+        # ≈ 75 kB a frame at 96 dpi: text a third larger than at 72 dpi, the page (≈ 1.9 MB
+        # for the race) about as light as 30 frames at 72 dpi
+        anim.ik_figure.figure.set_dpi(96)
         return {"text/html": anim.to_jshtml(default_mode="loop"),
                 "text/plain": "; ".join(r.message for r in self.results)}
 

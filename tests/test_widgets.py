@@ -432,8 +432,10 @@ def test_static_mode_shows_an_offline_animation(monkeypatch):
     bundle = race._repr_mimebundle_()
     assert set(bundle) == {"text/html", "text/plain"}
     frames = dict(re.findall(r'frames\[(\d+)\] = "data:image/png;base64,([^"]+)"', bundle["text/html"]))
-    assert 10 < len(frames) <= 30
-    assert len(bundle["text/html"]) < 3_000_000
+    assert 10 < len(frames) <= 24
+    assert len(bundle["text/html"]) < 2_500_000
+    width = Image.open(io.BytesIO(base64.b64decode(frames["0"].replace("\\n", "")))).width
+    assert width >= 0.99 * 96 * race.figure.get_figwidth()     # readable text: 96 dpi (72 before)
     # every frame is drawn whole: the y tick labels at the left edge are there
     for key in ("0", str(len(frames) - 1)):
         png = Image.open(io.BytesIO(base64.b64decode(frames[key].replace("\\n", "")))).convert("L")
