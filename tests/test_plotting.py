@@ -248,6 +248,7 @@ def test_error_curves_keep_out_of_the_legend_of_several_runs(projector):
     ax, renderer = f.axes[-1], f.figure.canvas.get_renderer()
     box = ax.get_legend().get_window_extent(renderer)
     assert ax.get_window_extent(renderer).contains(box.x1 - 1, box.y1 - 1)
+    assert f.error_curve.cursor.get_window_extent(renderer).y1 < box.y0   # the k cursor stops under it
     for line in f.error_curve.lines:
         xy = ax.transData.transform(line.get_xydata())
         along = np.linspace(0, 1, 50)[:, None, None]       # points along every segment
@@ -259,21 +260,22 @@ def test_error_curves_keep_out_of_the_legend_of_several_runs(projector):
 def test_one_error_curve_has_no_legend_and_fills_the_height():
     f = plotting.IKFigure(ARM, ("",)).set_results([ik.newton(ARM, T, Q0, alpha=0.1)])
     assert f.axes[-1].get_legend() is None
-    assert f.axes[-1].get_ylim() == (1e-7, 100.0)          # ‖e0‖ = 9.4: the next decade above 2‖e0‖
+    assert f.axes[-1].get_ylim() == (1e-8, 100.0)   # the decade below tol/20; the decade above 2‖e0‖ = 19
+    assert 1e-6 in f.axes[-1].get_yticks()                  # tol's decade is labelled
 
 
 def test_the_error_axis_reaches_below_the_last_error_of_a_fast_run():
-    # Newton with α = 1 ends far below tol: 1.6e-7 from the sheet's start, ~1e-8 for the pose
-    # (5, 10, 5°). The axis must show the last iterate's dot, not stop just below tol: it reaches
-    # the round-off floor. A run that ends near tol keeps the decade just below it.
+    # Newton with α = 1 ends far below tol: 1.6e-7 from the sheet's start, 1.1e-8 for the pose
+    # (5, 10, 5°). The axis must show the last iterate's dot, not stop just below tol: the first
+    # stays above 1e-8, the decade below tol/20; the second needs the round-off floor 1e-16.
     runs = [ik.newton(ARM, T, Q0), ik.newton(ARM, [5.0, 10.0, np.radians(5.0)], Q0)]
     f = plotting.IKFigure(ARM, ("",))
-    for r in runs:
+    for r, expected in zip(runs, (1e-8, 1e-16)):
         bottom, top = f.set_results([r]).axes[-1].get_ylim()
-        assert bottom == 1e-16 and bottom <= r.errors.min() / 3 and top >= 2 * r.errors.max()
+        assert bottom == expected and bottom <= r.errors.min() / 3 and top >= 2 * r.errors.max()
+        assert 1e-6 in f.axes[-1].get_yticks()               # tol's decade is labelled
     slow = ik.newton(ARM, T, Q0, alpha=0.1)
-    assert f.set_results([slow]).axes[-1].get_ylim() == (1e-7, 100.0)
-    assert slow.errors.min() > 3e-7
+    assert f.set_results([slow]).axes[-1].get_ylim() == (1e-8, 100.0)
 
 
 def test_the_tolerance_line_is_labelled_and_follows_tol():

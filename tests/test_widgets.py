@@ -92,22 +92,25 @@ def test_fk_explorer_frames_toggle_and_label_coinciding_frames_once():
 
 
 @pytest.mark.parametrize("projector", [False, True])
-@pytest.mark.parametrize("q_deg", [(90, 0, 8), (30, 45, 7), (0, 180, 10)])
-def test_fk_explorer_frame_labels_keep_off_the_links(q_deg, projector):
+@pytest.mark.parametrize("q_deg", [(90, 0, 8), (30, 45, 7), (0, 180, 10), (90, 0, 5), (0, -180, 5), (0, 0, 10)])
+def test_fk_explorer_frame_labels_keep_off_the_arm(q_deg, projector):
     w = widgets.fk_explorer(q0_deg=q_deg, projector=projector)
     w.figure.canvas.draw()
     renderer, ax = w.figure.canvas.get_renderer(), w.arm_artist.ax
-    along = np.linspace(0, 1, 100)[:, None, None]            # points along the link, sleeve and rod
+    along = np.linspace(0, 1, 100)[:, None, None]   # points along the link, sleeve, rod, l2's travel, gripper
     points = []
-    for line in (w.arm_artist.links, w.arm_artist.sleeves, w.arm_artist.rods):
+    a = w.arm_artist
+    for line in (a.links, a.sleeves, a.rods, a.travel, a.gripper):
         xy = ax.transData.transform(line.get_xydata())
         points.append((xy[:-1] + along * (xy[1:] - xy[:-1])).reshape(-1, 2))
     x, y = np.concatenate(points).T
+    inside = ax.get_window_extent(renderer)
     for text in w.arm_artist.frame_labels:
         if text.get_text():
             box = text.get_window_extent(renderer)
             on = (x > box.x0) & (x < box.x1) & (y > box.y0) & (y < box.y1)
             assert not on.any(), f"{text.get_text()!r} lies on the arm at q = {q_deg}"
+            assert inside.x0 <= box.x0 and box.x1 <= inside.x1, f"{text.get_text()!r} leaves the axes"
 
 
 def test_fk_explorer_rejects_a_start_outside_the_limits():

@@ -14,6 +14,7 @@ rebuilds a figure.
 """
 
 import numpy as np
+from matplotlib import ticker
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba_array
 from matplotlib.lines import Line2D
@@ -185,11 +186,13 @@ class ArmArtist:
     def _away_from_arm(origin, here, y):
         """A unit vector pointing away from the arm parts that meet at the frames `here` (their
         shared origin): the link or base before, the link after. Where they run straight
-        through, −y of the last frame there."""
+        through, or at the tip, −y of the last frame there."""
         p = origin[here[0]]
         before = origin[: here[0]][np.any(origin[: here[0]] != p, axis=1)]
         after = origin[here[-1] + 1:][np.any(origin[here[-1] + 1:] != p, axis=1)]
         towards = [before[-1] if len(before) else p - (0.0, 1.0)] + list(after[:1])   # the base is below
+        if len(towards) == 1:                  # the tip: beside the rod, not on its travel beyond
+            return -y
         d = -sum((t - p) / np.hypot(*(t - p)) for t in towards)
         return d / np.hypot(*d) if np.hypot(*d) > 0.3 else -y
 
@@ -319,19 +322,19 @@ class ErrorCurve:
         ax.set_yscale("log")
         ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
         ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
+        #: The share of the height (in decades) the curves may fill: with several runs the legend
+        #: takes the top quarter.
+        self.room = 1.0 if len(labels) == 1 else 0.75
         self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
-        self.tol_label = ax.text(0.01, 1e-6, "tol", transform=ax.get_yaxis_transform(), ha="left",
-                                 va="bottom", fontsize=0.85 * s.font, color="#666666")
-        self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
+        self.tol_label = ax.text(0.045, 1e-6, "tol", transform=ax.get_yaxis_transform(), ha="left",
+                                 va="bottom", fontsize=0.85 * s.font, color="#666666")   # right of k = 0
+        self.cursor = ax.axvline(0, ymax=self.room, color="#888888", lw=0.3 * s.line)   # under the legend
         self.lines, self.markers = [], []
         for label, color in zip(labels, colors):
             self.lines.append(ax.plot([], [], color=color, lw=0.6 * s.line, label=label)[0])
             self.markers.append(ax.plot([], [], "o", color=color, ms=0.9 * s.marker)[0])
-        #: The share of the height (in decades) the curves may fill: the legend takes the top quarter.
-        self.room = 1.0
         if len(self.lines) > 1:
             ax.legend(loc="upper right", fontsize=0.85 * s.font, frameon=False)
-            self.room = 0.75
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
@@ -347,25 +350,38 @@ class ErrorCurve:
         every = every[np.isfinite(every)]
         n = max(1, max(len(x) - 1 for x in self._errors if x is not None))
         # Round limits that change rarely, so the cached axes stay valid: 1, 2, 5 × 10^k
-        # iterations and whole decades, kept while the data fit them and fill more than a
-        # quarter / 1% of them. The bottom is the decade just below tol, or the round-off
-        # floor 1e-16 where an error lies lower (a quadratic tail drops fast): two levels,
-        # not one per run. Only the lower `room` of the decades counts: the rest is the legend's.
+        # iterations, kept while the data fill more than a quarter of them; whole decades.
         xmax, top = self._limits
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
-        low = np.floor(np.log10(result.tol / 5))                # decades
-        if every[every > 0].min() < 3 * 10.0 ** low:
-            low = -16.0
-        ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
-        if not ceiling / 100 <= every.max() <= ceiling:
-            high = np.log10(every.max() * 2)
-            top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
+        low, top = self._decades(every, result.tol, top)
         self._limits = xmax, top
         self.ax.set_xlim(-0.03 * xmax, 1.04 * xmax)      # room for the dot at n = xmax
         self.ax.set_ylim(10.0 ** low, top)
         return self
+
+    def _decades(self, errors, tol, top):
+        """The log axis for `errors` (finite, tol among them): its bottom decade and its top,
+        and ticks every few decades through tol's own.
+
+        The bottom is the decade below tol/20, or the round-off floor 1e-16 where an error lies
+        lower (a quadratic tail drops fast): two levels, not one per run. The top stays while
+        the errors fit under it and reach within two decades of it; only the lower `room` of
+        the decades counts, the rest is the legend's.
+        """
+        low = np.floor(np.log10(tol / 20))
+        if errors[errors > 0].min() < 2 * 10.0 ** low:
+            low = -16.0
+        ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
+        if not ceiling / 100 <= errors.max() <= ceiling:
+            high = np.log10(errors.max() * 2)
+            top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
+        stride, tol_decade = np.ceil((np.log10(top) - low) / 6), np.floor(np.log10(tol))
+        first = tol_decade - stride * np.floor((tol_decade - low) / stride)
+        ticks = 10.0 ** np.arange(first, np.log10(top) + 0.5, stride)
+        self.ax.yaxis.set_major_locator(ticker.FixedLocator(ticks))
+        return low, top
 
     def update(self, k):
         """Mark iteration k on every curve (each clipped to its run's length); returns self."""
