@@ -355,15 +355,15 @@ class ErrorCurve:
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
-        low, top = self._decades(every, result.tol, top)
+        low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top
         self.ax.set_xlim(-0.03 * xmax, 1.04 * xmax)      # room for the dot at n = xmax
         self.ax.set_ylim(10.0 ** low, top)
         return self
 
-    def _decades(self, errors, tol, top):
-        """The log axis for `errors` (finite, tol among them): its bottom decade and its top,
-        and ticks every few decades through tol's own.
+    def _log_axis(self, errors, tol, top):
+        """The y axis for `errors` (finite, tol among them): sets its ticks, every few decades
+        through tol's own, and returns its bottom decade and its top.
 
         The bottom is the decade below tol/20, or the round-off floor 1e-16 where an error lies
         lower (a quadratic tail drops fast): two levels, not one per run. The top stays while
