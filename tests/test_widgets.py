@@ -147,6 +147,14 @@ def test_jacobian_explorer_legend_covers_nothing_in_the_axes(projector):
     assert legend.y1 < axes.y0 and w.figure.bbox.contains(legend.x0, legend.y0)
 
 
+def test_jacobian_explorer_arrows_are_coloured_apart_from_the_arm():
+    w = widgets.jacobian_explorer()
+    arrows = {tuple(c) for c in w.velocity.arrows.get_facecolor()}
+    a = w.arm_artist
+    arm = {tuple(matplotlib.colors.to_rgba(line.get_color())) for line in (a.links, a.rods, a.sleeves, a.gripper)}
+    assert len(arrows) == ARM.n and not arrows & arm       # the α2 arrow was the rod's orange
+
+
 def test_jacobian_explorer_warns_near_the_pose_singularity():
     w = widgets.jacobian_explorer(pose=True)
     assert w.J.shape == (3, 3) and "full rank 3" in status_text(w)

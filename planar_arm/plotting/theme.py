@@ -100,7 +100,7 @@ FRAME_X, FRAME_Y = VERMILLION, GREEN
 GRID, LIGHT = "#dddddd", "#E6E6E6"
 #: One colour per run of an IK figure, and per arrow (joint) of the Jacobian.
 CURVES = (BLUE, VERMILLION, PURPLE, GREEN)
-ARROWS = (BLUE, ORANGE, GREEN, GREY)
+ARROWS = (BLUE, SKY, GREEN, GREY)      # the two turning joints in blues; not the rod's orange
 #: The two branches of the solution family, and each run's colour by its method.
 BRANCH_COLOURS = (BLUE, ORANGE)
 METHOD_COLOURS = {"newton": BLACK, "gradient": GREEN}
