@@ -99,18 +99,6 @@ PROJECTOR_CSS = """<style>
 
 
 # ---- small builders -----------------------------------------------------------------
-def number(v):
-    """A matrix entry as the sheet writes it: at most 3 decimals, no −0.
-
-    Examples
-    --------
-    >>> number(-0.0001), number(2.5), number(-18)
-    ('0', '2.5', '−18')
-    """
-    text = f"{round(float(v), 3) + 0.0:.3f}".rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text.replace("-", "−")
-
-
 def fixed(v):
     """A table entry with exactly 3 decimals (no −0), so that a column's decimal points line up.
 
@@ -120,6 +108,19 @@ def fixed(v):
     ('0.000', '90.200', '−90.199')
     """
     return f"{round(float(v), 3) + 0.0:.3f}".replace("-", "−")
+
+
+def number(v):
+    """A matrix entry as the sheet writes it: at most 3 decimals (:func:`fixed` without its
+    trailing zeros), no −0.
+
+    Examples
+    --------
+    >>> number(-0.0001), number(2.5), number(-18)
+    ('0', '2.5', '−18')
+    """
+    text = fixed(v).rstrip("0").rstrip(".")
+    return "0" if text in ("−0", "") else text
 
 
 def matrix_html(M, title="", head=None, rows=None):

@@ -173,10 +173,13 @@ class ArmArtist:
         origin, spot = np.round(P, 6), np.round(np.hstack([P, X]), 6)
         for k, text in enumerate(self.frame_labels):
             here = np.flatnonzero(np.all(origin == origin[k], axis=1))
+            if here[0] != k:                             # labelled with the first frame here
+                text.set_text("")
+                continue
             same = {}                                    # the frames here, grouped by their axes
             for j in here:
                 same.setdefault(tuple(spot[j]), []).append(f"F{j}")
-            text.set_text(", ".join(" = ".join(names) for names in same.values()) if here[0] == k else "")
+            text.set_text(", ".join(" = ".join(names) for names in same.values()))
             away = self._away_from_arm(origin, here, Y[here[-1]])
             text.set_position(P[k] + 0.9 * f * away)
             text.set_horizontalalignment("left" if away[0] > 0.3 else "right" if away[0] < -0.3 else "center")
