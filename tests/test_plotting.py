@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
+from matplotlib.colors import to_hex
 from PIL import Image
 
 from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, plotting, sheet
@@ -96,6 +97,37 @@ def test_order_plot_reports_each_measured_order():
     assert "order 1.84" in lines[0].get_label() and "order 1.00" in lines[1].get_label()
     slopes = [line.get_label() for line in ax.get_lines()[:2]]
     assert slopes == ["slope 1 (linear)", "slope 2 (quadratic)"]
+
+
+def test_order_plot_is_laid_out_whole_on_its_first_draw():
+    """A plain savefig (one draw) keeps the axis labels inside the figure: constrained layout
+    fits the square box on its second pass, which plot_order runs."""
+    fig, ax, _ = plotting.plot_order([ik.newton(ARM, T, Q0)])
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for label in (ax.xaxis.label, ax.yaxis.label):
+        box = label.get_window_extent(renderer)
+        assert box.x0 >= 0 and box.y0 >= 0, (label.get_text(), box)
+
+
+def test_every_figure_colours_a_run_by_its_method():
+    """Newton and gradient descent keep their colours from the race to the lab's figures; a
+    method's second run takes another colour."""
+    newton, gradient = ik.newton(ARM, T, Q0, alpha=0.1), ik.gradient_descent(ARM, T, Q0)
+    colours = [to_hex(plotting.theme.METHOD_COLOURS[m]) for m in ("newton", "gradient")]
+    race = plotting.IKFigure(ARM, ("Newton", "gradient descent")).set_results([newton, gradient])
+    legend = race.axes[-1].get_legend()
+    for i, colour in enumerate(colours):
+        drawn = [race.iterates[i].path, race.iterates[i].trail, race.error_curve.lines[i],
+                 race.error_curve.markers[i], legend.legend_handles[i]]
+        assert [to_hex(a.get_color()) for a in drawn] == [colour] * 5
+    single = plotting.IKFigure(ARM, ("",)).set_results([gradient])
+    assert to_hex(single.error_curve.lines[0].get_color()) == colours[1]
+    family = plotting.plot_family(T, [newton, gradient])
+    assert [to_hex(pair[0].get_color()) for pair in family.paths] == colours
+    fig, ax, lines = plotting.plot_order([newton, ik.newton(ARM, T, Q0, alpha=0.5), gradient])
+    drawn = [to_hex(line.get_color()) for line in lines]
+    assert drawn[0] == colours[0] and drawn[2] == colours[1] and drawn[1] not in colours
 
 
 def test_export_writes_a_projector_sized_png_and_leaves_the_figure_alone(tmp_path):

@@ -24,8 +24,8 @@ array([ 0., 18.])
 """
 
 from .artists import (ArmArtist, ErrorCurve, IKFigure, IterateArtist, TargetArtist, VelocityArtist,
-                      WorkspaceArtist, arm_axes)
-from .export import PROJECTOR_SIZE, animation, export, frame_indices, run_title, save_gif
+                      WorkspaceArtist, arm_axes, run_title)
+from .export import PROJECTOR_SIZE, animation, export, frame_indices, save_gif
 from .lab import LAB_SIZE, BasinPlot, FamilyPlot, plot_basins, plot_family, plot_order, plot_sweep
 from .theme import (PLAIN, PROJECTOR, StaticBackground, Style, drawing_lock, finish, freeze_layout,
                     new_figure, relayout, set_projector, style)

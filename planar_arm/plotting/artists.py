@@ -23,10 +23,10 @@ from matplotlib.patches import Circle
 from .. import ik, pinv
 from .._validate import as_finite, count, positive
 from .theme import (ARROWS, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK,
-                    PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, style, style_axes)
+                    PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, run_colours, style, style_axes)
 
 __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
-           "ErrorCurve", "VelocityArtist", "IKFigure"]
+           "ErrorCurve", "VelocityArtist", "IKFigure", "run_title"]
 
 
 def arm_axes(ax, arm, title=None, projector=None):
@@ -278,6 +278,11 @@ class IterateArtist:
                              zorder=3.5)[0]
         self._points = self._xy = None
 
+    def set_color(self, color):
+        """Draw the path and the trail in `color`."""
+        self.path.set_color(color)
+        self.trail.set_color(color)
+
     def set_result(self, result):
         """Take the history of `result` (an :class:`~planar_arm.ik.IKResult`); returns self."""
         self._points = self.arm.points(result.qs, check_limits=False)  # (n + 1, m + 1, 2)
@@ -341,6 +346,13 @@ class ErrorCurve:
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
+
+    def set_color(self, i, color):
+        """Draw curve `i` (its line, its dot and its legend entry) in `color`."""
+        self.lines[i].set_color(color)
+        self.markers[i].set_color(color)
+        if self.ax.get_legend():
+            self.ax.get_legend().legend_handles[i].set_color(color)
 
     def set_result(self, result, i=0):
         """Plot the errors of `result` as curve `i` and rescale; returns self."""
@@ -458,6 +470,11 @@ class VelocityArtist:
 
 
 # ---- IK runs, composed --------------------------------------------------------------
+def run_title(result):
+    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
+    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:.3g}"
+
+
 class IKFigure:
     """One or more IK runs side by side, each at iteration k, with their error curves.
 
@@ -525,11 +542,14 @@ class IKFigure:
         return self.show(self.k) if show else self
 
     def set_results(self, results):
-        """Take `results` (one per panel) and name each panel by its method and step size; returns
-        self (:meth:`show` draws them at an iteration)."""
-        for i, (r, ax) in enumerate(zip(results, self.axes)):
+        """Take `results` (one per panel), name each panel by its method and step size and
+        colour each run by its method (:func:`run_colours`); returns self (:meth:`show` draws
+        them at an iteration)."""
+        for i, (r, ax, color) in enumerate(zip(results, self.axes, run_colours(results))):
             self.set_result(r, i, show=False)
-            ax.title.set_text(f"{ik.METHOD_NAMES.get(r.method, r.method)}, α = {r.alpha:.3g}")
+            ax.title.set_text(run_title(r))
+            self.iterates[i].set_color(color)
+            self.error_curve.set_color(i, color)
         return self
 
     def show(self, k):

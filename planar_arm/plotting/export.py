@@ -16,10 +16,10 @@ from PIL import Image
 from .. import ik
 from ..convergence import runs_with_history
 from .._validate import count, positive
-from .artists import IKFigure
+from .artists import IKFigure, run_title
 from .theme import StaticBackground, finish, freeze_layout
 
-__all__ = ["PROJECTOR_SIZE", "export", "frame_indices", "run_title", "animation", "save_gif"]
+__all__ = ["PROJECTOR_SIZE", "export", "frame_indices", "animation", "save_gif"]
 
 #: Pixel size of a slide: full HD.
 PROJECTOR_SIZE = (1920, 1080)
@@ -102,17 +102,10 @@ def frame_indices(nit, max_frames=50, hold=0):
     return np.concatenate([frames, np.full(count(hold, "hold"), nit)])
 
 
-def run_title(result):
-    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
-    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:g}"
-
-
 def ik_figure(results, arm, projector=None):
     """An offscreen :class:`IKFigure` holding `results`, one panel each."""
     ikf = IKFigure(arm, [run_title(r) for r in results], projector=projector, offscreen=True)
-    for i, r in enumerate(results):
-        ikf.set_result(r, i)
-    return ikf
+    return ikf.set_results(results)
 
 
 def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):

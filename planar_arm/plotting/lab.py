@@ -18,9 +18,9 @@ from .._validate import choice
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
                            convergence_order, family_degrees, runs_with_history)
 from ..transforms import wrap_angle
-from .export import run_title
-from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, METHOD_COLOURS, ORANGE, PURPLE, SKY,
-                    VERMILLION, YELLOW, legend, new_figure, style, style_axes)
+from .artists import run_title
+from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION, YELLOW,
+                    legend, new_figure, run_colours, style, style_axes)
 
 __all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
            "plot_order"]
@@ -32,7 +32,6 @@ LABEL_COLOURS = (BLUE, ORANGE, VERMILLION, BLACK, GREY, YELLOW, PURPLE)
 #: How a step-size sweep shades each kind of failure, and its legend entry.
 KIND_SHADES = {"slow": ("#BDBDBD", "too slow for the cap"), "unstable": (VERMILLION, "wanders or diverges"),
                "stuck": (PURPLE, "stuck (limit, stall)")}
-RUN_PALETTE = (BLACK, "#009E73", BLUE, PURPLE, ORANGE)
 
 
 def lab_figure(fig, projector=None):
@@ -49,14 +48,6 @@ def lab_figure(fig, projector=None):
 def title(fig, text, projector=None):
     """The figure's title in the style's size; returns the Text."""
     return fig.suptitle(text, fontsize=1.15 * style(projector).font)
-
-
-def run_colours(results):
-    """One colour per result: by method (Newton black, gradient descent green), else the palette."""
-    colours = [METHOD_COLOURS.get(r.method, PURPLE) for r in results]
-    if len(set(colours)) < len(colours):
-        colours = [RUN_PALETTE[j % len(RUN_PALETTE)] for j in range(len(results))]
-    return colours
 
 
 def seam_path(x, y_deg):
@@ -573,4 +564,5 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
           projector)
     ax_legend.legend(handles=ax.get_legend_handles_labels()[0], loc="center left", frameon=False,
                      fontsize=0.85 * s.font)
+    fig.draw_without_rendering()    # constrained layout fits a fixed box aspect only on its second pass
     return fig, ax, lines

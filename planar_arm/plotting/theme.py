@@ -11,6 +11,7 @@
 """
 
 import contextlib
+import itertools
 import threading
 import warnings
 from dataclasses import dataclass
@@ -25,7 +26,8 @@ from matplotlib.figure import Figure
 from .._validate import positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
-           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes"]
+           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes",
+           "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -98,12 +100,25 @@ LINK, CYLINDER, ROD, TRAVEL = "#2b3a55", "#6b7f9e", ORANGE, "#f5d9a0"
 JOINT_FACE, GRIPPER, TARGET, GHOST = "white", VERMILLION, GREEN, "#7f8c8d"
 FRAME_X, FRAME_Y = VERMILLION, GREEN
 GRID, LIGHT = "#dddddd", "#E6E6E6"
-#: One colour per run of an IK figure, and per arrow (joint) of the Jacobian.
+#: Curves told apart by a parameter (step sizes, dampings), and the Jacobian's arrows (joints).
 CURVES = (BLUE, VERMILLION, PURPLE, GREEN)
 ARROWS = (BLUE, SKY, GREEN, GREY)      # the two turning joints in blues; not the rod's orange
-#: The two branches of the solution family, and each run's colour by its method.
+#: The two branches of the solution family.
 BRANCH_COLOURS = (BLUE, ORANGE)
+#: Each IK run's colour by its method, in every figure; a method's further runs take OTHER_RUNS.
 METHOD_COLOURS = {"newton": BLACK, "gradient": GREEN}
+OTHER_RUNS = (PURPLE, BLUE, ORANGE, SKY)
+
+
+def run_colours(results):
+    """One colour per IK run: its method's (:data:`METHOD_COLOURS`, Newton black, gradient
+    descent green), or for a method's second run and later the next of :data:`OTHER_RUNS`."""
+    colours, seen, others = [], set(), itertools.cycle(OTHER_RUNS)
+    for r in results:
+        colours.append(next(others) if r.method in seen or r.method not in METHOD_COLOURS
+                       else METHOD_COLOURS[r.method])
+        seen.add(r.method)
+    return colours
 
 
 def is_ipympl():
