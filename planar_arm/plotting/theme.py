@@ -115,8 +115,8 @@ def run_colours(results):
     descent green), or for a method's second run and later the next of :data:`OTHER_RUNS`."""
     colours, seen, others = [], set(), itertools.cycle(OTHER_RUNS)
     for r in results:
-        colours.append(next(others) if r.method in seen or r.method not in METHOD_COLOURS
-                       else METHOD_COLOURS[r.method])
+        own = METHOD_COLOURS.get(r.method) if r.method not in seen else None
+        colours.append(own or next(others))
         seen.add(r.method)
     return colours
 
