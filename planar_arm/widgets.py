@@ -779,12 +779,14 @@ def show_forward_kinematics(w):
 def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, projector=None):
     r"""The Jacobian, live: J(q) as a table, its columns as velocity arrows, the manipulability ellipse.
 
-    The arrows are :math:`s\,J_{:,i}` (the end-effector's displacement for a change s of
-    joint i) and the ellipse the image of :math:`\lVert\Delta q\rVert \le s`, with
-    semi-axes :math:`s\,\sigma_1, s\,\sigma_2`. The status line warns when J is singular
-    (rank-deficient: :math:`\sigma_{min}` is 0 to round-off, below :data:`planar_arm.pinv.RANK_TOL`
-    :math:`\sigma_{max}` — the pose Jacobian of the sheet's arm at α2 = ±90°) or close to it
-    (:math:`\sigma_{min} < 10^{-3}\sigma_{max}`, with the factor J⁻¹ would amplify errors by).
+    The arrows are :math:`s\,J_{:,i}` for the angles (the end-effector's displacement for a
+    turn of s rad) and the l2 column times half its travel (a unit vector: at s it would be
+    too short to see; :class:`~planar_arm.plotting.VelocityArtist`); the ellipse is the image
+    of :math:`\lVert\Delta q\rVert \le s`, with semi-axes :math:`s\,\sigma_1, s\,\sigma_2`.
+    The status line warns when J is singular (rank-deficient: :math:`\sigma_{min}` is 0 to
+    round-off, below :data:`planar_arm.pinv.RANK_TOL` :math:`\sigma_{max}` — the pose Jacobian
+    of the sheet's arm at α2 = ±90°) or close to it (:math:`\sigma_{min} < 10^{-3}\sigma_{max}`,
+    with the factor J⁻¹ would amplify errors by).
 
     Parameters
     ----------
@@ -814,7 +816,7 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
     # a word joiner (U+2060) after the slash: the label never breaks inside ∂θ/∂q
     w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/\u2060∂q")
     w.matrix, w.numbers = widgets.HTML(), widgets.HTML()
-    fig, ax, disc = arm_figure(w, f"J's columns (× {scale:g}) and the ellipse")
+    fig, ax, disc = arm_figure(w, "J's columns (scaled) and the ellipse")
     q = w.controls.q(arm)
     w.arm_artist = plotting.ArmArtist(ax, arm, q, projector=projector)
     w.velocity = plotting.VelocityArtist(ax, arm, q, scale=scale, projector=projector)

@@ -227,6 +227,16 @@ def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_lab
         plotting.plot_basins(fast, legend="some")
 
 
+@pytest.mark.parametrize("projector", [False, True])
+def test_the_iteration_colour_bar_has_the_text_sizes_of_the_axes(projector):
+    plot = plotting.plot_basins(convergence.basin_map(ARM, T, n=12), by="nit", projector=projector)
+    bar, panel = plot.fig.axes[-1], plot.axes[0]
+    assert bar.get_ylabel() == "iterations to converge"
+    assert bar.yaxis.label.get_fontsize() == panel.xaxis.label.get_fontsize() == plotting.style(projector).font
+    sizes = {t.get_fontsize() for ax in (bar, panel) for t in ax.get_yticklabels()}
+    assert sizes == {0.85 * plotting.style(projector).font}
+
+
 @pytest.mark.filterwarnings("ignore:Passing unrecognized arguments:DeprecationWarning")  # ipympl's toolbar
 def test_gif_and_animation_frames_never_make_a_widget_canvas(tmp_path, monkeypatch):
     # Under %matplotlib widget plotting.new_figure gives an ipympl canvas (a widget the browser

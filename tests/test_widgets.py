@@ -128,7 +128,7 @@ def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     J = ARM.jacobian(q)
     assert_allclose(w.J, J)
     v = w.velocity
-    assert_allclose(np.column_stack([v.arrows.U, v.arrows.V]), J.T)
+    assert_allclose(np.column_stack([v.arrows.U, v.arrows.V]), (J * [0.5, 0.5, 2.5]).T)
     assert_allclose(v.arrows.get_offsets(), np.repeat(ARM.position(q)[None], 3, 0))
     ring = v.ellipse.get_xydata() - ARM.position(q)
     radii = np.linalg.norm(ring, axis=1)
@@ -136,6 +136,18 @@ def test_jacobian_explorer_draws_the_columns_and_the_ellipse_of_J():
     assert_allclose([radii.max(), radii.min()], v.scale * S, rtol=2e-3)
     assert "full rank 2" in status_text(w)
     assert widgets.number(S[0]) in w.numbers.value
+
+
+def test_jacobian_explorer_shows_the_prismatic_column_and_stays_in_the_axes():
+    # At s = 0.5 the l2 column, a unit vector, was half a unit long: hidden under the gripper.
+    w = widgets.jacobian_explorer(q0_deg=(90, 0, 10))          # stretched out: l2's arrow points up
+    v, ax = w.velocity, w.arm_artist.ax
+    assert [t.get_text() for t in v.legend.texts] == ["∂K/∂α1 × 0.5", "∂K/∂α2 × 0.5", "∂K/∂l2 × 2.5",
+                                                     "0.5 J Δq, ‖Δq‖ ≤ 1"]
+    heads = v.arrows.get_offsets() + np.column_stack([v.arrows.U, v.arrows.V])
+    assert_allclose(heads[2], [0, 22.5], atol=1e-12)
+    pixels = np.diff(ax.transData.transform([[0, 20], [0, 22.5]]), axis=0)[0, 1]
+    assert pixels > 20 and heads[:, 1].max() < ax.get_ylim()[1]
 
 
 @pytest.mark.parametrize("projector", [False, True])

@@ -412,10 +412,13 @@ class ErrorCurve:
 class VelocityArtist:
     r"""The columns of J as velocity arrows at the end-effector, and the manipulability ellipse.
 
-    Column i of :math:`J(q)` is the end-effector velocity per unit of joint i. Arrows and
-    ellipse share one scale: an arrow is :math:`s\,J_{:,i}` (the displacement for a joint
-    change of s rad, or s length units), the ellipse :math:`\{s\,J\,\Delta q : \lVert\Delta q\rVert \le 1\}`
-    with semi-axes :math:`s\,\sigma_1, s\,\sigma_2` along the columns of U (from :func:`planar_arm.pinv.svd`).
+    Column i of :math:`J(q)` is the end-effector velocity per unit of joint i. The arrow of a
+    revolute joint is :math:`s\,J_{:,i}`, the displacement for a turn of s rad; that of a
+    prismatic joint is its column times half the joint's travel (2.5 for l2 ∈ [5, 10]), the
+    displacement as it slides from the middle of its range to a limit: at s length units (a
+    unit vector times s) it would be too short to see. The legend gives each arrow's factor.
+    The ellipse is :math:`\{s\,J\,\Delta q : \lVert\Delta q\rVert \le 1\}`, with semi-axes
+    :math:`s\,\sigma_1, s\,\sigma_2` along the columns of U (from :func:`planar_arm.pinv.svd`).
 
     Parameters
     ----------
@@ -426,6 +429,8 @@ class VelocityArtist:
 
     Attributes
     ----------
+    gains : ndarray, shape (n,)
+        Each arrow's factor: s, or half a prismatic joint's travel.
     arrows : matplotlib.quiver.Quiver
     legend : Legend
         Names the arrows, under the axes (static: pass it to :func:`finish`).
@@ -439,14 +444,14 @@ class VelocityArtist:
         s = style(projector)
         self.arm, self.scale = arm, positive(scale, "scale")
         n = arm.n
+        self.gains = np.where(arm.revolute_mask, self.scale, (arm.limits[:, 1] - arm.limits[:, 0]) / 2)
         colors = [ARROWS[i % len(ARROWS)] for i in range(n)]
         self.arrows = ax.quiver(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), color=colors,
-                                angles="xy", scale_units="xy", scale=1 / self.scale,
-                                width=0.002 * s.line, zorder=9)
+                                angles="xy", scale_units="xy", scale=1, width=0.002 * s.line, zorder=9)
         self.ellipse = ax.plot([], [], color=PURPLE, lw=0.5 * s.line, zorder=8.5)[0]
-        handles = [Line2D([], [], color=c, lw=0.8 * s.line, label=f"∂K/∂{j.label}")
-                   for j, c in zip(arm.joints, colors)]
-        handles.append(Line2D([], [], color=PURPLE, lw=0.5 * s.line, label="J Δq, ‖Δq‖ ≤ 1"))
+        handles = [Line2D([], [], color=c, lw=0.8 * s.line, label=f"∂K/∂{j.label} × {g:g}")
+                   for j, c, g in zip(arm.joints, colors, self.gains)]
+        handles.append(Line2D([], [], color=PURPLE, lw=0.5 * s.line, label=f"{self.scale:g} J Δq, ‖Δq‖ ≤ 1"))
         # Below the axes: inside, wherever it sat, some pose would put the arm or the ellipse under it.
         self.legend = legend(ax.figure, handles, "lower center", projector, ncols=2 if s.compact else 4,
                              handlelength=1.2, columnspacing=1.0)
@@ -461,7 +466,7 @@ class VelocityArtist:
         p, J = self.arm.kinematics(q, check_limits=False)
         self.J, self.svd = J, pinv.svd(J)
         self.arrows.set_offsets(np.repeat(p[None], self.arm.n, 0))
-        self.arrows.set_UVC(J[0], J[1])
+        self.arrows.set_UVC(*(J * self.gains))
         US = self.svd.U * self.svd.S[None, :]  # semi-axes σ_i u_i as columns
         ring = p[:, None] + self.scale * US @ self._circle
         self.ellipse.set_data(ring[0], ring[1])

@@ -20,7 +20,7 @@ from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, a
 from ..transforms import wrap_angle
 from .artists import run_title
 from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION, YELLOW,
-                    legend, new_figure, run_colours, style, style_axes)
+                    legend, new_figure, run_colours, style, style_axes, style_colorbar)
 
 __all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
            "plot_order"]
@@ -349,7 +349,7 @@ class BasinPlot:
             if not s.compact:   # square, as the ranges are equal (compact: as the room allows)
                 ax.set_box_aspect(1)
         self.axes[0].set_ylabel("start α2 (degrees)")
-        handles = self.legend_handles(maps, every_label, s)
+        handles = self.legend_handles(maps, every_label, projector)
         if len(maps) == 1:      # a square panel leaves room at the side: the legend goes there
             self.legend = legend(fig, handles, "left center", projector)
         else:
@@ -358,14 +358,14 @@ class BasinPlot:
         t = maps[0].target
         title(fig, f"Basins of attraction{where} target ({t[0]:g}, {t[1]:g})", projector)
 
-    def legend_handles(self, maps, every_label, s):
+    def legend_handles(self, maps, every_label, projector):
         """The legend's entries; with the iteration view, also its colour bar."""
+        s = style(projector)
         star = Line2D([], [], ls="none", marker="*", ms=1.65 * s.marker, color="white", mec="black",
                       mew=0.4 * s.line, label=f"exact solutions at l2 = {maps[0].l2:g}")
         if self.by == "nit":
-            bar = self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02)
-            bar.set_label("iterations to converge", fontsize=s.font)
-            bar.ax.tick_params(labelsize=0.85 * s.font)
+            style_colorbar(self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02),
+                           "iterations to converge", projector)
             return [Patch(facecolor=VERMILLION, edgecolor="0.3", label="did not converge"), star]
         present = set(np.unique(np.concatenate([m.label.ravel() for m in maps])))
         shown = [i for i in range(len(LABELS)) if i in present or i < 2 or every_label]

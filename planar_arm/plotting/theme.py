@@ -27,7 +27,7 @@ from .._validate import positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
            "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes",
-           "run_colours"]
+           "style_colorbar", "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -345,3 +345,12 @@ def style_axes(ax, projector=None):
     ax.xaxis.label.set_fontsize(s.font)
     ax.yaxis.label.set_fontsize(s.font)
     return ax
+
+
+def style_colorbar(bar, label, projector=None):
+    """Label a colour bar and size its text as :func:`style_axes` does an axes'; returns bar."""
+    s = style(projector)
+    bar.set_label(label, fontsize=s.font)
+    bar.ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    bar.outline.set_linewidth(0.25 * s.line)
+    return bar
