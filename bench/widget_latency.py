@@ -38,8 +38,7 @@ def naive(w, x):
     f = plotting.IKFigure(PS05_ARM, ("",), fig=fig)
     r = ik.solve(PS05_ARM, (x, w.sliders["y"].value), w.controls.q(PS05_ARM), "newton", w.sliders["alpha"].value,
                  max_iter=w.sliders["max_iter"].value)
-    f.set_result(r)
-    f.axes[0].title.set_text(f"Newton, α = {r.alpha:.3g}")
+    f.set_results([r]).show(r.nit)                 # as the explorer shows a new run: at its end
     fig.set_layout_engine("constrained")
     fig.canvas.draw()
     plt.close(fig)
@@ -68,7 +67,7 @@ def main(events=60):
     draw = [timed(fig.canvas.draw)[1] for _ in range(30)]
     scrub = [timed(lambda: setattr(w.sliders["k"], "value", k))[1] for k in range(0, 150, 3)]
     plain = plotting.IKFigure(PS05_ARM, ("",))
-    plain.set_result(w.result)
+    plain.set_results([w.result]).show(w.result.nit)
     plotting.freeze_layout(plain.figure)
     draw_plain = [timed(plain.figure.canvas.draw)[1] for _ in range(15)]
     w.sliders["alpha"].value = 1.0

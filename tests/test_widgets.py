@@ -393,8 +393,7 @@ def test_static_background_gives_the_same_picture_as_a_plain_draw():
     r = ik.solve(ARM, sheet.TARGET, Q0, "newton", 0.1)
 
     def figure(cached):
-        f = plotting.IKFigure(ARM, ("Newton",))
-        f.set_result(r)
+        f = plotting.IKFigure(ARM, ("Newton",)).set_results([r]).show(0)
         plotting.finish(f.figure, f.static) if cached else plotting.freeze_layout(f.figure)
         return f
 

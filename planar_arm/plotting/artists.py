@@ -538,20 +538,15 @@ class IKFigure:
         self.results = [None] * n
         self.k = 0
 
-    def set_result(self, result, i=0, show=True):
-        """Take `result` as run `i` and (unless `show` is False) show it at the current k; returns self."""
-        self.results[i] = result
-        self.targets[i].update(result.target)
-        self.iterates[i].set_result(result)
-        self.error_curve.set_result(result, i)
-        return self.show(self.k) if show else self
-
     def set_results(self, results):
         """Take `results` (one per panel), name each panel by its method and step size and
         colour each run by its method (:func:`run_colours`); returns self (:meth:`show` draws
         them at an iteration)."""
         for i, (r, ax, color) in enumerate(zip(results, self.axes, run_colours(results))):
-            self.set_result(r, i, show=False)
+            self.results[i] = r
+            self.targets[i].update(r.target)
+            self.iterates[i].set_result(r)
+            self.error_curve.set_result(r, i)
             ax.title.set_text(run_title(r))
             self.iterates[i].set_color(color)
             self.error_curve.set_color(i, color)
