@@ -523,13 +523,13 @@ class IKFigure:
                                                              offscreen)
         self.axes = list(self.figure.subplots(1, n + 1, width_ratios=[1] * n + [1.1]))
         self.arm_artists, self.iterates, self.targets, self.labels, self.static = [], [], [], [], []
-        for ax, title, color in zip(self.axes, titles, CURVES):
+        for ax, title in zip(self.axes, titles):             # runs are coloured by set_results
             arm_axes(ax, arm, title, projector)
             self.static.append(WorkspaceArtist(ax, arm, projector).disc)
             self.labels.append(ax.text(0.03, 0.97, "", transform=ax.transAxes, ha="left", va="top",
                                        fontsize=s.font, zorder=10))
             self.targets.append(TargetArtist(ax, None, arm.reach, projector))
-            self.iterates.append(IterateArtist(ax, arm, color=color, projector=projector))
+            self.iterates.append(IterateArtist(ax, arm, projector=projector))
             self.arm_artists.append(ArmArtist(ax, arm, projector=projector))
         self.error_curve = ErrorCurve(self.axes[-1], titles if n > 1 else (None,), projector=projector)
         self.static.append(self.error_curve.tol_label)

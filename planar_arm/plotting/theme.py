@@ -27,7 +27,7 @@ from .._validate import positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
            "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes",
-           "style_colorbar", "run_colours"]
+           "tick_look", "style_colorbar", "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -339,7 +339,7 @@ def style_axes(ax, projector=None):
             axis.set_major_locator(ticker.MaxNLocator(6, steps=[1, 2, 5, 10], integer=integer))
         axis.set_minor_locator(ticker.NullLocator())
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
-    ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    ax.tick_params(**tick_look(s))
     for spine in ax.spines.values():
         spine.set_linewidth(0.25 * s.line)
     ax.xaxis.label.set_fontsize(s.font)
@@ -347,10 +347,15 @@ def style_axes(ax, projector=None):
     return ax
 
 
+def tick_look(s):
+    """The tick keywords (``Axes.tick_params``) of the :class:`Style` `s`: label size, width, length."""
+    return dict(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+
+
 def style_colorbar(bar, label, projector=None):
     """Label a colour bar and size its text as :func:`style_axes` does an axes'; returns bar."""
     s = style(projector)
     bar.set_label(label, fontsize=s.font)
-    bar.ax.tick_params(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    bar.ax.tick_params(**tick_look(s))
     bar.outline.set_linewidth(0.25 * s.line)
     return bar
