@@ -1,5 +1,7 @@
 """Input checks shared by the public functions: each raises ValueError quoting what it got."""
 
+from collections.abc import Hashable
+
 import numpy as np
 
 
@@ -8,13 +10,21 @@ def _show(x):
     return repr(x.item()) if x.ndim == 0 else np.array2string(x, threshold=8, precision=4)
 
 
-def as_finite(x, name):
-    """`x` as a float array; ValueError naming `name` if it is not numeric or not finite."""
+def as_float(x, name):
+    """`x` as a float array (NaN and inf allowed); ValueError naming `name` if it is not numeric.
+
+    The check the inner steps of the solvers make: cheap, for arrays they mostly get from a
+    checked caller."""
     try:
-        a = np.asarray(x, dtype=float)
+        return np.asarray(x, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number or an array of numbers, got {x!r}") from None
-    if not np.all(np.isfinite(a)):
+
+
+def as_finite(x, name):
+    """`x` as a float array; ValueError naming `name` if it is not numeric or not finite."""
+    a = as_float(x, name)
+    if not np.isfinite(a).all():
         raise ValueError(f"{name} must be finite, got {_show(a)}")
     return a
 
@@ -27,12 +37,28 @@ def as_vectors(x, name, n):
     return a
 
 
+def as_vector(x, name, n):
+    """`x` as one finite float vector, shape (n,)."""
+    a = as_finite(x, name)
+    if a.shape != (n,):
+        raise ValueError(f"{name} must have shape ({n},), got {a.shape}")
+    return a
+
+
 def as_matrices(x, name):
     """`x` as a finite float array of shape (..., m, n)."""
     a = as_finite(x, name)
-    if a.ndim < 2:
-        raise ValueError(f"{name} must have shape (..., m, n), got {a.shape}")
+    if a.ndim < 2 or 0 in a.shape[-2:]:
+        raise ValueError(f"{name} must have shape (..., m, n) with m, n >= 1, got {a.shape}")
     return a
+
+
+def scalar(x, name):
+    """A single finite float."""
+    a = as_finite(x, name)
+    if a.ndim != 0:
+        raise ValueError(f"{name} must be a single number, got shape {a.shape}")
+    return float(a)
 
 
 def positive(x, name):
@@ -58,8 +84,15 @@ def count(x, name, minimum=0):
     return int(x)
 
 
+def texts(x, name):
+    """A non-empty sequence of str (None entries allowed: no text), as a tuple."""
+    if not (isinstance(x, (list, tuple)) and x and all(v is None or isinstance(v, str) for v in x)):
+        raise ValueError(f"{name} must be a non-empty sequence of str, got {x!r}")
+    return tuple(x)
+
+
 def choice(x, name, options):
     """One of `options`."""
-    if x not in options:
+    if not (isinstance(x, Hashable) and x in options):     # (an array is not: `in` would fail)
         raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}, got {x!r}")
     return x

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
-from ._validate import as_finite, as_vectors
+from ._validate import as_finite, as_float, as_vectors, non_negative, scalar
 
-__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "PS05_ARM"]
+__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "PS05_ARM"]
 
 
 @dataclass(frozen=True)
@@ -51,8 +51,11 @@ class Element:
 
 
 def _limits(limits, name):
-    lo, hi = as_finite(np.nan_to_num(np.asarray(limits, float), posinf=1e300, neginf=-1e300),
-                       f"limits of {name}")
+    what = f"limits of {name}"
+    limits = as_float(limits, what)
+    if limits.shape != (2,):
+        raise ValueError(f"{what} must be (lower, upper), shape (2,), got shape {limits.shape}")
+    lo, hi = as_finite(np.nan_to_num(limits, posinf=1e300, neginf=-1e300), what)
     if not lo < hi:
         raise ValueError(f"limits of {name} must satisfy lower < upper, got ({lo}, {hi})")
     return (-np.inf if lo <= -1e300 else float(lo), np.inf if hi >= 1e300 else float(hi))
@@ -76,7 +79,7 @@ def prismatic(name, limits, label=None):
 
 def link(length):
     """A fixed link T(length) along the current x axis."""
-    length = float(as_finite(length, "length"))
+    length = scalar(length, "length")
     if length <= 0:
         raise ValueError(f"length must be > 0, got {length}")
     return Element("link", None, length)
@@ -148,7 +151,11 @@ class Arm:
         >>> PS05_ARM.factor_labels(deg(90, 0, 8))
         ['R(α1 = 90°)', 'T(10)', 'R(α2 = 0°)', 'T(l2 = 8)']
         """
-        shown = iter(self.to_degrees(q)) if q is not None else None
+        if not callable(number):
+            raise ValueError(f"number must be a function of a value, got {number!r}")
+        if q is not None and np.shape(q) != (self.n,):
+            raise ValueError(f"q must be one joint vector, shape ({self.n},), got shape {np.shape(q)}")
+        shown = None if q is None else iter(self.to_degrees(q))
         labels = []
         for e in self.elements:
             if e.kind == "link":
@@ -202,11 +209,11 @@ class Arm:
 
     def clip(self, q):
         """`q` with every joint clipped into its limits."""
-        return np.minimum(np.maximum(q, self.limits[:, 0]), self.limits[:, 1])
+        return np.minimum(np.maximum(as_float(q, "q"), self.limits[:, 0]), self.limits[:, 1])
 
     def at_limit(self, q, tol=1e-9):
         """Boolean array (..., n): which joints sit on a limit (within tol·(1 + |limit|))."""
-        lo, hi = self.limits[:, 0], self.limits[:, 1]
+        q, tol, (lo, hi) = as_float(q, "q"), non_negative(tol, "tol"), self.limits.T
         with np.errstate(invalid="ignore"):
             return (np.isfinite(lo) & (np.abs(q - lo) <= tol * (1 + np.abs(lo)))) | (
                 np.isfinite(hi) & (np.abs(q - hi) <= tol * (1 + np.abs(hi))))
@@ -214,6 +221,7 @@ class Arm:
     def limit_side(self, q):
         """Which limit each joint is on or beyond (within 1e-9·(1 + |limit|)): −1 the lower,
         +1 the upper, 0 neither; int8 array (..., n)."""
+        q = as_float(q, "q")
         return np.subtract(q >= self._upper_inside, q <= self._lower_inside, dtype=np.int8)
 
     # ---- the chain ---------------------------------------------------------------------
@@ -419,6 +427,13 @@ class Arm:
         if m == 3:                                           # dθ/dq: 1 for a revolute joint
             J[2] = self.revolute_mask.reshape((self.n,) + (1,) * len(shape))
         return J
+
+
+def as_arm(arm, name="arm"):
+    """`arm` itself if it is an :class:`Arm`; ValueError naming `name` otherwise."""
+    if not isinstance(arm, Arm):
+        raise ValueError(f"{name} must be a planar_arm.Arm (such as PS05_ARM), got {arm!r}")
+    return arm
 
 
 def _ps05_arm():

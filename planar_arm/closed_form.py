@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._validate import as_finite, as_vectors
+from ._validate import as_finite, as_vector, as_vectors, positive
 from .transforms import wrap_angle as wrap
 
 __all__ = ["position", "jacobian", "pose_jacobian_det", "PositionFamily", "position_family",
@@ -35,6 +35,7 @@ def position(q, l1=L1):
         (α1, α2, l2) in radians and length units.
     """
     a1, a2, l2 = np.moveaxis(as_vectors(q, "q", 3), -1, 0)
+    l1 = positive(l1, "l1")
     c1, s1, c2, s2 = np.cos(a1), np.sin(a1), np.cos(a2), np.sin(a2)
     return np.stack([c1 * c2 * l2 - s1 * s2 * l2 + l1 * c1,
                      s1 * c2 * l2 + c1 * s2 * l2 + l1 * s1], axis=-1)
@@ -48,6 +49,7 @@ def jacobian(q, l1=L1):
     J : ndarray, shape (..., 2, 3)
     """
     a1, a2, l2 = np.moveaxis(as_vectors(q, "q", 3), -1, 0)
+    l1 = positive(l1, "l1")
     c1, s1, c2, s2 = np.cos(a1), np.sin(a1), np.cos(a2), np.sin(a2)
     row_x = [-s1 * c2 * l2 - c1 * s2 * l2 - l1 * s1, -c1 * s2 * l2 - s1 * c2 * l2, c1 * c2 - s1 * s2]
     row_y = [c1 * c2 * l2 - s1 * s2 * l2 + l1 * c1, -s1 * s2 * l2 + c1 * c2 * l2, s1 * c2 + c1 * s2]
@@ -56,7 +58,15 @@ def jacobian(q, l1=L1):
 
 def pose_jacobian_det(q, l1=L1):
     r"""det of the 3×3 pose Jacobian: :math:`l_1 \cos\alpha_2` (zero at α2 = ±90°)."""
-    return l1 * np.cos(as_vectors(q, "q", 3)[..., 1])
+    return positive(l1, "l1") * np.cos(as_vectors(q, "q", 3)[..., 1])
+
+
+def _interval(limits):
+    """l2's `limits` as (lower, upper), 0 <= lower < upper."""
+    a = as_finite(limits, "limits")
+    if a.shape != (2,) or not 0 <= a[0] < a[1]:
+        raise ValueError(f"limits must be (lower, upper) with 0 <= lower < upper, got {limits!r}")
+    return float(a[0]), float(a[1])
 
 
 class PositionFamily(NamedTuple):
@@ -101,10 +111,11 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
     array([[  19.491,  104.108],
            [ 107.379, -104.108]])
     """
-    t = as_vectors(target, "target", 2)
-    if t.ndim != 1:
-        raise ValueError(f"target must have shape (2,), got {t.shape}")
+    t = as_vector(target, "target", 2)
+    l1, limits = positive(l1, "l1"), _interval(limits)
     l2 = np.linspace(*limits, 201) if l2 is None else np.atleast_1d(as_finite(l2, "l2"))
+    if l2.ndim != 1:
+        raise ValueError(f"l2 must be a number or a 1-D array of them, got shape {l2.shape}")
     r2 = t @ t
     with np.errstate(invalid="ignore"):
         c2 = (r2 - l1**2 - l2**2) / (2 * l1 * l2)
@@ -150,9 +161,8 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
     >>> pose_solutions([5, 10, np.radians(45)]).shape
     (0, 3)
     """
-    t = as_vectors(target, "target", 3)
-    if t.ndim != 1:
-        raise ValueError(f"target must have shape (3,), got {t.shape}")
+    t = as_vector(target, "target", 3)
+    l1, (lo, hi) = positive(l1, "l1"), _interval(limits)
     p, theta = t[:2], t[2]
     u = np.array([np.cos(theta), np.sin(theta)])
     b = p @ u
@@ -160,7 +170,6 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
     if disc < 0:
         return np.empty((0, 3))
     roots = np.unique(np.array([b - np.sqrt(disc), b + np.sqrt(disc)]))
-    lo, hi = limits
     roots = roots[(roots >= lo - 1e-12) & (roots <= hi + 1e-12)]
     elbow = p - roots[:, None] * u          # one row per root
     a1 = np.arctan2(elbow[:, 1], elbow[:, 0])

@@ -26,13 +26,14 @@ from typing import NamedTuple
 import numpy as np
 
 from . import closed_form, ik, pinv
-from ._validate import as_finite, as_vectors, choice, count, positive
+from ._validate import as_finite, as_vector, as_vectors, choice, count, positive, scalar
+from .arm import as_arm
 from .ik import IKResult
 from .transforms import wrap_angle
 
 __all__ = ["BRANCHES", "as_position", "runs_with_history", "Family", "family_degrees", "Nearest",
            "nearest_branch", "branch_of", "LABELS", "BASIN_VIEWS", "BasinMap", "basin_map", "basin_labels",
-           "KINDS", "StepSweep", "step_sweep", "Order", "convergence_order", "predicted_rate"]
+           "KINDS", "StepSweep", "step_sweep", "Order", "convergence_order", "predicted_rate", "MAX_GRID"]
 
 #: The two branches of the position family, by the sign of the wrapped α2.
 BRANCHES = ("α2 ≥ 0", "α2 < 0")
@@ -59,7 +60,7 @@ def as_position(target):
 
 
 def _sheet_like(arm):
-    if arm.n != 3 or not arm.revolute_mask[1]:
+    if as_arm(arm).n != 3 or not arm.revolute_mask[1]:
         raise ValueError("arm must have three joints with α2 (q[1]) revolute, like the sheet's, "
                          f"got {arm!r}")
     return arm
@@ -298,11 +299,17 @@ def basin_labels(result):
     -------
     label : ndarray of int, shape (...)
     """
+    if not isinstance(result, IKResult):
+        raise ValueError(f"result must be an IKResult (from ik.solve_batch), got {type(result).__name__}")
     label = np.full(np.shape(result.success), _FAILURE_CODE["stalled"])
     for status, code in _FAILURE_CODE.items():
         label[result.status == status] = code
     label[result.success] = _branch_sign(result.q[result.success])
     return label
+
+
+#: The largest grid :func:`basin_map` solves: n × n = a million starts (Newton: seconds, 0.5 GB).
+MAX_GRID = 1000
 
 
 def basin_map(arm, target, l2=8.0, n=200, method="newton", alpha=None, max_iter=200, tol=1e-6,
@@ -321,7 +328,7 @@ def basin_map(arm, target, l2=8.0, n=200, method="newton", alpha=None, max_iter=
     l2 : float, default 8
         The starts' prismatic length, within its limits.
     n : int, default 200
-        Grid points per axis (>= 2).
+        Grid points per axis, 2 … :data:`MAX_GRID`.
     method : {"newton", "gradient"}
     alpha : float, optional
         Step size; default 1 for Newton, 0.01 for gradient descent.
@@ -343,11 +350,9 @@ def basin_map(arm, target, l2=8.0, n=200, method="newton", alpha=None, max_iter=
     """
     _sheet_like(arm)
     t = as_position(target)
-    n = count(n, "n", minimum=2)
-    l2_value = as_finite(l2, "l2")
-    if l2_value.ndim != 0:
-        raise ValueError(f"l2 must be a single number, got shape {l2_value.shape}")
-    l2 = float(l2_value)
+    n, l2 = count(n, "n", minimum=2), scalar(l2, "l2")
+    if n > MAX_GRID:
+        raise ValueError(f"n must be at most {MAX_GRID} (n × n starts are solved), got {n}")
     grid = -180.0 + 360.0 * np.arange(n) / n
     A1, A2 = np.meshgrid(np.radians(grid), np.radians(grid))         # rows: α2, columns: α1
     q0s = np.stack([A1, A2, np.full_like(A1, l2)], axis=-1)
@@ -519,9 +524,7 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     _sheet_like(arm)
     t = as_position(target)
     choice(method, "method", ik.METHODS)
-    q0 = arm.check(as_vectors(q0, "q0", arm.n), check_limits=limits == "clip")
-    if q0.ndim != 1:
-        raise ValueError(f"q0 must have shape ({arm.n},), got {q0.shape}")
+    q0 = arm.check(as_vector(q0, "q0", arm.n), check_limits=limits == "clip")
     s0 = _sigma_max(arm, q0)
     alphas = _step_sizes(alphas, method, _bound(method, s0))
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]

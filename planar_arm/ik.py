@@ -24,7 +24,8 @@ from typing import NamedTuple
 import numpy as np
 
 from . import pinv
-from ._validate import as_finite, as_vectors, choice, count, positive
+from ._validate import as_finite, as_float, as_matrices, as_vectors, choice, count, positive
+from .arm import as_arm
 from .transforms import wrap_angle
 
 __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch", "newton_step",
@@ -34,7 +35,7 @@ __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch", "ne
 METHODS = ("newton", "gradient")
 #: How each method is named in tables, titles and status lines.
 METHOD_NAMES = {"newton": "Newton", "gradient": "gradient descent"}
-INVERSES = ("right", "svd", "damped", "inv")
+INVERSES = pinv.METHODS
 LIMITS = ("clip", "ignore")
 #: Every status a run can end with.
 STATUSES = ("converged", "diverged", "max_iter", "out_of_reach", "limit", "stalled", "singular")
@@ -55,8 +56,8 @@ def error(target, x):
     x : array_like, shape (..., m)
         K(q): a position (m = 2) or a pose (m = 3).
     """
-    e = np.subtract(target, x, dtype=float)
-    if e.shape[-1] == 3:
+    e = np.subtract(as_float(target, "target"), as_float(x, "x"))
+    if e.shape[-1:] == (3,):
         e[..., 2] = wrap_angle(e[..., 2])
     return e
 
@@ -83,7 +84,7 @@ def newton_step(J, e, inverse="right", damping=0.1):
     >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
     array([-0.231959, -0.103093, -8.      ])
     """
-    return _matvec(pinv.pseudo_inverse(np.asarray(J, float), inverse, damping), e)
+    return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))      # (which checks J)
 
 
 def gradient_step(J, e):
@@ -94,7 +95,7 @@ def gradient_step(J, e):
     >>> gradient_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0]))
     array([-90., -40.,  -8.])
     """
-    return _matvec(np.swapaxes(J, -1, -2), e)
+    return _matvec(np.swapaxes(as_matrices(J, "J"), -1, -2), as_float(e, "e"))
 
 
 def _matvec(M, v):
@@ -122,7 +123,7 @@ def error_function(arm, target, q):
     np.float64(44.5)
     """
     t = _target(target)
-    e = error(t, arm.kinematics(q, pose=t.size == 3, check_limits=False)[0])
+    e = error(t, as_arm(arm).kinematics(q, pose=t.size == 3, check_limits=False)[0])
     return 0.5 * np.sum(e * e, axis=-1)
 
 
@@ -136,7 +137,7 @@ def gradient(arm, target, q):
     array([90., 40.,  8.])
     """
     t = _target(target)
-    x, J = arm.kinematics(q, pose=t.size == 3, check_limits=False)
+    x, J = as_arm(arm).kinematics(q, pose=t.size == 3, check_limits=False)
     return -gradient_step(J, error(t, x))
 
 
@@ -276,16 +277,19 @@ def history_rows(result, rows=None):
     >>> row.k, row.q, row.x.round(12) + 0.0, float(row.error)
     (0, array([90.,  0.,  8.]), array([ 0., 18.]), 9.433981132056603)
     """
-    if result.qs is None or np.ndim(result.q) != 1:
-        raise ValueError("the table needs a single-start run with its history "
-                         "(solve, newton, gradient_descent)")
+    if not isinstance(result, IKResult) or result.qs is None or np.ndim(result.q) != 1:
+        raise ValueError("result must be a single-start run with its history (from solve, newton or "
+                         f"gradient_descent) for a table, got {type(result).__name__}")
     arm = result.arm
     x = result.positions.copy()
     if result.pose:
         x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
     q, dq = (np.where(arm.revolute_mask, np.degrees(v), v) for v in (result.qs, result.dqs))
+    rows = range(result.nit + 1) if rows is None else [count(k, "rows entry") for k in np.ravel(rows)]
+    if rows and max(rows) > result.nit:
+        raise ValueError(f"rows must lie in 0 … {result.nit} (the run's iterates), got {max(rows)}")
     return [HistoryRow(k, q[k], x[k], result.errors[k], None if np.isnan(dq[k]).any() else dq[k])
-            for k in (range(result.nit + 1) if rows is None else rows)]
+            for k in rows]
 
 
 # ---- checking the options ----------------------------------------------------------------------
@@ -298,11 +302,12 @@ def _target(target):
 
 def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits):
     """The target and the options checked, with the defaults filled in."""
+    as_arm(arm)
+    choice(method, "method", METHODS)
+    choice(limits, "limits", LIMITS)
     t = _target(target)
     alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
     max_iter = 500 if max_iter is None else max_iter
-    choice(method, "method", METHODS)
-    choice(limits, "limits", LIMITS)
     alpha, tol, max_iter = positive(alpha, "alpha"), positive(tol, "tol"), count(max_iter, "max_iter")
     if method == "gradient":
         return t, alpha, tol, max_iter, None, damping
@@ -478,7 +483,8 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     >>> dq.round(4), respect_limits(PS05_ARM, t, q, J, t - x, dq, alpha=1.0).round(4) + 0.0
     (array([ 1.6373, -4.6373, -0.6275]), array([ 1.7, -4.7,  0. ]))
     """
-    blocked = arm.limit_side(q) * dq > 0                  # on a limit, and the step points outward
+    target, dq = as_float(target, "target"), as_float(dq, "dq")
+    blocked = as_arm(arm).limit_side(q) * dq > 0          # on a limit, and the step points outward
     if not blocked.any():
         return dq
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns

@@ -28,8 +28,11 @@ def central_differences(f, x, h=1e-6):
     >>> central_differences(lambda x: x[..., 0] ** 2 * x[..., 1], [3.0, 2.0]).round(6)
     array([12.,  9.])
     """
-    x = as_finite(x, "x")
-    h = positive(h, "h")
+    if not callable(f):
+        raise ValueError(f"f must be a function of x, got {f!r}")
+    x, h = as_finite(x, "x"), positive(h, "h")
+    if x.ndim == 0 or x.shape[-1] == 0:
+        raise ValueError(f"x must have shape (..., n) with n >= 1, got {x.shape} (a number x: pass [x])")
     steps = h * np.eye(x.shape[-1])
     cols = [(np.asarray(f(x + u)) - np.asarray(f(x - u))) / (2 * h) for u in steps]
     return np.stack(cols, axis=-1)

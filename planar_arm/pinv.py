@@ -25,9 +25,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._validate import as_matrices, non_negative, positive
+from ._validate import as_matrices, choice, non_negative, positive
 
-__all__ = ["left", "right", "svd", "damped", "inverse", "pseudo_inverse", "SVD", "RANK_TOL"]
+__all__ = ["left", "right", "svd", "damped", "inverse", "pseudo_inverse", "SVD", "RANK_TOL", "METHODS"]
+
+#: What :func:`pseudo_inverse` computes, by name.
+METHODS = ("right", "svd", "damped", "inv")
 
 #: Relative size below which a singular value counts as zero (rank tests and the SVD cut-off).
 RANK_TOL = 1e-10
@@ -242,7 +245,7 @@ def inverse(A):
 def pseudo_inverse(A, method="right", damping=0.1):
     r"""The solvers' entry: :math:`A^+` by `method` for a stack of matrices, some of which may have none.
 
-    Nothing is checked (A must be a float array, shape (..., m, n)), and nothing is raised:
+    A must be finite, of shape (..., m, n) (ValueError otherwise); nothing else raises:
     where the chosen inverse does not exist the result is NaN. It does not exist where
     :math:`\lvert\det AA^T\rvert \le \varepsilon^2 \lVert A \rVert_F^{2m}` for ``"right"``
     (dependent rows) and where :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}`
@@ -267,6 +270,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
            [nan, nan],
            [nan, nan]])
     """
+    A, method = as_matrices(A, "A"), choice(method, "method", METHODS)
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":

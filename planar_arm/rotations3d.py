@@ -13,14 +13,14 @@ Angles are radians; quaternions are (w, x, y, z).
 
 import numpy as np
 
-from ._validate import as_finite, as_vectors
+from ._validate import as_finite, as_vectors, scalar
 
 __all__ = ["rot_x", "rot_y", "rot_z", "from_roll_pitch_yaw", "to_roll_pitch_yaw",
            "to_quaternion", "from_quaternion"]
 
 
 def _axis_rotation(a, i, j):
-    a = float(as_finite(a, "a"))
+    a = scalar(a, "a")
     R = np.eye(3)
     c, s = np.cos(a), np.sin(a)
     R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
@@ -51,6 +51,7 @@ def from_roll_pitch_yaw(roll, pitch, yaw):
     ...                                                      [np.sin(0.3), np.cos(0.3)]])
     True
     """
+    roll, pitch, yaw = (scalar(v, k) for v, k in ((roll, "roll"), (pitch, "pitch"), (yaw, "yaw")))
     return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
 
 

@@ -35,6 +35,8 @@ from functools import partial
 import numpy as np
 
 from . import ik, pinv, sheet
+from ._validate import as_finite, positive
+from .convergence import as_position
 
 __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "check_newton_step",
            "check_gradient", "check_gradient_step", "check_pose_jacobian"]
@@ -411,7 +413,7 @@ def _entry_hints(x, i, p, live):
 # ---- the quantities and the slips, computed by the package ----------------------------------
 
 def _q(q_deg):
-    q_deg = np.asarray(q_deg, dtype=float)
+    q_deg = as_finite(q_deg, "q_deg")
     if q_deg.shape != (3,):
         raise ValueError(f"q_deg must be (α1 in degrees, α2 in degrees, l2), shape (3,), got {q_deg.shape}")
     return q_deg, ARM.check(ARM.from_degrees(q_deg))
@@ -633,7 +635,7 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
     ('sign',)
     """
     q_deg, q = _q(q_deg)
-    t = np.asarray(target, float)
+    t = as_position(target)
     e = ik.error(t, ARM.position(q))
     g = ik.gradient(ARM, t, q)
     mistakes = [
@@ -694,7 +696,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     >>> check_newton_step([88.671, 359.409, 8.8]).slips
     ('step_sign',)
     """
-    q0, q0_deg, J, e = _sheet_start()
+    alpha, (q0, q0_deg, J, e) = positive(alpha, "alpha"), _sheet_start()
     dq = pinv.right(J) @ e
     printed = sheet.PRINTED["newton_q1"]
     mistakes = [
@@ -732,7 +734,7 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     >>> check_gradient_step([89.1, -0.4, 7.92]).slips
     ('radians_into_degrees',)
     """
-    q0, q0_deg, J, e = _sheet_start()
+    alpha, (q0, q0_deg, J, e) = positive(alpha, "alpha"), _sheet_start()
     g = J.T @ e                                   # −∇E
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * g, "the step in radians was added to angles in "

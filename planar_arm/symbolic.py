@@ -31,10 +31,13 @@ Matrix([
 """
 
 from functools import lru_cache
+from itertools import permutations
 from typing import NamedTuple
 
 import numpy as np
 import sympy as sp
+
+from ._validate import as_vector, as_vectors, choice
 
 __all__ = ["A1", "A2", "L2", "Q", "L1", "L1_SYMBOL", "TX", "TY", "rot", "trans", "chain",
            "chain_product", "K", "pose_K", "J", "J_minor", "pose_J", "pose_J_det",
@@ -56,11 +59,30 @@ TX, TY = sp.symbols("t_x t_y", real=True)
 TARGET = (sp.Integer(5), sp.Integer(10))
 
 
+# ---- checking what comes in ---------------------------------------------------------
+
+def _expr(x, name):
+    """`x` as a sympy expression (a number, a symbol or a formula in them); ValueError naming
+    `name` otherwise (None, a list, a string: make symbols with ``sp.Symbol``)."""
+    try:
+        e = sp.sympify(x, strict=True)
+    except (sp.SympifyError, TypeError):
+        e = None
+    if not isinstance(e, sp.Expr):
+        raise ValueError(f"{name} must be a number or a sympy expression, got {x!r}")
+    return e
+
+
+def _matrix_or_expr(x, name):
+    """`x` as a sympy Matrix (kept) or expression (:func:`_expr`)."""
+    return sp.ImmutableMatrix(x) if isinstance(x, sp.MatrixBase) else _expr(x, name)
+
+
 # ---- simplification -----------------------------------------------------------------
 
 def size(expr):
     """How heavy an expression is: sympy's operation count (``count_ops``)."""
-    return int(sp.count_ops(expr))
+    return int(sp.count_ops(_matrix_or_expr(expr, "expr")))
 
 
 def trig_simplify(expr):
@@ -79,7 +101,7 @@ def trig_simplify(expr):
     """
     if isinstance(expr, sp.MatrixBase):
         return sp.ImmutableMatrix(expr.applyfunc(trig_simplify))
-    expr = sp.sympify(expr)
+    expr = _expr(expr, "expr")
     angles = sorted(expr.free_symbols & {A1, A2}, key=str)
     if not angles:
         return sp.factor(sp.simplify(expr))
@@ -110,6 +132,7 @@ def rot(a):
     [sin(alpha_1),  cos(alpha_1), 0],
     [           0,             0, 1]])
     """
+    a = _expr(a, "a")
     c, s = sp.cos(a), sp.sin(a)
     return sp.ImmutableMatrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
@@ -125,12 +148,12 @@ def trans(l):
     [0, 1,   0],
     [0, 0,   1]])
     """
-    return sp.ImmutableMatrix([[1, 0, l], [0, 1, 0], [0, 0, 1]])
+    return sp.ImmutableMatrix([[1, 0, _expr(l, "l")], [0, 1, 0], [0, 0, 1]])
 
 
 def chain(l1=L1):
     r"""The four factors :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`, base first."""
-    return (rot(A1), trans(sp.sympify(l1)), rot(A2), trans(L2))
+    return (rot(A1), trans(_expr(l1, "l1")), rot(A2), trans(L2))
 
 
 @lru_cache(maxsize=None)
@@ -223,7 +246,9 @@ def J_minor(columns=(1, 2), l1=L1):
     >>> J_minor((0, 2))
     -l_2 - 10*cos(alpha_2)
     """
-    return trig_simplify(J(l1)[:, list(columns)].det())
+    pair = choice(tuple(columns) if isinstance(columns, (list, tuple)) else columns, "columns",
+                  tuple(permutations(range(3), 2)))
+    return trig_simplify(J(_expr(l1, "l1"))[:, [int(c) for c in pair]].det())
 
 
 @lru_cache(maxsize=None)
@@ -246,7 +271,7 @@ def pose_J_det(l1=L1):
     >>> pose_J_det(L1_SYMBOL)
     l_1*cos(alpha_2)
     """
-    return trig_simplify(pose_J(l1).det())
+    return trig_simplify(pose_J(_expr(l1, "l1")).det())
 
 
 # ---- Problem 2: the pseudo-inverse as a function of q ----------------------------------
@@ -309,6 +334,8 @@ def right_pinv(jacobian=None):
            [-0.020619,  0.      ],
            [ 0.      ,  1.      ]])
     """
+    if not (jacobian is None or isinstance(jacobian, sp.MatrixBase) and jacobian.rows < jacobian.cols):
+        raise ValueError(f"jacobian must be a wide sympy Matrix (fewer rows than columns), got {jacobian!r}")
     return _right_pinv(sp.ImmutableMatrix(J() if jacobian is None else jacobian))
 
 
@@ -316,7 +343,11 @@ def right_pinv(jacobian=None):
 
 def _target(t):
     """The target as a column: the symbols (t_x, t_y) for None, else exact numbers."""
-    return sp.ImmutableMatrix([TX, TY] if t is None else [sp.nsimplify(v) for v in t])
+    if t is None:
+        return sp.ImmutableMatrix([TX, TY])
+    if np.shape(t) != (2,):
+        raise ValueError(f"t must be a position (x, y), or None for the symbols (t_x, t_y), got {t!r}")
+    return sp.ImmutableMatrix([sp.nsimplify(_expr(v, "t")) for v in t])
 
 
 @lru_cache(maxsize=None)
@@ -394,13 +425,10 @@ def numeric(expr):
     array([[ 0., 18.],
            [15.,  0.]])
     """
-    shape, entries = _lambdified(sp.sympify(expr) if not isinstance(expr, sp.MatrixBase)
-                                 else sp.ImmutableMatrix(expr))
+    shape, entries = _lambdified(_matrix_or_expr(expr, "expr"))
 
     def f(q):
-        q = np.asarray(q, dtype=float)
-        if q.ndim == 0 or q.shape[-1] != 3:
-            raise ValueError(f"q must have shape (..., 3), got {q.shape}")
+        q = as_vectors(q, "q", 3)
         a1, a2, l2 = np.moveaxis(q, -1, 0)
         values = [np.broadcast_to(np.asarray(g(a1, a2, l2), dtype=float), a1.shape) for g in entries]
         return np.stack(values, axis=-1).reshape(q.shape[:-1] + shape) if shape else values[0]
@@ -435,9 +463,9 @@ def pinv_right(q):
 
 def error_function(q, t=(5, 10)):
     """E(q) from the symbolic derivation, shape (...)."""
-    return numeric(E(tuple(t)))(q)
+    return numeric(E(tuple(as_vector(t, "t", 2).tolist())))(q)
 
 
 def gradient(q, t=(5, 10)):
     """∇E(q) from the symbolic derivation, shape (..., 3)."""
-    return numeric(grad_E(tuple(t)))(q)
+    return numeric(grad_E(tuple(as_vector(t, "t", 2).tolist())))(q)

@@ -7,7 +7,7 @@ matrix, inputs of shape ``(...)`` give matrices of shape ``(..., 3, 3)``.
 
 import numpy as np
 
-from ._validate import as_finite
+from ._validate import as_finite, as_float
 
 __all__ = ["rot", "trans", "deg", "wrap_angle"]
 
@@ -107,4 +107,4 @@ def wrap_angle(a):
     >>> wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi / 2])).round(6)
     array([ 3.141593,  3.141593, -1.570796])
     """
-    return np.pi - (np.pi - np.asarray(a, float)) % (2 * np.pi)
+    return np.pi - (np.pi - as_float(a, "a")) % (2 * np.pi)

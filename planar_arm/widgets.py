@@ -68,8 +68,8 @@ import ipywidgets as widgets
 import numpy as np
 
 from . import convergence, ik, pinv, plotting, screen, sheet
-from ._validate import as_finite, choice, count, positive
-from .arm import PS05_ARM, Arm
+from ._validate import as_finite, choice, count, positive, scalar
+from .arm import PS05_ARM, as_arm
 from .transforms import wrap_angle
 
 __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
@@ -410,9 +410,7 @@ class Explorer(widgets.VBox):
 
     def __init__(self, arm, projector):
         super().__init__()
-        if not isinstance(arm, Arm):
-            raise ValueError(f"arm must be a planar_arm.Arm, got {arm!r}")
-        self.arm, self.style = arm, plotting.style(projector)
+        self.arm, self.style = as_arm(arm), plotting.style(projector)
         self.projector = self.style is plotting.PROJECTOR
         self.controls = Controls(self.style)
         self.sliders = self.controls.sliders
@@ -1124,7 +1122,7 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
     c = w.controls
     w.method = c.method(method)
     alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
-    l2_slider = c.slider("l2", "start l2", float(as_finite(l2, "l2")), *w.arm.joints[2].limits, 0.05, False,
+    l2_slider = c.slider("l2", "start l2", scalar(l2, "l2"), *w.arm.joints[2].limits, 0.05, False,
                          ".2f")
     w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
                              by, "colour by")

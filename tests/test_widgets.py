@@ -687,6 +687,7 @@ def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypa
 @pytest.mark.parametrize("kwargs, name", [
     ({"method": "bfgs"}, "method"), ({"by": "colour"}, "by"), ({"l2": 12}, "l2"), ({"n": 1}, "n"),
     ({"alpha": 0}, "alpha"), ({"target": (1, 2, 3)}, "target"), ({"method": "gradient", "alpha": 1.0}, "alpha"),
+    ({"l2": []}, "l2"), ({"n": 10**6}, "n must be at most 1000"), ({"arm": None}, "arm must be a planar_arm.Arm"),
 ])
 def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
     with pytest.raises(ValueError, match=name):

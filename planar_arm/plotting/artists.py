@@ -21,7 +21,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 
 from .. import ik, pinv
-from .._validate import as_finite, count, positive
+from .._validate import as_finite, count, positive, texts
+from ..arm import as_arm
 from .theme import (ARROWS, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK,
                     PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, run_colours, style, style_axes)
 
@@ -32,7 +33,7 @@ __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist
 def arm_axes(ax, arm, title=None, projector=None):
     """Prepare `ax` for drawing `arm`: equal aspect, limits just beyond the reach, a light grid."""
     s = style(projector)
-    r = 1.15 * arm.reach
+    r = 1.15 * as_arm(arm).reach
     ax.set(xlim=(-r, r), ylim=(-r, r), xlabel="x", ylabel="y")
     ax.set_aspect("equal", adjustable="box")
     ax.grid(True, color=GRID, linewidth=0.2 * s.line)
@@ -87,7 +88,7 @@ class ArmArtist:
     def __init__(self, ax, arm, q=None, frames=False, color=LINK, alpha=1.0, projector=None,
                  zorder=4):
         s = self.style = style(projector)
-        self.ax, self.arm = ax, arm
+        self.ax, self.arm = ax, as_arm(arm)
         self._size = 0.06 * arm.reach
         lw, ms = s.line, s.marker
 
@@ -210,7 +211,7 @@ class WorkspaceArtist:
 
     def __init__(self, ax, arm, projector=None):
         s = style(projector)
-        self.disc = Circle((0, 0), arm.reach, facecolor="#eef2f7", edgecolor="#9aa8bb",
+        self.disc = Circle((0, 0), as_arm(arm).reach, facecolor="#eef2f7", edgecolor="#9aa8bb",
                            linestyle="--", linewidth=0.3 * s.line, zorder=0)
         ax.add_patch(self.disc)
 
@@ -225,7 +226,7 @@ class TargetArtist:
 
     def __init__(self, ax, target=None, reach=20.0, projector=None):
         s = style(projector)
-        self._size = 0.09 * reach
+        self._size = 0.09 * positive(reach, "reach")
         self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec="white",
                               mew=0.5, zorder=8)[0]
         self.heading = ax.plot([], [], "--", color=TARGET, lw=0.5 * s.line, zorder=8)[0]
@@ -270,7 +271,7 @@ class IterateArtist:
 
     def __init__(self, ax, arm, ghosts=8, color=BLUE, projector=None):
         s = style(projector)
-        self.arm, self.ghosts = arm, count(ghosts, "ghosts")
+        self.arm, self.ghosts = as_arm(arm), count(ghosts, "ghosts")
         self.ghost_lines = LineCollection([], linewidths=0.5 * s.line, zorder=2, capstyle="round")
         ax.add_collection(self.ghost_lines, autolim=False)
         self.path = ax.plot([], [], "-", color=color, lw=0.3 * s.line, alpha=0.35, zorder=3)[0]
@@ -326,7 +327,7 @@ class ErrorCurve:
 
     def __init__(self, ax, labels=(None,), colors=CURVES, projector=None):
         s = style(projector)
-        self.ax = ax
+        self.ax, labels = ax, texts(labels, "labels")
         ax.set_yscale("log")
         ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
         ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
@@ -442,7 +443,7 @@ class VelocityArtist:
 
     def __init__(self, ax, arm, q=None, scale=0.5, projector=None):
         s = style(projector)
-        self.arm, self.scale = arm, positive(scale, "scale")
+        self.arm, self.scale = as_arm(arm), positive(scale, "scale")
         n = arm.n
         self.gains = np.where(arm.revolute_mask, self.scale, (arm.limits[:, 1] - arm.limits[:, 0]) / 2)
         colors = [ARROWS[i % len(ARROWS)] for i in range(n)]
@@ -477,6 +478,8 @@ class VelocityArtist:
 # ---- IK runs, composed --------------------------------------------------------------
 def run_title(result):
     """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
+    if not isinstance(result, ik.IKResult):
+        raise ValueError(f"result must be an IKResult, got {type(result).__name__}")
     return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:.3g}"
 
 
@@ -516,8 +519,8 @@ class IKFigure:
 
     def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False):
         s = self.style = style(projector)
-        n = len(titles)
-        self.arm = arm
+        n = len(texts(titles, "titles"))
+        self.arm = as_arm(arm)
         side = 3.4 if n == 1 else 3.0  # a panel's size: the race's three panels fit a notebook too
         self.figure = fig if fig is not None else new_figure((side * (n + 1) + 0.2, side), projector,
                                                              offscreen)

@@ -35,6 +35,17 @@ def pixel_size(size, name="size"):
     return count(w, f"{name}[0]", 16), count(h, f"{name}[1]", 16)
 
 
+def file_path(path, suffixes):
+    """`path` as a Path ending in one of `suffixes`; ValueError otherwise."""
+    try:
+        path = Path(path)
+    except TypeError:
+        raise ValueError(f"path must be a file name (a str or a Path), got {path!r}") from None
+    if path.suffix.lower() not in suffixes:
+        raise ValueError(f"path must end in {' or '.join(suffixes)}, got {str(path)!r}")
+    return path
+
+
 def export(fig, path, projector=True, size=PROJECTOR_SIZE, min_font=14.0):
     r"""Save a figure as PNG or SVG (by the suffix of `path`), sized for a projector.
 
@@ -61,9 +72,7 @@ def export(fig, path, projector=True, size=PROJECTOR_SIZE, min_font=14.0):
     """
     if not isinstance(fig, Figure):
         raise ValueError(f"fig must be a matplotlib.figure.Figure, got {type(fig).__name__}")
-    path = Path(path)
-    if path.suffix.lower() not in FORMATS:
-        raise ValueError(f"path must end in {' or '.join(FORMATS)}, got {str(path)!r}")
+    path = file_path(path, FORMATS)
     (w, h), min_font = pixel_size(size), positive(min_font, "min_font")
     path.parent.mkdir(parents=True, exist_ok=True)
     if not projector:
@@ -189,9 +198,7 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     Path
     """
     results = runs_with_history(result)
-    path = Path(path)
-    if path.suffix.lower() != ".gif":
-        raise ValueError(f"path must end in .gif, got {str(path)!r}")
+    path = file_path(path, (".gif",))
     fps, dpi = positive(fps, "fps"), positive(dpi, "dpi")
     frames = frame_indices(max(r.nit for r in results), max_frames, hold)
     path.parent.mkdir(parents=True, exist_ok=True)

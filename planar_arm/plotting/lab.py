@@ -14,7 +14,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from .. import closed_form, ik
-from .._validate import choice
+from .._validate import choice, positive
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
                            convergence_order, family_degrees, runs_with_history)
 from ..transforms import wrap_angle
@@ -120,6 +120,7 @@ class FamilyPlot:
 
     def __init__(self, fig, target, results, l2=None, projector=None):
         s = self.style = style(projector)
+        target, results = as_position(target), runs_with_history(results, "results") if results else []
         self.fig, self.target, self.l2, self.k, self.results, self.legend = fig, target, l2, None, [], None
         self.axes = tuple(style_axes(ax, projector) for ax in fig.subplots(1, 2, sharex=True))
         self.branches = [self.draw_axes(ax, name, s) for ax, name in zip(self.axes, ("α2", "α1"))]
@@ -307,7 +308,7 @@ def basin_title(m):
 
 def many(items, kind, name):
     """One `kind` or a non-empty sequence of them, as a list."""
-    items = [items] if isinstance(items, kind) else list(items)
+    items = [items] if isinstance(items, kind) else list(items) if isinstance(items, (list, tuple)) else []
     if not items or not all(isinstance(i, kind) for i in items):
         raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, got {items!r}")
     return items
@@ -540,6 +541,7 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
         One per result.
     """
     results, s = runs_with_history(results, "results"), style(projector)
+    lo, hi = positive(lo, "lo"), positive(hi, "hi")
     fig = lab_figure(fig, projector)
     ax, ax_legend = fig.subplots(1, 2, width_ratios=[1, 0.8])
     ax_legend.axis("off")

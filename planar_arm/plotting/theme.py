@@ -23,7 +23,7 @@ from matplotlib import ticker
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._validate import positive
+from .._validate import as_finite, positive
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
            "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes",
@@ -171,8 +171,10 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     LockedFigure
     """
     s = style(projector)
-    w, h = positive(figsize[0], "figsize[0]"), positive(figsize[1], "figsize[1]")
-    fig = LockedFigure(figsize=(w * s.scale, h * s.scale), dpi=100)
+    size = as_finite(figsize, "figsize")
+    if size.shape != (2,) or not (size > 0).all():
+        raise ValueError(f"figsize must be (width, height) in inches, both > 0, got {figsize!r}")
+    fig = LockedFigure(figsize=tuple(size * s.scale), dpi=100)
     if is_ipympl() and not offscreen:
         try:
             from ipympl.backend_nbagg import Canvas, FigureManager
@@ -224,7 +226,10 @@ class StaticBackground(martist.Artist):
         super().__init__()
         self.set_zorder(-1e9)
         self.panels = list(fig.axes)
-        extra = list(extra)
+        extra = list(extra) if isinstance(extra, (list, tuple)) else None
+        if extra is None or not all(isinstance(a, martist.Artist) for a in extra):
+            raise ValueError("extra must be a list or tuple of matplotlib artists (the figure's "
+                             "unchanging ones, such as a workspace disc)")
         self.parts = []
         for ax in self.panels + [None]:  # each axes' parts in its own draw order, then the rest
             parts = [a for a in extra if a.axes is ax]

@@ -1,0 +1,106 @@
+"""Bad input gets a clear error, nothing crashes: every public function of the package, given a
+malformed value in one argument (the others valid), either accepts it or raises ValueError.
+
+The functions are those in the modules' ``__all__`` (and the sheet arm's methods), so a new one
+is checked too; good() gives a valid value for each argument name, and a new name needs one.
+Matplotlib's own objects and style arguments (``fig``, ``ax``, ``color``, ...) go to matplotlib
+as they are; the cached symbolic derivations take hashable arguments (sympy objects), so only
+hashable bad values are tried there; the self-checks' answers have their own tests (they never
+raise at all).
+"""
+import inspect
+from collections.abc import Hashable
+
+import numpy as np
+import pytest
+
+from planar_arm import (PS05_ARM, arm, closed_form, convergence, ik, numdiff, pinv, plotting,
+                        rotations3d, selfcheck, sheet, symbolic, transforms)
+
+BAD = [None, "abc", np.nan, np.inf, -1.0, 0.0, [], [[]], [1.0, 2.0], [1.0, 2.0, 3.0, 4.0],
+       [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], [np.nan, 1.0, 2.0], [1, "a", 3], {}, np.zeros((2, 2, 2))]
+#: Fewer for the figures, each of which takes a while to make when it is accepted.
+BAD_FOR_FIGURES = [None, "abc", np.nan, -1.0, [], [1.0, 2.0], {}]
+PASSED_TO_MATPLOTLIB = {"fig", "ax", "color", "colors", "alpha", "zorder"}
+#: Passed wherever a function takes them (unless that is the argument under test), to keep it quick.
+QUICK = {"alphas": [0.001, 0.01], "max_frames": 3, "max_iter": 50}
+RUN = ik.newton(PS05_ARM, sheet.TARGET, sheet.q0())
+MAP = convergence.basin_map(PS05_ARM, sheet.TARGET, n=6)
+SWEEP = convergence.step_sweep(PS05_ARM, sheet.TARGET, sheet.q0(), alphas=[0.001, 0.01])
+
+
+def good(folder):
+    """A valid value for every argument name (fresh, for the functions that change them)."""
+    J = PS05_ARM.jacobian(sheet.q0())
+    return {
+        "arm": PS05_ARM, "q": sheet.q0(), "q0": sheet.q0(), "q0s": sheet.q0(), "q_deg": sheet.Q0_DEG,
+        "angles_and_lengths": (90, 0, 8), "target": sheet.TARGET, "x": [5.0, 10.0], "a": 0.3, "l": 2.0,
+        "roll": 0.1, "pitch": 0.2, "yaw": 0.3, "R": rotations3d.rot_x(0.3), "quat": [1.0, 0.0, 0.0, 0.0],
+        "A": J, "J": J, "e": np.array([5.0, -8.0]), "dq": np.array([0.1, 0.1, -0.5]), "alpha": 0.1,
+        "f": np.sin, "result": RUN, "results": [RUN], "errors": RUN.errors, "name": "j", "length": 10.0,
+        "limits": (5.0, 10.0), "maps": MAP, "n": 6, "sweeps": SWEEP,
+        "nit": 10, "path": folder / "figure.png", "expr": symbolic.K(), "answer": [0, 18],
+        "answer_q1_deg": [88.671, -0.591, 7.2], "titles": ("run",), "labels": ("run",), "by": "branch",
+        "every_label": False, "figsize": (4, 3), "size": (640, 360), "l1": 10.0, "jacobian": symbolic.J(),
+        "fig": plotting.new_figure(), "ax": plotting.new_figure().add_subplot(),
+    }
+
+
+def public_functions():
+    modules = [transforms, arm, pinv, ik, closed_form, convergence, rotations3d, numdiff, symbolic,
+               selfcheck, plotting]
+    found = [(f"{m.__name__.split('.')[-1]}.{name}", getattr(m, name)) for m in modules
+             for name in m.__all__ if inspect.isfunction(inspect.unwrap(getattr(m, name)))]
+    methods = [(f"Arm.{name}", getattr(PS05_ARM, name)) for name in dir(PS05_ARM)
+               if not name.startswith("_") and inspect.ismethod(getattr(PS05_ARM, name))]
+    return found + methods
+
+
+@pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
+@pytest.mark.parametrize("name, f", public_functions(), ids=[n for n, _ in public_functions()])
+def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f, tmp_path):
+    valid, crashes = good(tmp_path), {}
+    arguments = [p for p in inspect.signature(f).parameters.values() if p.kind is p.POSITIONAL_OR_KEYWORD]
+    args = {p.name: valid[p.name] for p in arguments if p.default is p.empty}
+    args |= {p.name: QUICK[p.name] for p in arguments if p.name in QUICK}
+    for p in arguments:
+        if (name.startswith("plotting.") and p.name in PASSED_TO_MATPLOTLIB
+                or name.startswith("selfcheck.") and p.name.startswith("answer")):
+            continue
+        for bad in BAD_FOR_FIGURES if name.startswith("plotting.") else BAD:
+            if hasattr(f, "cache_info") and not isinstance(bad, Hashable):
+                continue                    # a cached derivation's key: sympy objects, hashable
+            try:
+                with np.errstate(all="ignore"):
+                    f(**{**args, p.name: bad})
+            except ValueError:
+                pass
+            except Exception as err:        # noqa: BLE001 — what the test looks for
+                crashes.setdefault((p.name, type(err)), f"{p.name}={bad!r}: {type(err).__name__}: {err}")
+    assert not crashes, f"{name} crashed on:\n" + "\n".join(crashes.values())
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: ik.newton(None, sheet.TARGET, sheet.q0()), "arm must be a planar_arm.Arm"),
+    (lambda: convergence.basin_map(PS05_ARM, sheet.TARGET, n=10**6), "n must be at most 1000"),
+    (lambda: pinv.left([[]]), r"A must have shape \(\.\.\., m, n\) with m, n >= 1"),
+    (lambda: arm.link([1.0, 2.0]), "length must be a single number"),
+    (lambda: arm.revolute("a", limits=None), "limits of a must be"),
+    (lambda: rotations3d.from_roll_pitch_yaw(0.1, [], 0.3), "pitch must be a single number"),
+    (lambda: selfcheck.check_newton_step([1, 2, 3], alpha="big"), "alpha must be a number"),
+    (lambda: selfcheck.check_jacobian([[0, 0, 0]], {}), "q_deg must be a number"),
+    (lambda: symbolic.rot(None), "a must be a number or a sympy expression"),
+    (lambda: symbolic.J_minor((1, 1)), r"columns must be one of \(0, 1\), \(0, 2\)"),
+    (lambda: symbolic.position({}), "q must be a number"),
+    (lambda: ik.history_rows(RUN, [999]), f"rows must lie in 0 … {RUN.nit}"),
+    (lambda: ik.gradient_step(None, [5.0, -8.0]), "J must be finite"),
+    (lambda: ik.newton_step([1.0, 2.0], [5.0, -8.0]), r"A must have shape \(\.\.\., m, n\)"),
+    (lambda: ik.solve(PS05_ARM, sheet.TARGET, sheet.q0(), method=np.zeros(2)), "method must be one of"),
+    (lambda: PS05_ARM.factor_labels([sheet.q0()] * 2), r"q must be one joint vector, shape \(3,\)"),
+    (lambda: plotting.new_figure([]), "figsize must be"),
+    (lambda: plotting.export(plotting.new_figure(), None), "path must be a file name"),
+    (lambda: closed_form.position_family(sheet.TARGET, limits=(10, 5)), "limits must be"),
+])
+def test_the_message_names_the_argument(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
