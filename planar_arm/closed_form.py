@@ -118,7 +118,7 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
         raise ValueError(f"l2 must be a number or a 1-D array of them, got shape {l2.shape}")
     r2 = t @ t
     with np.errstate(invalid="ignore"):
-        c2 = (r2 - l1**2 - l2**2) / (2 * l1 * l2)
+        c2 = (r2 - l1 * l1 - l2**2) / (2 * l1 * l2)
         reachable = np.abs(c2) <= 1 + 1e-12
         a2 = np.where(reachable, np.arccos(np.clip(c2, -1, 1)), np.nan)
     q = np.empty((2, l2.size, 3))
@@ -166,7 +166,7 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
     p, theta = t[:2], t[2]
     u = np.array([np.cos(theta), np.sin(theta)])
     b = p @ u
-    disc = b * b - (p @ p - l1**2)
+    disc = b * b - (p @ p - l1 * l1)
     if disc < 0:
         return np.empty((0, 3))
     roots = np.unique(np.array([b - np.sqrt(disc), b + np.sqrt(disc)]))

@@ -220,7 +220,7 @@ def damped(A, damping=0.1):
     """
     A = as_matrices(A, "A")
     lam = positive(damping, "damping")
-    return _right(A, lam**2)
+    return _right(A, lam * lam)          # (not lam**2, which overflows with an error)
 
 
 def inverse(A):
@@ -274,7 +274,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":
-        return _right(A, damping**2)
+        return _right(A, damping * damping)
     if method == "right":
         G = A @ A.mT
         return A.mT @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])

@@ -696,7 +696,8 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     >>> check_newton_step([88.671, 359.409, 8.8]).slips
     ('step_sign',)
     """
-    alpha, (q0, q0_deg, J, e) = positive(alpha, "alpha"), _sheet_start()
+    alpha = positive(alpha, "alpha")
+    q0, q0_deg, J, e = _sheet_start()
     dq = pinv.right(J) @ e
     printed = sheet.PRINTED["newton_q1"]
     mistakes = [
@@ -734,7 +735,8 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     >>> check_gradient_step([89.1, -0.4, 7.92]).slips
     ('radians_into_degrees',)
     """
-    alpha, (q0, q0_deg, J, e) = positive(alpha, "alpha"), _sheet_start()
+    alpha = positive(alpha, "alpha")
+    q0, q0_deg, J, e = _sheet_start()
     g = J.T @ e                                   # −∇E
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * g, "the step in radians was added to angles in "

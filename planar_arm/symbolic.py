@@ -73,6 +73,14 @@ def _expr(x, name):
     return e
 
 
+def _length(x, name):
+    """A length: a symbol (or formula), or a finite number > 0."""
+    e = _expr(x, name)
+    if e.is_number and not (e.is_finite and e.is_positive):
+        raise ValueError(f"{name} must be a length > 0 or a symbol, got {x!r}")
+    return e
+
+
 def _matrix_or_expr(x, name):
     """`x` as a sympy Matrix (kept) or expression (:func:`_expr`)."""
     return sp.ImmutableMatrix(x) if isinstance(x, sp.MatrixBase) else _expr(x, name)
@@ -153,7 +161,7 @@ def trans(l):
 
 def chain(l1=L1):
     r"""The four factors :math:`R(\alpha_1), T(l_1), R(\alpha_2), T(l_2)`, base first."""
-    return (rot(A1), trans(_expr(l1, "l1")), rot(A2), trans(L2))
+    return (rot(A1), trans(_length(l1, "l1")), rot(A2), trans(L2))
 
 
 @lru_cache(maxsize=None)
@@ -248,7 +256,7 @@ def J_minor(columns=(1, 2), l1=L1):
     """
     pair = choice(tuple(columns) if isinstance(columns, (list, tuple)) else columns, "columns",
                   tuple(permutations(range(3), 2)))
-    return trig_simplify(J(_expr(l1, "l1"))[:, [int(c) for c in pair]].det())
+    return trig_simplify(J(_length(l1, "l1"))[:, [int(c) for c in pair]].det())
 
 
 @lru_cache(maxsize=None)
@@ -271,7 +279,7 @@ def pose_J_det(l1=L1):
     >>> pose_J_det(L1_SYMBOL)
     l_1*cos(alpha_2)
     """
-    return trig_simplify(pose_J(_expr(l1, "l1")).det())
+    return trig_simplify(pose_J(_length(l1, "l1")).det())
 
 
 # ---- Problem 2: the pseudo-inverse as a function of q ----------------------------------

@@ -100,7 +100,15 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.new_figure([]), "figsize must be"),
     (lambda: plotting.export(plotting.new_figure(), None), "path must be a file name"),
     (lambda: closed_form.position_family(sheet.TARGET, limits=(10, 5)), "limits must be"),
+    (lambda: symbolic.K(l1=-1), "l1 must be a length > 0 or a symbol"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_huge_values_are_numbers_too():
+    """1e300 squared is inf for numpy, but an OverflowError for Python's ** (not for *)."""
+    with np.errstate(all="ignore"):
+        assert pinv.damped(PS05_ARM.jacobian(sheet.q0()), damping=1e300).shape == (3, 2)
+        assert np.isnan(closed_form.position_family(sheet.TARGET, l1=1e300).q).all()

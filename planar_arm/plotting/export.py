@@ -35,7 +35,7 @@ def pixel_size(size, name="size"):
     return count(w, f"{name}[0]", 16), count(h, f"{name}[1]", 16)
 
 
-def file_path(path, suffixes):
+def _file_path(path, suffixes):
     """`path` as a Path ending in one of `suffixes`; ValueError otherwise."""
     try:
         path = Path(path)
@@ -72,7 +72,7 @@ def export(fig, path, projector=True, size=PROJECTOR_SIZE, min_font=14.0):
     """
     if not isinstance(fig, Figure):
         raise ValueError(f"fig must be a matplotlib.figure.Figure, got {type(fig).__name__}")
-    path = file_path(path, FORMATS)
+    path = _file_path(path, FORMATS)
     (w, h), min_font = pixel_size(size), positive(min_font, "min_font")
     path.parent.mkdir(parents=True, exist_ok=True)
     if not projector:
@@ -198,7 +198,7 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     Path
     """
     results = runs_with_history(result)
-    path = file_path(path, (".gif",))
+    path = _file_path(path, (".gif",))
     fps, dpi = positive(fps, "fps"), positive(dpi, "dpi")
     frames = frame_indices(max(r.nit for r in results), max_frames, hold)
     path.parent.mkdir(parents=True, exist_ok=True)

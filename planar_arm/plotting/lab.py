@@ -120,7 +120,8 @@ class FamilyPlot:
 
     def __init__(self, fig, target, results, l2=None, projector=None):
         s = self.style = style(projector)
-        target, results = as_position(target), runs_with_history(results, "results") if results else []
+        target = as_position(target)
+        results = [] if isinstance(results, list) and not results else runs_with_history(results, "results")
         self.fig, self.target, self.l2, self.k, self.results, self.legend = fig, target, l2, None, [], None
         self.axes = tuple(style_axes(ax, projector) for ax in fig.subplots(1, 2, sharex=True))
         self.branches = [self.draw_axes(ax, name, s) for ax, name in zip(self.axes, ("α2", "α1"))]
@@ -308,7 +309,9 @@ def basin_title(m):
 
 def many(items, kind, name):
     """One `kind` or a non-empty sequence of them, as a list."""
-    items = [items] if isinstance(items, kind) else list(items) if isinstance(items, (list, tuple)) else []
+    if isinstance(items, kind):
+        items = [items]
+    items = list(items) if isinstance(items, (list, tuple)) else []
     if not items or not all(isinstance(i, kind) for i in items):
         raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, got {items!r}")
     return items

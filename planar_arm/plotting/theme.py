@@ -226,10 +226,10 @@ class StaticBackground(martist.Artist):
         super().__init__()
         self.set_zorder(-1e9)
         self.panels = list(fig.axes)
-        extra = list(extra) if isinstance(extra, (list, tuple)) else None
-        if extra is None or not all(isinstance(a, martist.Artist) for a in extra):
+        if not (isinstance(extra, (list, tuple)) and all(isinstance(a, martist.Artist) for a in extra)):
             raise ValueError("extra must be a list or tuple of matplotlib artists (the figure's "
                              "unchanging ones, such as a workspace disc)")
+        extra = list(extra)
         self.parts = []
         for ax in self.panels + [None]:  # each axes' parts in its own draw order, then the rest
             parts = [a for a in extra if a.axes is ax]
