@@ -19,9 +19,9 @@ TESTED  = $(VENV)/.installed-test
 LITE    = $(LITE_VENV)/.installed
 
 .PHONY: lab test test-unit test-oldest notebooks bench clean test-browser html lite site \
-        present chromium
+        present chromium lock
 
-$(STAMP): requirements.txt pyproject.toml
+$(STAMP): requirements.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
@@ -59,6 +59,12 @@ $(OLDEST)/.installed: requirements-oldest.txt pyproject.toml
 
 test-oldest: $(OLDEST)/.installed
 	$(OLDEST)/bin/python -m pytest tests planar_arm --doctest-modules -q
+
+# Write constraints.txt anew: the versions of everything the requirements pull in, as pip
+# resolves them today for Python 3.11.0 and newer, each checked for wheels on Linux, Windows
+# and macOS (tools/lock.py, a few minutes); then `make test`.
+lock:
+	$(PYTHON) tools/lock.py
 
 # Re-execute the notebooks and store them stripped except the checked cells' text.
 notebooks: $(STAMP)

@@ -1,0 +1,114 @@
+"""Write constraints.txt: every package the course and its tests install, at one version.
+
+requirements.txt pins what the course asks for by name (JupyterLab, the widgets, numpy,
+...) and applies constraints.txt (``-c``) to everything those pull in (ipykernel, tornado,
+pillow, traitlets, ... about a hundred packages), so that a class installing on different
+days gets the same environment, and CI tests the one students get.
+
+The versions are pip's own resolution of requirements.txt and requirements-test.txt
+(without the constraints) for Python 3.11.0, the oldest that the course supports, from
+wheels only: a version that needs a newer Python (such as soupsieve 4, Python >= 3.11.5,
+which Debian 12's Python 3.11.2 cannot install) is not chosen. Then every pinned version is
+looked up for each Python and platform in :data:`TARGETS` (wheels only, nothing installed):
+where one has no wheel, students there would compile it from source, so the script says
+which and fails; hold that package back in :data:`HOLD`, and run it again. Packages that
+only another platform needs (pywinpty on Windows, say) are not in the file and install
+unpinned there.
+
+Usage: python tools/lock.py   (``make lock``; needs the registry, installs nothing; a few minutes)
+"""
+
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "constraints.txt"
+OLDEST_PYTHON = "3.11"  # pip reads it as 3.11.0
+#: Held back, each with its reason: a newer release lacks a wheel that students need.
+HOLD = ["argon2-cffi-bindings<26  # 26.x has no wheel for Intel Macs"]
+#: The Pythons and the platforms (pip's wheel tags) that every pinned version must have wheels for.
+PYTHONS = ("3.11", "3.12", "3.13", "3.14")
+TARGETS = {
+    "Linux x86_64": ["manylinux_2_28_x86_64", "manylinux_2_17_x86_64", "manylinux2014_x86_64",
+                     "manylinux_2_5_x86_64", "manylinux1_x86_64"],
+    "Linux aarch64": ["manylinux_2_28_aarch64", "manylinux_2_17_aarch64", "manylinux2014_aarch64"],
+    "Windows x64": ["win_amd64"],
+    "macOS arm64": ["macosx_14_0_arm64", "macosx_11_0_arm64", "macosx_10_9_universal2",
+                    "macosx_11_0_universal2"],
+    "macOS x86_64 (Intel)": ["macosx_13_0_x86_64", "macosx_11_0_x86_64", "macosx_10_15_x86_64",
+                             "macosx_10_13_x86_64", "macosx_10_9_x86_64", "macosx_10_9_universal2"],
+}
+HEADER = f"""\
+# Every package that requirements.txt and requirements-test.txt install, at one version, so
+# that every student (and CI) gets the same environment; requirements.txt applies it (-c).
+# Made by `make lock` (tools/lock.py): pip's resolution for Python {OLDEST_PYTHON}.0 and newer,
+# wheels only, each version with wheels for Python {PYTHONS[0]} to {PYTHONS[-1]} on
+# {", ".join(TARGETS)}.
+# Edit the requirements (or tools/lock.py's HOLD), not this file, then run `make lock` again.
+"""
+
+
+def requirements():
+    """The requirement lines of requirements.txt and requirements-test.txt, without the
+    constraints, the nested -r and the editable planar_arm (whose dependencies they list)."""
+    lines = []
+    for name in ("requirements.txt", "requirements-test.txt"):
+        for line in (ROOT / name).read_text(encoding="utf-8").splitlines():
+            line = line.split("#")[0].strip()
+            if line and not line.startswith(("-c", "-r", "-e")):
+                lines.append(line)
+    return lines
+
+
+def dry_run(requirements, work, *options):
+    """pip's install of the `requirements` file for another Python or platform, pretended
+    (nothing installed); the completed process."""
+    return subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--dry-run",
+                           "--ignore-installed", "--only-binary=:all:", "--target", str(work / "target"),
+                           "-r", str(requirements), *options], capture_output=True, text=True)
+
+
+def resolve(lines, work):
+    """{name: version} of what pip would install for `lines` on Python OLDEST_PYTHON."""
+    (work / "in.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    done = dry_run(work / "in.txt", work, "--python-version", OLDEST_PYTHON,
+                   "--report", str(work / "report.json"))
+    if done.returncode:
+        sys.exit(f"pip could not resolve the requirements:\n{done.stderr}")
+    report = json.loads((work / "report.json").read_text(encoding="utf-8"))
+    return {item["metadata"]["name"]: item["metadata"]["version"] for item in report["install"]}
+
+
+def missing_wheels(work):
+    """The (Python, platform, pip's complaint) for which OUT's versions lack a wheel."""
+    missing = []
+    for python in PYTHONS:
+        for target, tags in TARGETS.items():
+            platforms = [option for tag in [*tags, "any"] for option in ("--platform", tag)]
+            done = dry_run(OUT, work, "--no-deps", "--python-version", python, *platforms)
+            if done.returncode:
+                complaint = [line for line in done.stderr.splitlines() if line.startswith("ERROR")]
+                missing.append((python, target, complaint[-1] if complaint else done.stderr.strip()))
+    return missing
+
+
+def main():
+    with tempfile.TemporaryDirectory() as work:
+        work = Path(work)
+        pins = resolve(requirements() + HOLD, work)
+        names = sorted(pins, key=str.lower)
+        OUT.write_text(HEADER + "".join(f"{name}=={pins[name]}\n" for name in names), encoding="utf-8")
+        print(f"{OUT.name}: {len(pins)} packages; looking up their wheels ...")
+        missing = missing_wheels(work)
+    for python, target, complaint in missing:
+        print(f"Python {python} on {target}: {complaint}")
+    if missing:
+        sys.exit(f"{OUT.name} has versions without wheels (above): hold them back in HOLD, then run again")
+    print(f"every version has wheels for Python {PYTHONS[0]} to {PYTHONS[-1]} on {', '.join(TARGETS)}")
+
+
+if __name__ == "__main__":
+    main()
