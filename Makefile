@@ -31,7 +31,7 @@ $(TESTED): $(STAMP) requirements-test.txt
 	$(BIN)/python -m pip install --quiet -r requirements-test.txt
 	@touch $(TESTED)
 
-$(LITE): requirements-lite.txt
+$(LITE): requirements-lite.txt constraints.txt
 	@test -x $(LITE_VENV)/bin/python || $(PYTHON) -m venv $(LITE_VENV)
 	$(LITE_VENV)/bin/python -m pip install --quiet -r requirements-lite.txt
 	@touch $(LITE)

@@ -27,12 +27,13 @@ def pins(name):
     return found
 
 
-def test_requirements_apply_the_lock():
-    lines = (ROOT / "requirements.txt").read_text(encoding="utf-8").splitlines()
-    assert "-c constraints.txt" in lines, "requirements.txt must apply constraints.txt (-c)"
+@pytest.mark.parametrize("name", ["requirements.txt", "requirements-lite.txt"])
+def test_requirements_apply_the_lock(name):
+    lines = (ROOT / name).read_text(encoding="utf-8").splitlines()
+    assert "-c constraints.txt" in lines, f"{name} must apply constraints.txt (-c)"
 
 
-@pytest.mark.parametrize("name", ["requirements.txt", "requirements-test.txt"])
+@pytest.mark.parametrize("name", ["requirements.txt", "requirements-test.txt", "requirements-lite.txt"])
 def test_the_lock_holds_what_the_requirements_pin(name):
     locked, pinned = pins("constraints.txt"), pins(name)
     differ = {p: (v, locked.get(p)) for p, v in pinned.items() if locked.get(p) != v}

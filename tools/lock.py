@@ -1,11 +1,13 @@
-"""Write constraints.txt: every package the course and its tests install, at one version.
+"""Write constraints.txt: every package the course, its tests and the lite build install, at one version.
 
 requirements.txt pins what the course asks for by name (JupyterLab, the widgets, numpy,
 ...) and applies constraints.txt (``-c``) to everything those pull in (ipykernel, tornado,
 pillow, traitlets, ... about a hundred packages), so that a class installing on different
-days gets the same environment, and CI tests the one students get.
+days gets the same environment, and CI tests the one students get. requirements-test.txt
+(with requirements.txt) and requirements-lite.txt (the lite site's build tools, in a venv of
+their own) apply it too.
 
-The versions are pip's own resolution of requirements.txt and requirements-test.txt
+The versions are pip's own resolution of the three requirements files together
 (without the constraints) for Python 3.11.0, the oldest that the course supports, from
 wheels only: a version that needs a newer Python (such as soupsieve 4, Python >= 3.11.5,
 which Debian 12's Python 3.11.2 cannot install) is not chosen. Then every pinned version is
@@ -26,6 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "constraints.txt"
+#: The files that apply OUT (-c).
+REQUIREMENTS = ("requirements.txt", "requirements-test.txt", "requirements-lite.txt")
 OLDEST_PYTHON = "3.11"  # pip reads it as 3.11.0
 #: Held back, each with its reason: a newer release lacks a wheel that students need.
 HOLD = ["argon2-cffi-bindings<26  # 26.x has no wheel for Intel Macs"]
@@ -42,8 +46,8 @@ TARGETS = {
                              "macosx_10_13_x86_64", "macosx_10_9_x86_64", "macosx_10_9_universal2"],
 }
 HEADER = f"""\
-# Every package that requirements.txt and requirements-test.txt install, at one version, so
-# that every student (and CI) gets the same environment; requirements.txt applies it (-c).
+# Every package that requirements.txt, requirements-test.txt and requirements-lite.txt install,
+# at one version, so that every student (and CI) gets the same environment; they apply it (-c).
 # Made by `make lock` (tools/lock.py): pip's resolution for Python {OLDEST_PYTHON}.0 and newer,
 # wheels only, each version with wheels for Python {PYTHONS[0]} to {PYTHONS[-1]} on
 # {", ".join(TARGETS)}.
@@ -52,10 +56,10 @@ HEADER = f"""\
 
 
 def requirements():
-    """The requirement lines of requirements.txt and requirements-test.txt, without the
-    constraints, the nested -r and the editable planar_arm (whose dependencies they list)."""
+    """The requirement lines of the files in REQUIREMENTS, without the constraints, the
+    nested -r and the editable planar_arm (whose dependencies they list)."""
     lines = []
-    for name in ("requirements.txt", "requirements-test.txt"):
+    for name in REQUIREMENTS:
         for line in (ROOT / name).read_text(encoding="utf-8").splitlines():
             line = line.split("#")[0].strip()
             if line and not line.startswith(("-c", "-r", "-e")):
