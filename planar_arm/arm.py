@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
-from ._validate import as_finite, as_float, as_vectors, non_negative, scalar
+from ._validate import as_float, as_vectors, non_negative, scalar
 
 __all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "PS05_ARM"]
 
@@ -55,10 +55,12 @@ def _limits(limits, name):
     limits = as_float(limits, what)
     if limits.shape != (2,):
         raise ValueError(f"{what} must be (lower, upper), shape (2,), got shape {limits.shape}")
-    lo, hi = as_finite(np.nan_to_num(limits, posinf=1e300, neginf=-1e300), what)
+    lo, hi = float(limits[0]), float(limits[1])
+    if np.isnan(limits).any():
+        raise ValueError(f"{what} must be numbers (±inf for none), got ({lo}, {hi})")
     if not lo < hi:
-        raise ValueError(f"limits of {name} must satisfy lower < upper, got ({lo}, {hi})")
-    return (-np.inf if lo <= -1e300 else float(lo), np.inf if hi >= 1e300 else float(hi))
+        raise ValueError(f"{what} must satisfy lower < upper, got ({lo}, {hi})")
+    return lo, hi
 
 
 def revolute(name, limits=(-np.inf, np.inf), label=None):

@@ -144,6 +144,8 @@ def test_limits_can_be_ignored_for_drawing_plain_newton():
 @pytest.mark.parametrize("make, message", [
     (lambda: prismatic("l", (10, 5)), "lower < upper"),
     (lambda: prismatic("l", (-1, 5)), ">= 0"),
+    (lambda: prismatic("l", (np.nan, 10)), r"limits of l must be numbers \(±inf for none\), got \(nan, 10.0\)"),
+    (lambda: revolute("a", (-np.inf, np.nan)), "limits of a must be numbers"),
     (lambda: link(-2), "length must be > 0"),
     (lambda: Arm(revolute("a"), revolute("a")), "distinct"),
     (lambda: Arm(link(3)), "at least one joint"),
@@ -152,6 +154,11 @@ def test_limits_can_be_ignored_for_drawing_plain_newton():
 def test_bad_arms_are_refused(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+def test_infinite_limits_mean_none():
+    assert revolute("a").limits == (-np.inf, np.inf)
+    assert revolute("a", (-np.inf, 1.5)).limits == (-np.inf, 1.5)
 
 
 def test_at_limit_only_for_finite_limits():
