@@ -113,14 +113,7 @@ def right(A):
     if np.any(_rank_deficient(A, m)):
         raise ValueError(f"right pseudo-inverse needs linearly independent rows, "
                          f"but A ({m}×{n}) has rank < {m}: AAᵀ is singular — use svd or damped")
-    return _right(A)
-
-
-def _right(A, lam2=0.0):
-    r""":math:`A^T(AA^T + \lambda^2 I)^{-1}` as written, without checks; ``lam2`` = λ²
-    (0 for the right formula)."""
-    At = np.swapaxes(A, -1, -2)
-    return At @ np.linalg.inv(A @ At + lam2 * np.eye(A.shape[-2]))
+    return A.mT @ np.linalg.inv(A @ A.mT)
 
 
 class SVD(NamedTuple):
@@ -200,7 +193,9 @@ def damped(A, damping=0.1):
 
     Defined for every A when λ > 0. It trades a little accuracy for bounded steps
     near singular configurations: each singular value σ is inverted as
-    :math:`\sigma / (\sigma^2 + \lambda^2)` instead of :math:`1/\sigma`.
+    :math:`\sigma / (\sigma^2 + \lambda^2)` instead of :math:`1/\sigma`; that is how it is
+    computed, so that it exists in floating point too (for a singular A with a tiny λ, whose
+    :math:`AA^T + \lambda^2 I` rounds to singular, and for a λ whose square overflows).
 
     Parameters
     ----------
@@ -218,9 +213,18 @@ def damped(A, damping=0.1):
     array([[0.4],
            [0. ]])
     """
-    A = as_matrices(A, "A")
-    lam = positive(damping, "damping")
-    return _right(A, lam * lam)          # (not lam**2, which overflows with an error)
+    return _damped(as_matrices(A, "A"), positive(damping, "damping"))
+
+
+def _damped(A, lam):
+    r""":func:`damped` without checks, computed through the SVD :math:`A = U\,\mathrm{diag}(\sigma)\,V^T`
+    as :math:`V\,\mathrm{diag}\big(\sigma / (\sigma^2 + \lambda^2)\big)\,U^T`, the same matrix. Written
+    as :math:`(\sigma/h)/h` with :math:`h = \sqrt{\sigma^2 + \lambda^2}` (``np.hypot``), it stays
+    exact where the formula as written fails: λ² below rounding beside :math:`AA^T` (a singular A
+    then has a singular :math:`AA^T + \lambda^2 I`), or λ² overflowing (λ > 1e154)."""
+    U, S, Vt = np.linalg.svd(A, full_matrices=False)
+    h = np.hypot(S, lam)
+    return Vt.mT @ ((S / h / h)[..., :, None] * U.mT)
 
 
 def inverse(A):
@@ -274,7 +278,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":
-        return _right(A, damping * damping)
+        return _damped(A, damping)
     if method == "right":
         G = A @ A.mT
         return A.mT @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])

@@ -30,7 +30,8 @@ Matrix([
 10*cos(alpha_2)
 """
 
-from functools import lru_cache
+from functools import lru_cache, wraps
+from inspect import signature
 from itertools import permutations
 from typing import NamedTuple
 
@@ -84,6 +85,30 @@ def _length(x, name):
 def _matrix_or_expr(x, name):
     """`x` as a sympy Matrix (kept) or expression (:func:`_expr`)."""
     return sp.ImmutableMatrix(x) if isinstance(x, sp.MatrixBase) else _expr(x, name)
+
+
+def _cached(derivation):
+    """`derivation`, worked out once per arguments (``lru_cache``). A list or an array, such as
+    a target ``[5, 10]``, is read as a tuple; any other argument that cannot be a cache key is
+    refused with a ValueError naming it."""
+    cached = lru_cache(maxsize=None)(derivation)
+    names = list(signature(derivation).parameters)
+
+    @wraps(derivation)
+    def call(*args, **kwargs):
+        args = [_key(value, name) for value, name in zip(args, names)]
+        return cached(*args, **{name: _key(value, name) for name, value in kwargs.items()})
+    return call
+
+
+def _key(value, name):
+    key = value.tolist() if isinstance(value, np.ndarray) else value
+    key = tuple(key) if isinstance(key, list) else key
+    try:
+        hash(key)
+    except TypeError:
+        raise ValueError(f"{name} must be a number, a symbol or a tuple of them, got {value!r}") from None
+    return key
 
 
 # ---- simplification -----------------------------------------------------------------
@@ -164,7 +189,7 @@ def chain(l1=L1):
     return (rot(A1), trans(_length(l1, "l1")), rot(A2), trans(L2))
 
 
-@lru_cache(maxsize=None)
+@_cached
 def chain_product(l1=L1, simplify=True):
     r"""The end-effector frame :math:`R(\alpha_1)T(l_1)R(\alpha_2)T(l_2)` (3×3).
 
@@ -186,7 +211,7 @@ def chain_product(l1=L1, simplify=True):
     return sp.ImmutableMatrix(product.applyfunc(sp.trigsimp)) if simplify else product
 
 
-@lru_cache(maxsize=None)
+@_cached
 def K(l1=L1, simplify=True):
     r"""Forward kinematics :math:`K(q) = (x_e, y_e)` as a 2×1 column.
 
@@ -205,7 +230,7 @@ def K(l1=L1, simplify=True):
     return sp.ImmutableMatrix((chain_product(l1, simplify) @ origin)[:2, :])
 
 
-@lru_cache(maxsize=None)
+@_cached
 def pose_K(l1=L1):
     r"""Pose forward kinematics :math:`(x_e, y_e, \theta_e)`, :math:`\theta_e = \alpha_1 + \alpha_2` (3×1).
 
@@ -228,7 +253,7 @@ def pose_K(l1=L1):
 
 # ---- Problem 2: the Jacobian -------------------------------------------------------------
 
-@lru_cache(maxsize=None)
+@_cached
 def J(l1=L1):
     r"""The Jacobian :math:`J = DK = \partial K / \partial q` (2×3), simplified.
 
@@ -259,7 +284,7 @@ def J_minor(columns=(1, 2), l1=L1):
     return trig_simplify(J(_length(l1, "l1"))[:, [int(c) for c in pair]].det())
 
 
-@lru_cache(maxsize=None)
+@_cached
 def pose_J(l1=L1):
     r"""The pose Jacobian :math:`\partial(x_e, y_e, \theta_e)/\partial q`, square (3×3).
 
@@ -358,7 +383,7 @@ def _target(t):
     return sp.ImmutableMatrix([sp.nsimplify(_expr(v, "t")) for v in t])
 
 
-@lru_cache(maxsize=None)
+@_cached
 def E(t=TARGET, l1=L1):
     r"""The IK error function :math:`E(q) = \tfrac12 \lVert t - K(q) \rVert^2 = \tfrac12 (t-K)^T(t-K)`.
 
@@ -375,7 +400,7 @@ def E(t=TARGET, l1=L1):
     return sp.Rational(1, 2) * (e.T @ e)[0, 0]
 
 
-@lru_cache(maxsize=None)
+@_cached
 def grad_E(t=TARGET, l1=L1):
     r"""The gradient
     :math:`\nabla E = (\partial E/\partial\alpha_1, \partial E/\partial\alpha_2, \partial E/\partial l_2)^T`,
@@ -389,7 +414,7 @@ def grad_E(t=TARGET, l1=L1):
     return sp.ImmutableMatrix([trig_simplify(sp.diff(E(t, l1), x)) for x in Q])
 
 
-@lru_cache(maxsize=None)
+@_cached
 def grad_E_chain_rule(t=TARGET, l1=L1):
     r"""The chain-rule form :math:`\nabla E = -J^T\,(t - K)` (3×1), unsimplified.
 

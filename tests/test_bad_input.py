@@ -4,12 +4,9 @@ malformed value in one argument (the others valid), either accepts it or raises 
 The functions are those in the modules' ``__all__`` (and the sheet arm's methods), so a new one
 is checked too; good() gives a valid value for each argument name, and a new name needs one.
 Matplotlib's own objects and style arguments (``fig``, ``ax``, ``color``, ...) go to matplotlib
-as they are; the cached symbolic derivations take hashable arguments (sympy objects), so only
-hashable bad values are tried there; the self-checks' answers have their own tests (they never
-raise at all).
+as they are; the self-checks' answers have their own tests (they never raise at all).
 """
 import inspect
-from collections.abc import Hashable
 
 import numpy as np
 import pytest
@@ -68,8 +65,6 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
                 or name.startswith("selfcheck.") and p.name.startswith("answer")):
             continue
         for bad in BAD_FOR_FIGURES if name.startswith("plotting.") else BAD:
-            if hasattr(f, "cache_info") and not isinstance(bad, Hashable):
-                continue                    # a cached derivation's key: sympy objects, hashable
             try:
                 with np.errstate(all="ignore"):
                     f(**{**args, p.name: bad})
@@ -110,5 +105,5 @@ def test_the_message_names_the_argument(call, message):
 def test_huge_values_are_numbers_too():
     """1e300 squared is inf for numpy, but an OverflowError for Python's ** (not for *)."""
     with np.errstate(all="ignore"):
-        assert pinv.damped(PS05_ARM.jacobian(sheet.q0()), damping=1e300).shape == (3, 2)
+        assert np.array_equal(pinv.damped(PS05_ARM.jacobian(sheet.q0()), damping=1e300), np.zeros((3, 2)))
         assert np.isnan(closed_form.position_family(sheet.TARGET, l1=1e300).q).all()

@@ -1,3 +1,5 @@
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -97,6 +99,23 @@ def test_damped_least_squares_bounds_the_step():
         assert_allclose(np.linalg.svd(D, compute_uv=False), np.sort(s / (s**2 + lam**2))[::-1])
         assert np.abs(D).max() <= 1 / (2 * lam) + 1e-12
     assert_allclose(pinv.damped(J0, 1e-9), pinv.right(J0), atol=1e-9)
+
+
+@pytest.mark.parametrize("lam", [1e-12, 1e-200, 1e160, 1e300])
+def test_damped_exists_where_the_formula_as_written_rounds_away(lam):
+    """Where AAᵀ + λ²I rounds to singular (a singular A, a tiny λ) or λ² overflows, the damped
+    inverse is still σ/(σ² + λ²) per singular value: finite, at most 1/(2λ), and without a warning;
+    1/σ on the rank and 0 off it for a tiny λ, σ/λ² (rounding to 0) for a huge one."""
+    zero_row = np.array([[1.0, 2.0, 0.0], [0.0, 0.0, 0.0]])               # σ = √5 and exactly 0
+    dependent = np.array([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0]])              # σ = 5 and rounding's 2e-16
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        D, D_dependent = pinv.damped(zero_row, lam), pinv.damped(dependent, lam)
+    assert np.isfinite(D_dependent).all() and np.linalg.norm(D_dependent, 2) <= 1 / (2 * lam)
+    if lam < 1:
+        assert_allclose(D, [[0.2, 0.0], [0.4, 0.0], [0.0, 0.0]], rtol=1e-12, atol=0)
+    else:
+        assert np.abs(D).max() <= np.sqrt(5) / lam / lam + 1e-320
 
 
 def test_inverse_of_the_pose_jacobian():

@@ -126,6 +126,25 @@ def test_general_target_symbols():
     assert grad.subs({S.TX: 5, S.TY: 10}).applyfunc(sp.expand) == S.grad_E().applyfunc(sp.expand)
 
 
+def test_a_target_may_be_a_list_or_an_array():
+    """The derivations are cached; a list or an array is read as the tuple it holds."""
+    assert S.E([5, 10]) is S.E((5, 10)) is S.E(np.array([5, 10]))
+    assert S.E([5, 10]) == S.E()
+    assert S.grad_E(t=[1, 2]) == S.grad_E((1, 2))
+    assert S.K(l1=np.array(10)) is S.K(l1=10)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: S.E({}), r"t must be a number, a symbol or a tuple of them, got \{\}"),
+    (lambda: S.E([[5, 10]]), r"t must be .*, got \[\[5, 10\]\]"),
+    (lambda: S.J(l1={}), "l1 must be"),
+    (lambda: S.K([10]), "l1 must be a number or a sympy expression"),
+])
+def test_an_argument_that_cannot_be_a_cache_key_is_a_value_error(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
 def test_sheet_values_at_q0():
     q0 = PS05_ARM.from_degrees([90, 0, 8])
     assert_allclose(S.position(q0), [0, 18], atol=1e-12)
