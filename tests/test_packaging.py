@@ -2,9 +2,12 @@
 the environment it is installed into is the locked one."""
 import re
 import tomllib
+from importlib import metadata
 from pathlib import Path
 
 import pytest
+from packaging.markers import default_environment
+from packaging.requirements import Requirement
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -23,8 +26,12 @@ def pins(name):
         line = line.split("#")[0].strip()
         if "==" in line and not line.startswith("-"):
             package, version = line.split("==")
-            found[re.sub(r"[-_.]+", "-", package).lower()] = version.strip()
+            found[canonical(package)] = version.strip()
     return found
+
+
+def canonical(name):
+    return re.sub(r"[-_.]+", "-", name).lower()
 
 
 @pytest.mark.parametrize("name", ["requirements.txt", "requirements-lite.txt"])
@@ -39,3 +46,19 @@ def test_the_lock_holds_what_the_requirements_pin(name):
     differ = {p: (v, locked.get(p)) for p, v in pinned.items() if locked.get(p) != v}
     assert not differ, f"{name} and constraints.txt disagree on {differ} (pinned, locked): run `make lock`"
     assert len(locked) > 100, f"constraints.txt pins only {len(locked)} packages"
+
+
+@pytest.mark.parametrize("platform", [
+    {"sys_platform": "win32", "os_name": "nt", "platform_system": "Windows", "platform_machine": "AMD64"},
+    {"sys_platform": "darwin", "os_name": "posix", "platform_system": "Darwin", "platform_machine": "arm64"},
+], ids=["Windows", "macOS"])
+def test_the_lock_pins_what_only_another_platform_installs(platform):
+    """pip here never sees what only Windows or macOS installs (pywinpty, appnope: requirements
+    whose markers hold there): the lock pins those too, so students there get the same versions."""
+    environment = {**default_environment(), **platform, "extra": ""}
+    installed = {canonical(d.metadata["Name"]) for d in metadata.distributions()}
+    theirs = {canonical(r.name) for d in metadata.distributions() for r in map(Requirement, d.requires or [])
+              if r.marker and r.marker.evaluate(environment)} - installed
+    assert theirs, "no platform's own package found: the test would check nothing"
+    unpinned = theirs - pins("constraints.txt").keys()
+    assert not unpinned, f"constraints.txt lacks {sorted(unpinned)}: run `make lock`"

@@ -13,18 +13,30 @@ wheels only: a version that needs a newer Python (such as soupsieve 4, Python >=
 which Debian 12's Python 3.11.2 cannot install) is not chosen. Then every pinned version is
 looked up for each Python and platform in :data:`TARGETS` (wheels only, nothing installed):
 where one has no wheel, students there would compile it from source, so the script says
-which and fails; hold that package back in :data:`HOLD`, and run it again. Packages that
-only another platform needs (pywinpty on Windows, say) are not in the file and install
-unpinned there.
+which and fails; hold that package back in :data:`HOLD`, and run it again.
+
+pip evaluates environment markers for the machine it runs on only, so the packages that only
+another platform needs (pywinpty and colorama on Windows, appnope on macOS) are found from
+the resolved packages' own requirements, with the markers evaluated as on each target
+(:data:`MARKERS`), and resolved for that platform's wheels; the file says where each applies
+(a constraint for a package that is not installed is unused).
 
 Usage: python tools/lock.py   (``make lock``; needs the registry, installs nothing; a few minutes)
 """
 
 import json
+import re
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+try:
+    from packaging.markers import default_environment
+    from packaging.requirements import Requirement
+except ImportError:                       # pip carries its own copy
+    from pip._vendor.packaging.markers import default_environment
+    from pip._vendor.packaging.requirements import Requirement
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "constraints.txt"
@@ -45,12 +57,26 @@ TARGETS = {
     "macOS x86_64 (Intel)": ["macosx_13_0_x86_64", "macosx_11_0_x86_64", "macosx_10_15_x86_64",
                              "macosx_10_13_x86_64", "macosx_10_9_x86_64", "macosx_10_9_universal2"],
 }
+#: Each target as environment markers see it (the rest as on Linux, Python OLDEST_PYTHON.0).
+MARKERS = {
+    "Linux x86_64": {"sys_platform": "linux", "platform_system": "Linux", "os_name": "posix",
+                     "platform_machine": "x86_64"},
+    "Linux aarch64": {"sys_platform": "linux", "platform_system": "Linux", "os_name": "posix",
+                      "platform_machine": "aarch64"},
+    "Windows x64": {"sys_platform": "win32", "platform_system": "Windows", "os_name": "nt",
+                    "platform_machine": "AMD64"},
+    "macOS arm64": {"sys_platform": "darwin", "platform_system": "Darwin", "os_name": "posix",
+                    "platform_machine": "arm64"},
+    "macOS x86_64 (Intel)": {"sys_platform": "darwin", "platform_system": "Darwin", "os_name": "posix",
+                             "platform_machine": "x86_64"},
+}
 HEADER = f"""\
 # Every package that requirements.txt, requirements-test.txt and requirements-lite.txt install,
 # at one version, so that every student (and CI) gets the same environment; they apply it (-c).
 # Made by `make lock` (tools/lock.py): pip's resolution for Python {OLDEST_PYTHON}.0 and newer,
 # wheels only, each version with wheels for Python {PYTHONS[0]} to {PYTHONS[-1]} on
 # {", ".join(TARGETS)}.
+# A line "only on ..." is a package that only those platforms install.
 # Edit the requirements (or tools/lock.py's HOLD), not this file, then run `make lock` again.
 """
 
@@ -75,38 +101,87 @@ def dry_run(requirements, work, *options):
                            "-r", str(requirements), *options], capture_output=True, text=True)
 
 
-def resolve(lines, work):
-    """{name: version} of what pip would install for `lines` on Python OLDEST_PYTHON."""
+def platforms(target):
+    """pip's options for `target`'s wheels (and pure-Python ones)."""
+    return [option for tag in [*TARGETS[target], "any"] for option in ("--platform", tag)]
+
+
+def canonical(name):
+    """A package's name as pip compares it."""
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def resolve(lines, work, *options):
+    """What pip would install for `lines` on Python OLDEST_PYTHON (`options`: more of pip's,
+    such as platforms): {name: version}, and each one's requirement lines (with markers)."""
     (work / "in.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
     done = dry_run(work / "in.txt", work, "--python-version", OLDEST_PYTHON,
-                   "--report", str(work / "report.json"))
+                   "--report", str(work / "report.json"), *options)
     if done.returncode:
-        sys.exit(f"pip could not resolve the requirements:\n{done.stderr}")
-    report = json.loads((work / "report.json").read_text(encoding="utf-8"))
-    return {item["metadata"]["name"]: item["metadata"]["version"] for item in report["install"]}
+        sys.exit(f"pip could not resolve {lines}:\n{done.stderr}")
+    found = [item["metadata"] for item in json.loads((work / "report.json").read_text())["install"]]
+    return ({m["name"]: m["version"] for m in found},
+            [line for m in found for line in m.get("requires_dist", [])])
 
 
-def missing_wheels(work):
-    """The (Python, platform, pip's complaint) for which OUT's versions lack a wheel."""
+def platform_only(pins, required):
+    """{name: targets} of the packages that the `required` lines ask for only on some TARGETS,
+    their markers evaluated as there: those not among the `pins` pip resolved here."""
+    here = {canonical(name) for name in pins}
+    environment = {**default_environment(), "python_version": OLDEST_PYTHON,
+                   "python_full_version": f"{OLDEST_PYTHON}.0", "extra": ""}
+    only = {}
+    for line in required:
+        requirement = Requirement(line)
+        for target, markers in MARKERS.items():
+            if (canonical(requirement.name) not in here and requirement.marker
+                    and requirement.marker.evaluate({**environment, **markers})):
+                only.setdefault(canonical(requirement.name), set()).add(target)
+    return only
+
+
+def missing_wheels(pins, only, work):
+    """The (Python, platform, pip's complaint) for which the versions a platform installs
+    (all but other platforms' own) lack a wheel."""
     missing = []
-    for python in PYTHONS:
-        for target, tags in TARGETS.items():
-            platforms = [option for tag in [*tags, "any"] for option in ("--platform", tag)]
-            done = dry_run(OUT, work, "--no-deps", "--python-version", python, *platforms)
+    for target in TARGETS:
+        lines = [f"{name}=={version}" for name, version in pins.items()
+                 if target in only.get(canonical(name), TARGETS)]
+        (work / "pins.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
+        for python in PYTHONS:
+            done = dry_run(work / "pins.txt", work, "--no-deps", "--python-version", python,
+                           *platforms(target))
             if done.returncode:
                 complaint = [line for line in done.stderr.splitlines() if line.startswith("ERROR")]
                 missing.append((python, target, complaint[-1] if complaint else done.stderr.strip()))
     return missing
 
 
+def where(name, only):
+    """The comment that says where a platform's own package applies ("" for all)."""
+    targets = only.get(canonical(name))
+    return f"  # only on {', '.join(t for t in TARGETS if t in targets)}" if targets else ""
+
+
 def main():
     with tempfile.TemporaryDirectory() as work:
         work = Path(work)
-        pins = resolve(requirements() + HOLD, work)
+        pins, required = resolve(requirements() + HOLD, work)
+        only = platform_only(pins, required)
+        (work / "common.txt").write_text("".join(f"{n}=={v}\n" for n, v in pins.items()), encoding="utf-8")
+        for target in TARGETS:
+            names = sorted(name for name, targets in only.items() if target in targets)
+            if names:
+                found = resolve(names, work, "-c", str(work / "common.txt"), *platforms(target))[0]
+                for name in found.keys() - pins.keys():             # and what those need
+                    only.setdefault(canonical(name), set()).add(target)
+                pins |= found
         names = sorted(pins, key=str.lower)
-        OUT.write_text(HEADER + "".join(f"{name}=={pins[name]}\n" for name in names), encoding="utf-8")
-        print(f"{OUT.name}: {len(pins)} packages; looking up their wheels ...")
-        missing = missing_wheels(work)
+        OUT.write_text(HEADER + "".join(f"{name}=={pins[name]}{where(name, only)}\n" for name in names),
+                       encoding="utf-8")
+        print(f"{OUT.name}: {len(pins)} packages ({len(only)} for some platforms only: "
+              f"{', '.join(sorted(only))}); looking up their wheels ...")
+        missing = missing_wheels(pins, only, work)
     for python, target, complaint in missing:
         print(f"Python {python} on {target}: {complaint}")
     if missing:
