@@ -208,6 +208,8 @@ def chain_product(l1=L1, simplify=True):
     [l_2*sin(alpha_1 + alpha_2) + 10*sin(alpha_1)]])
     """
     product = sp.ImmutableMatrix(sp.Mul(*chain(l1)).applyfunc(sp.expand))
+    if simplify not in (True, False):            # (the string "False" would be true)
+        raise ValueError(f"simplify must be True or False, got {simplify!r}")
     return sp.ImmutableMatrix(product.applyfunc(sp.trigsimp)) if simplify else product
 
 

@@ -139,8 +139,9 @@ def test_a_target_may_be_a_list_or_an_array():
     (lambda: S.E([[5, 10]]), r"t must be .*, got \[\[5, 10\]\]"),
     (lambda: S.J(l1={}), "l1 must be"),
     (lambda: S.K([10]), "l1 must be a number or a sympy expression"),
+    (lambda: S.K(simplify="False"), "simplify must be True or False, got 'False'"),
 ])
-def test_an_argument_that_cannot_be_a_cache_key_is_a_value_error(call, message):
+def test_a_bad_argument_is_a_value_error_naming_it(call, message):
     with pytest.raises(ValueError, match=message):
         call()
 
