@@ -16,13 +16,14 @@ JupyterLab, the window in Voilà) less what that column shows besides the figure
 """
 
 import html
+import math
 
 import ipywidgets as widgets
 from matplotlib.text import Text
 
 from . import plotting
 
-__all__ = ["ROOM_JS", "fit_to_room", "smallest_text"]
+__all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text"]
 
 #: Keeps ``.planar-arm-room input`` set to the room for the figure (run as ``this`` = an img).
 ROOM_JS = """
@@ -52,6 +53,10 @@ const start = (img) => {
 start(this);
 """
 
+#: The largest room taken, (width, height) in CSS pixels: a 4K screen's; a larger figure would
+#: only make every frame slower to draw.
+LARGEST = (3840, 2160)
+
 _PIXEL = "data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7"
 
 
@@ -64,7 +69,8 @@ def fit_to_room(view, smallest=0.45):
         Its widget must sit first in a column with class ``planar-arm-figure``.
     smallest : float
         The narrowest figure, as a fraction of its first width, however little room there is
-        (below about 0.4 the race's three panels no longer fit their tick labels).
+        (below about 0.4 the race's three panels no longer fit their tick labels). The largest
+        is :data:`LARGEST`; a room that is not two finite numbers changes nothing.
 
     Returns
     -------
@@ -82,7 +88,9 @@ def fit_to_room(view, smallest=0.45):
             width, height = (float(v) for v in change["new"].split())
         except ValueError:
             return
-        width = max(narrowest, min(width, height * aspect))
+        if not (math.isfinite(width) and math.isfinite(height)):
+            return
+        width = max(narrowest, min(width, LARGEST[0], min(height, LARGEST[1]) * aspect))
         view.resize(width, width / aspect)
         room.placeholder = f"{smallest_text(view.figure):.1f}"
 

@@ -770,6 +770,7 @@ def show_forward_kinematics(w):
     parts = [operator_html("·").join(matrix_html(A, n) for A, n in zip(factors, names)), operator_html("="),
              matrix_html(F[-1], "product: (x<sub>e</sub>, y<sub>e</sub>, 1) is its last column")]
     w.matrices.value = f"<div style='font-size:{f}'>{''.join(parts)}</div>"
+    w.say([])                                    # nothing to say: an earlier error is out of date
     w.view.refresh()
 
 

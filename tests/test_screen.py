@@ -51,6 +51,22 @@ def test_a_room_that_is_not_two_numbers_changes_nothing(race):
     assert_allclose(race.figure.get_size_inches(), before)
 
 
+@pytest.mark.parametrize("room", ["inf inf", "nan 500", "-inf 400"])
+def test_a_room_that_is_not_finite_changes_nothing(race, room):
+    room_of(race).value = "800 400"
+    before = race.figure.get_size_inches()
+    room_of(race).value = room
+    assert_allclose(race.figure.get_size_inches(), before)
+
+
+def test_a_room_larger_than_a_4k_screen_is_taken_as_one(race):
+    (w0, h0) = race.figure.get_size_inches()
+    room_of(race).value = "1e9 1e9"                       # the race is wide: 3840 pixels
+    width, height = png_size(race)
+    assert width == screen.LARGEST[0] and abs(height - 3840 * h0 / w0) <= 1
+    room_of(race).value = "900 600"
+
+
 def test_a_resized_figure_keeps_its_artists_and_updates_in_place(race):
     links = race.arm_artists[0].links
     room_of(race).value = "1000 700"

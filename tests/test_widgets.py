@@ -13,7 +13,7 @@ import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from PIL import Image
 
-from planar_arm import PS05_ARM, closed_form, convergence, ik, plotting, sheet, widgets
+from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, plotting, sheet, widgets
 
 ARM = PS05_ARM
 Q0 = ARM.from_degrees(sheet.Q0_DEG)
@@ -111,6 +111,16 @@ def test_fk_explorer_frame_labels_keep_off_the_arm(q_deg, projector):
             on = (x > box.x0) & (x < box.x1) & (y > box.y0) & (y < box.y1)
             assert not on.any(), f"{text.get_text()!r} lies on the arm at q = {q_deg}"
             assert inside.x0 <= box.x0 and box.x1 <= inside.x1, f"{text.get_text()!r} leaves the axes"
+
+
+def test_fk_explorer_says_what_went_wrong_until_the_next_good_event():
+    w = widgets.fk_explorer()
+    assert status_text(w).strip() == ""
+    w.sliders["a1"].value = np.nan                      # (code can set it; the slider cannot)
+    assert "q must be finite" in status_text(w) and "last valid state" in status_text(w)
+    w.sliders["a1"].value = 30.0
+    assert status_text(w).strip() == ""
+    assert_allclose(w.arm_artist.end_point, PS05_ARM.position(deg(30, 0, 8)), atol=1e-12)
 
 
 def test_fk_explorer_rejects_a_start_outside_the_limits():
