@@ -220,7 +220,7 @@ def _damped(A, lam):
     r""":func:`damped` without checks, computed through the SVD :math:`A = U\,\mathrm{diag}(\sigma)\,V^T`
     as :math:`V\,\mathrm{diag}\big(\sigma / (\sigma^2 + \lambda^2)\big)\,U^T`, the same matrix. Written
     as :math:`(\sigma/h)/h` with :math:`h = \sqrt{\sigma^2 + \lambda^2}` (``np.hypot``), it stays
-    exact where the formula as written fails: λ² below rounding beside :math:`AA^T` (a singular A
+    finite and right where the formula as written fails: λ² below rounding beside :math:`AA^T` (a singular A
     then has a singular :math:`AA^T + \lambda^2 I`), or λ² overflowing (λ > 1e154)."""
     U, S, Vt = np.linalg.svd(A, full_matrices=False)
     h = np.hypot(S, lam)

@@ -102,6 +102,7 @@ def _cached(derivation):
 
 
 def _key(value, name):
+    """`value` as a cache key: a list or an array as a tuple; ValueError if it has none."""
     key = value.tolist() if isinstance(value, np.ndarray) else value
     key = tuple(key) if isinstance(key, list) else key
     try:
@@ -207,9 +208,9 @@ def chain_product(l1=L1, simplify=True):
     [l_2*cos(alpha_1 + alpha_2) + 10*cos(alpha_1)],
     [l_2*sin(alpha_1 + alpha_2) + 10*sin(alpha_1)]])
     """
-    product = sp.ImmutableMatrix(sp.Mul(*chain(l1)).applyfunc(sp.expand))
     if simplify not in (True, False):            # (the string "False" would be true)
         raise ValueError(f"simplify must be True or False, got {simplify!r}")
+    product = sp.ImmutableMatrix(sp.Mul(*chain(l1)).applyfunc(sp.expand))
     return sp.ImmutableMatrix(product.applyfunc(sp.trigsimp)) if simplify else product
 
 

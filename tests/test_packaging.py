@@ -59,6 +59,7 @@ def test_the_lock_pins_what_only_another_platform_installs(platform):
     installed = {canonical(d.metadata["Name"]) for d in metadata.distributions()}
     theirs = {canonical(r.name) for d in metadata.distributions() for r in map(Requirement, d.requires or [])
               if r.marker and r.marker.evaluate(environment)} - installed
-    assert theirs, "no platform's own package found: the test would check nothing"
+    if not theirs:                   # make test-oldest's environment: a few packages, not the lock's
+        pytest.skip("nothing installed here needs a package of that platform's own")
     unpinned = theirs - pins("constraints.txt").keys()
     assert not unpinned, f"constraints.txt lacks {sorted(unpinned)}: run `make lock`"
