@@ -495,9 +495,12 @@ def play_buttons(page, path: Path) -> list:
 
     plays = page.locator(".jupyter-widgets.widget-play")
     if plays.count() == 0:
-        if needs_play(path):
-            pytest.fail("the notebook builds an animation, but no Play button rendered")
-        pytest.skip("no Play button in this notebook")
+        if not needs_play(path):
+            pytest.skip("no Play button in this notebook")
+        try:
+            plays.first.wait_for(state="attached", timeout=15_000)  # it may still be rendering
+        except Exception:  # noqa: BLE001 — Playwright's TimeoutError
+            pytest.fail("the notebook builds an animation, but no Play button rendered (in 15 s)")
     return [plays.nth(k).element_handle() for k in range(plays.count())]
 
 

@@ -96,14 +96,19 @@ WIDGET_VIEWS_JS = """
     for (let j = 0; j < area.model.length; j++) {
       if (!area.model.get(j).data[MIME]) continue;
       const node = area.widgets[j] ? area.widgets[j].node : null;
-      const text = node ? node.textContent : '';
-      out.push({cell: index, rendered: !!(node && node.querySelector('.jupyter-widgets')),
-                text: text.trim().slice(0, 120)});
+      const text = node ? node.textContent.trim() : '';
+      // a box's element comes first and its children's views after it (asynchronously):
+      // rendered once it shows something, text or a picture
+      const shown = !!(node && node.querySelector('.jupyter-widgets')
+                       && (text || node.querySelector('canvas, img')));
+      out.push({cell: index, rendered: shown, text: text.slice(0, 120)});
     }
   });
   return out;
 }
 """
+
+WIDGET_ELEMENTS_JS = "() => document.querySelectorAll('.jp-OutputArea-output .jupyter-widgets').length"
 
 OUTPUTS_SAY_JS = """
 (text) => Array.from(document.querySelectorAll('.jp-Notebook .jp-OutputArea'))
@@ -133,6 +138,13 @@ def wait_views(page, timeout_s=30):
     while unrendered(views) and time.monotonic() < deadline:
         page.wait_for_timeout(200)
         views = page.evaluate(WIDGET_VIEWS_JS)
+    # and until they stop growing: a box's children render after it, one by one
+    count, steady_since = None, time.monotonic()
+    while time.monotonic() - steady_since < 1.0 and time.monotonic() < deadline:
+        page.wait_for_timeout(250)
+        now = page.evaluate(WIDGET_ELEMENTS_JS)
+        if now != count:
+            count, steady_since = now, time.monotonic()
     page.wait_for_timeout(500)  # figures draw their first frame
     return page.evaluate(WIDGET_VIEWS_JS)
 
