@@ -1,6 +1,5 @@
 """The package as it is shipped: the wheel (the lite site's, pip's) must hold every module, and
 the environment it is installed into is the locked one."""
-import re
 import tomllib
 from importlib import metadata
 from pathlib import Path
@@ -8,6 +7,7 @@ from pathlib import Path
 import pytest
 from packaging.markers import default_environment
 from packaging.requirements import Requirement
+from packaging.utils import canonicalize_name as canonical
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -28,10 +28,6 @@ def pins(name):
             package, version = line.split("==")
             found[canonical(package)] = version.strip()
     return found
-
-
-def canonical(name):
-    return re.sub(r"[-_.]+", "-", name).lower()
 
 
 @pytest.mark.parametrize("name", ["requirements.txt", "requirements-lite.txt"])

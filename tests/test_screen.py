@@ -63,7 +63,7 @@ def test_a_room_larger_than_a_4k_screen_is_taken_as_one(race):
     (w0, h0) = race.figure.get_size_inches()
     room_of(race).value = "1e9 1e9"                       # the race is wide: 3840 pixels
     width, height = png_size(race)
-    assert width == screen.LARGEST[0] and abs(height - 3840 * h0 / w0) <= 1
+    assert width == screen.LARGEST[0] and abs(height - width * h0 / w0) <= 1
     room_of(race).value = "900 600"
 
 

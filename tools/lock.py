@@ -25,7 +25,6 @@ Usage: python tools/lock.py   (``make lock``; needs the registry, installs nothi
 """
 
 import json
-import re
 import subprocess
 import sys
 import tempfile
@@ -34,9 +33,11 @@ from pathlib import Path
 try:
     from packaging.markers import default_environment
     from packaging.requirements import Requirement
+    from packaging.utils import canonicalize_name as canonical
 except ImportError:                       # pip carries its own copy
     from pip._vendor.packaging.markers import default_environment
     from pip._vendor.packaging.requirements import Requirement
+    from pip._vendor.packaging.utils import canonicalize_name as canonical
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "constraints.txt"
@@ -104,11 +105,6 @@ def dry_run(requirements, work, *options):
 def platforms(target):
     """pip's options for `target`'s wheels (and pure-Python ones)."""
     return [option for tag in [*TARGETS[target], "any"] for option in ("--platform", tag)]
-
-
-def canonical(name):
-    """A package's name as pip compares it."""
-    return re.sub(r"[-_.]+", "-", name).lower()
 
 
 def resolve(lines, work, *options):
