@@ -84,8 +84,8 @@ def diff(path_a, path_b):
             print("  differs:", k)
     identical, worst = 0, 0.0
     for i, (x, y) in enumerate(zip(a["solve"], b["solve"])):
-        fields = ("q", "qs", "dqs") if x["qs"] is not None and y["qs"] is not None else ("q",)
-        d = max(np.max(np.abs(np.subtract(x[f], y[f]))) for f in fields)
+        histories = x["nit"] == y["nit"] and x["qs"] is not None and y["qs"] is not None  # of one length
+        d = max(np.max(np.abs(np.subtract(x[f], y[f]))) for f in ("q", "qs", "dqs")[:3 if histories else 1])
         if all(x[k] == y[k] for k in ("status", "nit", "message")) and d <= 1e-12:
             identical, worst = identical + 1, max(worst, d)
         else:

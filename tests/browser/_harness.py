@@ -69,6 +69,8 @@ def log_timing(line: str) -> None:
 
 # (app, notebook) -> (seconds to an idle kernel after opening, seconds of Run All)
 TIMINGS: dict[tuple[str, str], tuple[float, float]] = {}
+# "app notebook play k: … frames/s shown …", one line per Play measured (test_play_frame_rate)
+PLAY_RATES: list[str] = []
 
 
 def record_timing(app: str, notebook: str, kernel_s: float, run_all_s: float) -> None:

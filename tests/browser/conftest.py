@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, TIMINGS, VIEWPORT, ConsoleLog,
+from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, PLAY_RATES, TIMINGS, VIEWPORT, ConsoleLog,
                        copy_notebooks, delete_sessions, start_lab, start_voila_tree,
                        timing_table)
 
@@ -79,6 +79,10 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     if TIMINGS:
         terminalreporter.write_line("seconds to an idle kernel after opening, and of Run All:")
         for line in timing_table():
+            terminalreporter.write_line("  " + line)
+    if PLAY_RATES:
+        terminalreporter.write_line("Play, frames shown per second (the canvas's changes over 3 s):")
+        for line in PLAY_RATES:
             terminalreporter.write_line("  " + line)
     took = time.monotonic() - _start
     verdict = "within" if took <= BUDGET_S else "OVER"

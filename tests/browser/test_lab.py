@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from ._harness import (explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
+from ._harness import (PLAY_RATES, explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
                        press_play, record_timing, try_sliders, unrendered, uses_widgets,
                        wait_changed, wait_stable)
 
@@ -368,7 +368,7 @@ def test_play_frame_rate(nb):
         line = (f"play {k}: {res['fps']:.1f} frames/s shown, slider {res['values_per_s']:.1f} values/s, "
                 f"last frame {res['late_ms']:.0f} ms after the slider's last change (at {res['readout']})")
         nb.log(line)
-        print(f"\n{nb.path.stem} {line}")
+        PLAY_RATES.append(f"{nb.app} {nb.path.stem} {line}")
         assert res["fps"] > 0, f"Play {k}: the figure never changed while playing"
         shown = wait_stable(nb.page, root, quiet_ms=1500)
         moved, again = revisit(nb.page, play, root, shown)
