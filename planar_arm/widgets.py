@@ -800,8 +800,9 @@ def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, 
     -------
     Explorer
         With ``sliders``, ``pose`` (a Checkbox: the pose Jacobian, with the row ∂θ/∂q, for
-        the numbers), ``arm_artist``, ``velocity`` (plotting.VelocityArtist), ``matrix``,
-        ``numbers`` (HTML), ``J`` and ``svd`` (planar_arm.pinv.SVD).
+        the numbers; the figure keeps the rows x, y and ``numbers`` says so), ``arm_artist``,
+        ``velocity`` (plotting.VelocityArtist), ``matrix``, ``numbers`` (HTML), ``J`` and ``svd``
+        (planar_arm.pinv.SVD).
 
     Examples
     --------
@@ -844,9 +845,12 @@ def show_jacobian(w):
     singular = int(s.rank) < m            # σ_min below pinv.RANK_TOL · σ_max: 0 to round-off
     ratio, product = (0, 0) if singular else (S[-1] / S[0], np.prod(S))
     sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
+    drawn = ("<br><span style='color:#666'>the arrows and the ellipse: rows x, y only "
+             f"<span style='white-space:nowrap'>(σ = {', '.join(number(v) for v in w.velocity.svd.S)})"
+             "</span></span>") if w.pose.value else ""
     w.numbers.value = (f"<div style='font-size:{f};line-height:1.6'>{sig}<br>"
                        f"σ<sub>min</sub>/σ<sub>max</sub> = {ratio:.3g}<br>"
-                       f"w = ∏σ = {product:.3g}</div>")
+                       f"w = ∏σ = {product:.3g}{drawn}</div>")
     u = ", ".join(number(v) for v in s.U[:, -1])
     if singular:
         w.say(f"singular: σ{m} = 0 to round-off (rank {int(s.rank)} < {m}); the end-effector cannot "

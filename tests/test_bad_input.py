@@ -6,6 +6,7 @@ is checked too; good() gives a valid value for each argument name, and a new nam
 Matplotlib's own objects and style arguments (``fig``, ``ax``, ``color``, ...) go to matplotlib
 as they are; the self-checks' answers have their own tests (they never raise at all).
 """
+import gc
 import inspect
 
 import numpy as np
@@ -72,6 +73,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
                 pass
             except Exception as err:        # noqa: BLE001 — what the test looks for
                 crashes.setdefault((p.name, type(err)), f"{p.name}={bad!r}: {type(err).__name__}: {err}")
+    if name == "plotting.animation":    # what it accepted goes now, under this test's filter
+        gc.collect()
     assert not crashes, f"{name} crashed on:\n" + "\n".join(crashes.values())
 
 

@@ -13,7 +13,7 @@ import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from PIL import Image
 
-from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, plotting, sheet, widgets
+from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, pinv, plotting, sheet, widgets
 
 ARM = PS05_ARM
 Q0 = ARM.from_degrees(sheet.Q0_DEG)
@@ -200,6 +200,19 @@ def test_jacobian_explorer_calls_a_rank_deficient_J_singular_without_round_off_f
     assert f"the end-effector cannot move along ({u})" in text        # the lost direction
     assert not re.search(r"e[+−-]\d", text) and "close to" not in text
     assert not re.search(r"e[+−-]\d", w.numbers.value)                 # σ3/σ1 and ∏σ: 0 as well
+
+
+def test_jacobian_explorer_says_the_figure_draws_the_position_rows_when_pose_is_ticked():
+    w = widgets.jacobian_explorer()
+    assert "rows x, y only" not in w.numbers.value
+    w.pose.value = True                    # the numbers are the 3×3 J's, the ellipse is the 2×3 J's
+    position_sigmas = pinv.svd(ARM.jacobian(deg(90, 0, 8))).S.round(3)
+    assert w.svd.S.shape == (3,) and not np.allclose(w.svd.S[:2], position_sigmas, atol=1e-3)
+    assert_allclose(w.velocity.svd.S, position_sigmas, atol=5e-4)
+    text = re.sub("<[^>]+>", "", w.numbers.value)
+    assert "the arrows and the ellipse: rows x, y only (σ = 19.698, 1)" in text
+    w.pose.value = False
+    assert "rows x, y only" not in w.numbers.value
 
 
 def test_jacobian_explorer_pose_label_keeps_d_theta_by_dq_together():
