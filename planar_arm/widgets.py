@@ -39,7 +39,7 @@ pose : bool
 method : {"newton", "gradient"}
 alpha, alpha_newton, alpha_gradient : float, optional
     Step sizes in [1e-4, 2]; default the sheet's: 0.1 for Newton, 0.01 for gradient descent
-    (with α = 1 Newton needs ≈ 10 steps, with 0.1 ≈ 150).
+    (from the sheet's start Newton needs 5 steps with α = 1, 153 with 0.1).
 max_iter : int
     Iteration cap, 1…5000.
 projector : bool, optional
