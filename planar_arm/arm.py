@@ -6,8 +6,9 @@ arm is one line::
 
     Arm(revolute("a1"), link(4), revolute("a2"), link(3), revolute("a3"), link(2))
 
-Every method is batched over leading axes: ``q`` of shape ``(..., n)`` gives results
-of shape ``(..., ...)``, so a grid of 40,000 configurations costs one call.
+Every method is batched over leading axes: ``q`` of shape ``(..., n)`` gives positions of
+shape ``(..., 2)``, Jacobians ``(..., 2, n)``, frames ``(..., m + 1, 3, 3)``, so a grid of 40,000
+configurations costs one call.
 Angles are radians throughout; :meth:`Arm.from_degrees` and :meth:`Arm.to_degrees`
 convert at the surface.
 """
@@ -108,7 +109,9 @@ class Arm:
     limits : ndarray, shape (n, 2)
     revolute_mask : ndarray of bool, shape (n,)
     reach : float
-        The largest distance from the base the end-effector can have.
+        The sum of the link lengths and the prismatic joints' upper limits: the largest distance
+        from the base the end-effector can have when every revolute joint can straighten (as in
+        :data:`PS05_ARM`), an upper bound otherwise.
     """
 
     def __init__(self, *elements, name="planar arm"):

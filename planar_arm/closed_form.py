@@ -78,7 +78,8 @@ class PositionFamily(NamedTuple):
         The sampled prismatic lengths.
     q : ndarray, shape (2, k, 3)
         ``q[b, i]`` is the solution on branch b at ``l2[i]``: branch 0 has α2 ≥ 0
-        ("elbow left"), branch 1 has α2 ≤ 0. NaN where that l2 cannot reach t.
+        (the second link turns counter-clockwise, so the elbow sits to the right of the line from
+        the base to t), branch 1 has α2 ≤ 0. NaN where that l2 cannot reach t.
     """
 
     l2: np.ndarray

@@ -97,7 +97,8 @@ class Family(NamedTuple):
     l2 : ndarray, shape (k,)
     a1, a2 : ndarray, shape (2, k)
         α1 and α2 in degrees, wrapped to (−180°, 180°]; row b is branch b
-        (0: α2 ≥ 0, 1: α2 < 0); NaN where that l2 cannot reach the target.
+        (0: α2 ≥ 0, 1: α2 < 0, both +180° where the elbow is folded flat, r = |l1 − l2|);
+        NaN where that l2 cannot reach the target.
     """
 
     l2: np.ndarray
@@ -574,8 +575,8 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     Near a solution :math:`\lVert e_{k+1} \rVert \approx C \lVert e_k \rVert^p`; the order p is
     the slope of log‖e_{k+1}‖ against log‖e_k‖ (least squares), fitted over the asymptotic
     part: the pairs with ‖e_k‖ in [lo, hi] and ‖e_{k+1}‖ in [floor, hi], above round-off
-    (≈ 1e-15 here). Newton with α = 1 gives p ≈ 2; damped Newton p ≈ 1 with rate ≈ 1 − α;
-    gradient descent p ≈ 1.
+    (≈ 1e-15 here). Newton with α = 1 gives p ≈ 2; Newton with a shorter step α < 1 p ≈ 1 with
+    rate ≈ |1 − α| (:func:`predicted_rate`, also for the damped inverse); gradient descent p ≈ 1.
 
     Parameters
     ----------
@@ -631,9 +632,13 @@ def _window(lo, hi, floor):
 def predicted_rate(arm, result):
     r"""The linear rate the linearisation at the solution predicts.
 
-    Newton: :math:`|1 - \alpha|` (0 means faster than linear: quadratic at α = 1).
-    Gradient descent: :math:`\max_i |1 - \alpha \sigma_i^2|` over the singular values of
-    :math:`J(q^*)`, the spectral radius of :math:`I - \alpha J J^T`.
+    Near q* one step maps the error by :math:`I - \alpha\,J M` with M the step's matrix
+    (:math:`\Delta q = M e`), so the rate is the largest :math:`|1 - \alpha g_i|` over the
+    gains :math:`g_i` of :math:`J M`, from the singular values :math:`\sigma_i` of :math:`J(q^*)`:
+
+    * Newton: :math:`J J^+ = I`, so :math:`|1 - \alpha|` (0 means faster than linear: quadratic at
+      α = 1); with the damped inverse :math:`g_i = \sigma_i^2 / (\sigma_i^2 + \lambda^2)`;
+    * gradient descent: :math:`g_i = \sigma_i^2` (:math:`J J^T`).
 
     Parameters
     ----------
@@ -653,7 +658,9 @@ def predicted_rate(arm, result):
     (0.639, 0.639)
     """
     r = _single(result)
-    if r.method == "newton":
-        return abs(1.0 - r.alpha)
-    S = pinv.svd(arm.jacobian(r.q, pose=r.pose, check_limits=False)).S
-    return float(np.max(np.abs(1.0 - r.alpha * S**2)))
+    S = pinv.svd(as_arm(arm).jacobian(r.q, pose=r.pose, check_limits=False)).S
+    if r.method == "gradient":
+        gains = S**2
+    else:
+        gains = S**2 / (S**2 + r.damping**2) if r.inverse == "damped" else np.ones_like(S)
+    return float(np.max(np.abs(1.0 - r.alpha * gains)))

@@ -173,12 +173,16 @@ class IKResult:
     dqs : ndarray, shape (nit + 1, n)
         The step :math:`\Delta q_k` taken at :math:`q_k`, before α (radians and lengths, as
         on the sheet); NaN where none was taken (the last iterate). With ``limits="clip"``
-        it is the step after :func:`respect_limits`.
+        it is Newton's step after :func:`respect_limits`, before q is clipped into the limits,
+        so :math:`q_{k+1} - q_k` may differ from :math:`\alpha\,\Delta q_k` (the clip, and free
+        angles wrapped to (−π, π]).
     method, inverse : str
     alpha, tol : float
     target : ndarray, shape (m,)
     limits : str
     arm : Arm
+    damping : float or None
+        λ of ``inverse="damped"`` (None for any other inverse).
     """
 
     q: np.ndarray
@@ -198,6 +202,7 @@ class IKResult:
     target: np.ndarray
     limits: str = "clip"
     arm: object = field(default=None, repr=False, compare=False)
+    damping: float | None = None
 
     @property
     def pose(self):
@@ -249,7 +254,7 @@ class HistoryRow(NamedTuple):
     error : float
         :math:`\\lVert e_k \\rVert`.
     dq : ndarray, shape (n,), or None
-        The step :math:`\\Delta q_k` (before α); None after the last iterate.
+        The step :math:`\\Delta q_k` (before α); None at the last iterate.
     """
 
     k: int
@@ -301,7 +306,7 @@ def _target(target):
 
 
 def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits):
-    """The target and the options checked, with the defaults filled in."""
+    """The target and the options checked, with the defaults filled in (damping None unless damped)."""
     as_arm(arm)
     choice(method, "method", METHODS)
     choice(limits, "limits", LIMITS)
@@ -310,7 +315,7 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     max_iter = 500 if max_iter is None else max_iter
     alpha, tol, max_iter = positive(alpha, "alpha"), positive(tol, "tol"), count(max_iter, "max_iter")
     if method == "gradient":
-        return t, alpha, tol, max_iter, None, damping
+        return t, alpha, tol, max_iter, None, None
     m = t.size
     inverse = ("inv" if m == arm.n else "right") if inverse is None else inverse
     choice(inverse, "inverse", INVERSES)
@@ -319,7 +324,8 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
                          f"use 'right', 'svd' or 'damped'")
     if inverse == "right" and m > arm.n:
         raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
-    return t, alpha, tol, max_iter, inverse, positive(damping, "damping")
+    damping = positive(damping, "damping")
+    return t, alpha, tol, max_iter, inverse, damping if inverse == "damped" else None
 
 
 def _starts(arm, q0, name, limits):
@@ -373,10 +379,10 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     qs, positions, errors, dqs = (np.array(h, float) for h in history)
     q, nit = qs[-1], len(qs) - 1
     status = str(_why_stopped(arm, t, status, q, limits))
-    return IKResult(q=q, success=status == "converged", status=status,
-                    message=_message(arm, status, nit, errors[-1], tol, q, max_iter, t), nit=nit,
-                    error=float(errors[-1]), qs=qs, positions=positions, errors=errors, dqs=dqs,
-                    method=method, inverse=inverse, alpha=alpha, tol=tol, target=t, limits=limits, arm=arm)
+    return IKResult(q=q, success=status == "converged", status=status, nit=nit, error=float(errors[-1]),
+                    message=_message(arm, status, nit, errors[-1], tol, q, max_iter, t),
+                    qs=qs, positions=positions, errors=errors, dqs=dqs, method=method, inverse=inverse,
+                    alpha=alpha, tol=tol, target=t, limits=limits, arm=arm, damping=damping)
 
 
 def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
@@ -592,7 +598,7 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
     return IKResult(q=end["q"].reshape(shape + (arm.n,)), success=status == "converged", status=status,
                     message=", ".join(f"{v} {k}" for k, v in counts.items()), nit=end["nit"].reshape(shape),
                     error=end["error"].reshape(shape), method=method, inverse=inverse, alpha=alpha, tol=tol,
-                    target=t, limits=limits, arm=arm, **h)
+                    target=t, limits=limits, arm=arm, damping=damping, **h)
 
 
 def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits, history):
@@ -721,4 +727,5 @@ def _message(arm, status, nit, err, tol, q, max_iter, t):
     if status == "singular":
         return (f"singular Jacobian after {nit} iterations: its inverse does not exist here — "
                 "use inverse='svd' or 'damped'")
-    return f"stalled after {nit} iterations: ‖e‖ = {err:.3g} stopped decreasing (a local minimum of E)"
+    return (f"stalled after {nit} iterations: ‖e‖ = {err:.3g}, and the step no longer moves the joints "
+            "(a critical point of E such as a local minimum, or a tol below what the step can resolve)")

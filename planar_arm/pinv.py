@@ -249,11 +249,15 @@ def inverse(A):
 def pseudo_inverse(A, method="right", damping=0.1):
     r"""The solvers' entry: :math:`A^+` by `method` for a stack of matrices, some of which may have none.
 
-    A must be finite, of shape (..., m, n) (ValueError otherwise); nothing else raises:
-    where the chosen inverse does not exist the result is NaN. It does not exist where
-    :math:`\lvert\det AA^T\rvert \le \varepsilon^2 \lVert A \rVert_F^{2m}` for ``"right"``
-    (dependent rows) and where :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}`
-    for ``"inv"`` (a singular square A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` always exist.
+    A must be finite, of shape (..., m, n), and square for ``"inv"`` (ValueError otherwise);
+    nothing else raises: where the chosen inverse does not exist the result is NaN. It counts
+    as not existing where :math:`\lvert\det AA^T\rvert \le \varepsilon^2 (\operatorname{tr} AA^T)^m`
+    for ``"right"`` (dependent rows) and where
+    :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}` for ``"inv"`` (a singular square
+    A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` (for λ > 0, which is not checked here) always
+    exist. For m = 2 these determinant tests match the rank test of :func:`right` and
+    :func:`inverse` (σ_min ≤ ε σ_max, up to a factor below 2); for larger m they also flag some
+    non-singular but badly conditioned matrices.
 
     Parameters
     ----------
@@ -275,6 +279,9 @@ def pseudo_inverse(A, method="right", damping=0.1):
            [nan, nan]])
     """
     A, method = as_matrices(A, "A"), choice(method, "method", METHODS)
+    if method == "inv" and A.shape[-2] != A.shape[-1]:
+        m, n = A.shape[-2:]
+        raise ValueError(f"method 'inv' needs a square matrix, A is {m}×{n}: use 'right' or 'svd'")
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":

@@ -65,14 +65,18 @@ def _rotation(R):
 def to_roll_pitch_yaw(R):
     """(roll, pitch, yaw) of a rotation matrix; at pitch = ±90° only roll − yaw (or + yaw) is defined.
 
+    There (gimbal lock) roll and yaw turn about the same axis, and yaw is taken as 0.
+
     Examples
     --------
     >>> np.round(to_roll_pitch_yaw(from_roll_pitch_yaw(0.1, 0.2, 0.3)), 12)
     array([0.1, 0.2, 0.3])
     """
     R = _rotation(R)
-    return np.array([np.arctan2(R[2, 1], R[2, 2]), np.arcsin(np.clip(-R[2, 0], -1, 1)),
-                     np.arctan2(R[1, 0], R[0, 0])])
+    pitch = np.arcsin(np.clip(-R[2, 0], -1, 1))
+    if np.hypot(R[2, 1], R[2, 2]) < 1e-12:      # cos(pitch) = 0: R = Ry(±90°) Rx(roll ∓ yaw)
+        return np.array([np.arctan2(-R[2, 0] * R[0, 1], R[1, 1]), pitch, 0.0])
+    return np.array([np.arctan2(R[2, 1], R[2, 2]), pitch, np.arctan2(R[1, 0], R[0, 0])])
 
 
 def to_quaternion(R):
@@ -105,7 +109,8 @@ def to_quaternion(R):
 
 
 def from_quaternion(quat):
-    """The rotation matrix of a quaternion (w, x, y, z); it is normalised first, so q and −q agree.
+    """The rotation matrix of a quaternion (w, x, y, z), normalised first (its length does not matter);
+    q and −q give the same matrix, whose entries are quadratic in q.
 
     Examples
     --------

@@ -1,8 +1,9 @@
 r"""Planar homogeneous transforms: the sheet's :math:`R(\cdot)` and :math:`T(\cdot)`.
 
 A planar rigid motion is a 3×3 matrix acting on homogeneous points
-:math:`(x, y, 1)^T`. Every function here is batched: scalar inputs give one
-matrix, inputs of shape ``(...)`` give matrices of shape ``(..., 3, 3)``.
+:math:`(x, y, 1)^T`. :func:`rot` and :func:`trans` are batched: a scalar gives one matrix,
+an input of shape ``(...)`` matrices of shape ``(..., 3, 3)``; :func:`wrap_angle` works entry by
+entry; :func:`deg` makes one joint vector.
 """
 
 import numpy as np

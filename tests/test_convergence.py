@@ -195,6 +195,18 @@ def test_damped_newton_is_linear_with_rate_one_minus_alpha(alpha):
     assert convergence.predicted_rate(ARM, r) == pytest.approx(1 - alpha)
 
 
+@pytest.mark.parametrize("alpha, damping", [(1.0, 1.0), (0.5, 1.0), (1.0, 2.0)])
+def test_newton_with_the_damped_inverse_has_the_rate_of_its_gains(alpha, damping):
+    """J J⁺_λ = U diag(σ²/(σ² + λ²)) Uᵀ: the rate is max |1 − α σ²/(σ² + λ²)|, not |1 − α|."""
+    r = ik.newton(ARM, T, Q0, alpha=alpha, inverse="damped", damping=damping, tol=1e-9, limits="ignore")
+    assert r.success and r.damping == damping
+    S = np.linalg.svd(ARM.jacobian(r.q, check_limits=False), compute_uv=False)
+    expected = np.max(np.abs(1 - alpha * S**2 / (S**2 + damping**2)))
+    assert convergence.predicted_rate(ARM, r) == pytest.approx(expected)
+    assert expected > abs(1 - alpha) + 0.03                      # the undamped formula would be off
+    assert_allclose(convergence.convergence_order(r).rate, expected, atol=0.02)
+
+
 @pytest.mark.parametrize("alpha", [0.003, 0.01])
 def test_gradient_descent_is_linear_with_the_rate_of_its_linearisation(alpha):
     r = ik.gradient_descent(ARM, T, Q0, alpha=alpha, tol=1e-10, max_iter=2000)

@@ -91,6 +91,14 @@ def test_iteration_cap_is_honoured():
     assert not r.success and r.status == "max_iter" and r.nit == 3 and len(r.qs) == 4
 
 
+def test_a_stalled_run_says_its_step_stopped_moving_not_that_the_error_did():
+    """With tol below what the steps resolve, gradient descent stalls while ‖e‖ still shrinks."""
+    r = ik.gradient_descent(ARM, T, Q0, tol=1e-12, max_iter=5000)
+    assert r.status == "stalled" and r.errors[-1] < r.errors[-2] < r.errors[-3]
+    assert "the step no longer moves the joints" in r.message and "stopped decreasing" not in r.message
+    assert r.damping is None
+
+
 def test_full_pose_newton_matches_the_closed_form():
     target = ARM.pose(deg(30, 60, 8))
     r = ik.newton(ARM, target, deg(80, 10, 6))

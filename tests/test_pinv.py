@@ -165,3 +165,5 @@ def test_pseudo_inverse_is_each_route_and_nan_where_it_does_not_exist(rng):
     Si = pinv.pseudo_inverse(S, "inv")
     assert np.isnan(Si[:2]).all()
     assert_allclose(Si[2:] @ S[2:], np.broadcast_to(np.eye(3), (8, 3, 3)), atol=1e-9)
+    with pytest.raises(ValueError, match="method 'inv' needs a square matrix, A is 2×3"):
+        pinv.pseudo_inverse(A, "inv")                                     # numpy's LinAlgError before

@@ -40,6 +40,17 @@ def test_gimbal_lock_at_pitch_90():
     assert np.linalg.matrix_rank(central_differences(f, np.radians([20, 90, 40])), tol=1e-6) == 2
 
 
+@pytest.mark.parametrize("sign", [1, -1])
+def test_an_exact_gimbal_lock_matrix_comes_back(sign):
+    """R = Ry(±90°)·Rx(0.7) written with exact zeros: atan2(0, 0) once gave (0, ±π/2, 0), another R."""
+    c, s = np.cos(0.7), np.sin(0.7)
+    Ry = np.array([[0.0, 0.0, sign], [0.0, 1.0, 0.0], [-sign, 0.0, 0.0]])
+    R = Ry @ np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    rpy = r3.to_roll_pitch_yaw(R)
+    assert_allclose(rpy, [0.7, sign * np.pi / 2, 0.0], atol=1e-12)
+    assert_allclose(r3.from_roll_pitch_yaw(*rpy), R, atol=1e-12)
+
+
 def test_planar_rotation_is_the_z_block():
     from planar_arm.transforms import rot
     assert_allclose(r3.rot_z(0.7)[:2, :2], rot(0.7)[:2, :2])
