@@ -7,7 +7,9 @@ a wrong shape, NaN or text is reported in the message.
 
 Answers are judged at the precision you wrote them: ``-0.0464`` is right for
 :math:`-18/388 = -0.046392\ldots` (4 decimals), ``-0.04644`` is not (5 decimals, and the
-fifth is off). Every check asks for a minimum precision (e.g. 3 decimals for J).
+fifth is off). Every check asks for a minimum precision (e.g. 3 decimals for J), and allows
+2·10⁻⁵ of an entry's size for intermediates rounded along the way (18.0003 passes for 18). A
+sympy number counts with the digits it prints (``sp.N(x, 3)``), a float32 with its own.
 
 When the answer is wrong the message names the slip where it recognises one —
 degrees used as radians, a flipped sign, a transpose, a wrong shape, :math:`J^TJ` instead
@@ -179,6 +181,11 @@ class Problem:
         return _size(self.expected)
 
     @property
+    def shown(self):
+        """How many decimals a right value is shown with: three more than asked for."""
+        return self.min_decimals + 3
+
+    @property
     def shape_text(self):
         return f"expected shape {self.expected.shape}: {self.shape_help}"
 
@@ -191,6 +198,15 @@ class Problem:
 def _fmt(x):
     """`x` with 6 significant digits, -0 as 0 (NaN as nan)."""
     return f"{float(x) + 0.0:.6g}"
+
+
+def _exact(x, decimals):
+    """`x` as a right value is shown: at most `decimals` decimals (three more than a problem asks for,
+    enough to round from without rounding twice), trailing zeros dropped, no −0."""
+    x = np.asarray(x, float)
+    if x.ndim:
+        return "[" + ", ".join(_exact(v, decimals) for v in x) + "]"
+    return np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
 
 
 def _fmt_array(a):
@@ -283,7 +299,9 @@ def _read(answer, shape):
     if answer is None:
         return None, "there is no answer yet (got None): put your numbers in a list or an array"
     try:
-        a = np.array(answer, dtype=float)
+        a = np.array(_as_written(answer), dtype=float)
+    except OverflowError:
+        return None, "could not read the answer as numbers: one is too large for a float (above 1.8e308)"
     except (TypeError, ValueError) as exc:
         text = str(exc)
         if "sequence" in text or "inhomogeneous" in text:
@@ -296,6 +314,20 @@ def _read(answer, shape):
     if a.shape != shape and len(shape) == 1 and a.size == shape[0] and max(a.shape, default=0) == a.size:
         a = a.reshape(shape)
     return a, None
+
+
+def _as_written(answer):
+    """The answer with each number as the student sees it: a sympy Float by the digits it prints
+    (``sp.N(x, 3)`` shows −0.0464 but holds −0.0463943…), a float32 by its own shortest form."""
+    if isinstance(answer, np.ndarray) and answer.dtype.kind == "f" and answer.dtype.itemsize < 8:
+        return np.array([float(str(v)) for v in answer.ravel()]).reshape(answer.shape)
+    if hasattr(answer, "tolist") and not isinstance(answer, (np.ndarray, np.generic)):   # sympy Matrix
+        answer = answer.tolist()
+    if isinstance(answer, (list, tuple)):
+        return [_as_written(v) for v in answer]
+    if getattr(answer, "is_Float", False) or isinstance(answer, (np.float32, np.float16)):
+        return float(str(answer))
+    return answer
 
 
 def _not_finite(a, p):
@@ -335,7 +367,7 @@ def _right(a, p):
     tol, _ = _tolerance(a, p.expected, p.min_decimals)
     for value, note in [(p.expected, p.note)] + p.accepted:
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
-            shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale))
+            shown = _exact(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
     return None
@@ -354,7 +386,7 @@ def _wrong(a, p):
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
-                f"(the right value is {_fmt_array(p.expected)})."], ["precision"]
+                f"(the right value is {_exact(p.expected, p.shown)})."], ["precision"]
     reasons, slips = [], []
     if p.huge_note and np.max(np.abs(a)) > 1e6 * p.scale:
         slips = ["singular"]
@@ -383,7 +415,8 @@ def _entry_lines(a, wrong, p, live, hints):
     lines = []
     where = list(zip(*np.nonzero(wrong)))
     for i in where[:6]:
-        right = _fmt(_near(p.expected[i], a[i], p.angle[i]))
+        near = _near(p.expected[i], a[i], p.angle[i])    # on the answer's turn, if that is close to it
+        right = _exact(near if abs(near - a[i]) <= 10 else p.expected[i], p.shown)
         if p.formulas is not None and p.formulas[i]:
             right += f" = {p.formulas[i]}"
         said = _entry_hints(a[i], i, p, live)[:2] if hints else []
@@ -558,6 +591,8 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
         Mistake("transpose", pose_J.T, "that is the transpose: rows are the outputs (x, y, θ), columns the "
                 "joints (α1, α2, l2).", "transposed"),
         Mistake("sign", -pose_J, "every sign is flipped."),
+        Mistake("rows_swapped", pose_J[[1, 0, 2]], "the x and y rows are swapped: the rows are ∂x/∂q, ∂y/∂q, "
+                "∂θ/∂q, in that order."),
         Mistake("position_only", J,
                 "that is the position Jacobian (2×3); the pose adds the row ∂θ/∂q = (1, 1, 0)."),
     ]
@@ -571,6 +606,20 @@ def _right_inverse_test(J, a):
     """The test a student can run on an answer `a` for J⁺: J·a must be the 2×2 identity."""
     return (f"a test you can run yourself: J·(your J⁺) = {_fmt_array(_clean(J @ a, 1.0).round(4))}; "
             "for the right J⁺ it is the 2×2 identity (JJ⁺ = I, the right inverse's defining property).")
+
+
+def _printed_pinvs():
+    """The worked solution's two printed J⁺(q0) as mistakes: the right formula's slipped division, and
+    the SVD route's digits, from V rounded to three decimals."""
+    printed, by_svd = sheet.PRINTED["J_pinv_right"], sheet.PRINTED["J_pinv_svd"]
+    return [
+        Mistake("sheet", printed.value, "these are the worked solution's printed digits, where its hand "
+                f"division slipped: {printed.slip}.", "the worked solution's slipped digit"),
+        Mistake("sheet_svd", by_svd.value, "these are the worked solution's SVD-route digits: it rounded V "
+                "to three decimals before multiplying, which moves the fifth decimal; at full precision "
+                "the entries are −18/388 = −0.046392 and −8/388 = −0.020619.",
+                "the worked solution's SVD digits"),
+    ]
 
 
 def check_pinv(answer, q_deg=sheet.Q0_DEG):
@@ -587,10 +636,7 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
     J = ARM.jacobian(q)
     P = pinv.right(J)
     G = J @ J.T
-    printed = sheet.PRINTED["J_pinv_right"]
     mistakes = [
-        Mistake("sheet", printed.value, "these are the worked solution's printed digits, where its hand "
-                f"division slipped: {printed.slip}.", "the worked solution's slipped digit"),
         _degrees_as_radians(q_deg, pinv.svd(ARM.jacobian(q_deg, check_limits=False)).pinv),
         Mistake("transpose_only", J.T, "that is Jᵀ, the transpose — gradient descent's direction, not the "
                 "pseudo-inverse. J⁺ = Jᵀ(JJᵀ)⁻¹ also needs the inverse Gram matrix."),
@@ -598,7 +644,7 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
         Mistake("per_degree", pinv.svd(_per_degree(J)).pinv, "that is the pseudo-inverse of J per degree. "
                 "Work in radians: the pseudo-inverse picks the smallest step, and what 'smallest' means "
                 "depends on the units."),
-        Mistake("sign", -P, "every sign is flipped.", "sign"),
+        Mistake("sign", -P, "every sign is flipped."),
         Mistake("transpose", P.T, "that is (J⁺)ᵀ = (JJᵀ)⁻¹J: the inverse goes on the right, J⁺ = Jᵀ(JJᵀ)⁻¹, "
                 "which is 3×2 (one row per joint)."),
         Mistake("J_itself", J, "that is J itself (2×3); J⁺ is 3×2."),
@@ -614,8 +660,8 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
         Mistake("projector", P @ J,
                 "that is J⁺J, the projector onto the row space of J (3×3); J⁺ itself is 3×2."),
     ]
-    if not np.allclose(q_deg, sheet.Q0_DEG):       # the sheet's slipped digits are those at its start only
-        mistakes.pop(0)
+    if np.allclose(q_deg, sheet.Q0_DEG):           # the sheet's printed digits are those at its start only
+        mistakes = _printed_pinvs() + mistakes
     return _judge(answer, Problem(
         f"J⁺(q) at q = {_q_text(q_deg)}", P, [[f"[{r}, e_{c}]" for c in "xy"] for r in _JOINTS],
         "J⁺ = Jᵀ(JJᵀ)⁻¹ is 3×2: one row per joint (α1, α2, l2), one column per error component (x, y)",
@@ -666,21 +712,34 @@ def _sheet_start():
     return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(np.array(sheet.TARGET), ARM.position(q0))
 
 
-def _step_problem(what, dq, alpha, mistakes):
+def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     """The problem 'the first iterate q(1) = q0 + α·Δq from the sheet's start', in degrees (angles
-    modulo 360); a step that leaves the limits may also be given clipped, as the package's solver does."""
-    q1 = sheet.q0() + alpha * dq
+    modulo 360); a step that leaves the limits may also be given clipped, as the package's solver does.
+    Besides the method's own `mistakes`: q(1) left in radians, the step alone (with or without α), and
+    the sheet's α used for another."""
+    q1, decimals = sheet.q0() + alpha * dq, 2
     exp = ARM.to_degrees(q1)
+    mistakes = mistakes + [
+        Mistake("radians", q1, "that is q(1) with its angles in radians: give them in degrees (·180/π), as "
+                "the sheet does.", "in radians, not degrees"),
+        Mistake("step_only", ARM.to_degrees(alpha * dq), "that is the step α·Δq (angles in degrees): q(1) "
+                "adds it to q0 = (90°, 0°, 8)."),
+        Mistake("step_only", ARM.to_degrees(dq), "that is Δq itself (angles in degrees): q(1) = q0 + α·Δq."),
+    ]
+    if alpha != sheet_alpha:
+        mistakes.append(Mistake("sheet_alpha", ARM.to_degrees(sheet.q0() + sheet_alpha * dq),
+                                f"that is q(1) with the sheet's α = {sheet_alpha:g}; this check asks for "
+                                f"α = {alpha:g}.", f"α = {sheet_alpha:g} used"))
     accepted, note = [], "angles are compared modulo 360°"
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
         accepted.append((ARM.to_degrees(clipped), "clipped into the limits l2 ∈ [5, 10], as the package's "
-                         f"solver does (unclipped: {_fmt_array(exp)})"))
+                         f"solver does (unclipped: {_exact(exp, decimals + 3)})"))
         note = (f"unclipped, l2 = {_fmt(exp[2])} leaves [5, 10], and the package's solver clips it to the "
                 "limit")
     return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
                    "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers", mistakes,
-                   min_decimals=2, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)
+                   min_decimals=decimals, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)
 
 
 def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
@@ -701,8 +760,6 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     dq = pinv.right(J) @ e
     printed = sheet.PRINTED["newton_q1"]
     mistakes = [
-        Mistake("sheet", printed.value, "that is the worked solution's printed q(1), which holds two slips: "
-                f"{printed.slip}.", "the worked solution's printed value (a slip)"),
         Mistake("radians_into_degrees", q0_deg + alpha * dq, "the step in radians was added to angles in "
                 "degrees: convert Δα with ·180/π first (Δq = J⁺e has its angles in radians).",
                 "a radian step added to degrees"),
@@ -720,7 +777,12 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
                 "with J per degree. The pseudo-inverse picks the smallest step, and 'smallest' depends on "
                 "the units: work in radians and convert Δq at the end."),
     ]
-    return _judge(answer_q1_deg, _step_problem(f"Newton's q(1) with α = {alpha:g}", dq, alpha, mistakes))
+    if alpha == sheet.ALPHA_NEWTON:                 # the sheet printed its q(1) for its own α only
+        mistakes.insert(0, Mistake("sheet", printed.value, "that is the worked solution's printed q(1), "
+                                   f"which holds two slips: {printed.slip}.",
+                                   "the worked solution's printed value (a slip)"))
+    what = f"Newton's q(1) with α = {alpha:g}"
+    return _judge(answer_q1_deg, _step_problem(what, dq, alpha, sheet.ALPHA_NEWTON, mistakes))
 
 
 def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
@@ -752,4 +814,4 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
                 "the step was computed with J per degree; work in radians and convert Δq at the end."),
     ]
     what = f"gradient descent's q(1) with α = {alpha:g}"
-    return _judge(answer_q1_deg, _step_problem(what, g, alpha, mistakes))
+    return _judge(answer_q1_deg, _step_problem(what, g, alpha, sheet.ALPHA_GRADIENT, mistakes))

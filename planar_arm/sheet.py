@@ -69,7 +69,8 @@ _ENTRIES = [
        [[388, 0], [0, 1]], 0),
     _p("J_pinv_right", "J⁺(q0) by the right formula Jᵀ(JJᵀ)⁻¹", [[-0.04644, 0], [-0.02064, 0], [0, 1]], 5,
        "−18/388 = −0.046392 and −8/388 = −0.020619; the sheet's −0.04644 and −0.02064 are "
-       "division slips (the SVD route on the same page gets the right digits)"),
+       "division slips (the SVD route on the same page gets −0.04640 and −0.02061, off only in the "
+       "fifth decimal, from V rounded to three)"),
     _p("S_q0", "the singular values σ1, σ2 of J(q0) (the diagonal of W)", [19.698, 1], 3),
     _p("U_q0", "U of the SVD of J(q0)", [[1, 0], [0, 1]], 0),
     _p("Vt_q0", "Vᵀ of the SVD of J(q0)", [[-0.914, -0.406, 0], [0, 0, 1], [0, 0, 0]], 3,

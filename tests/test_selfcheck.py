@@ -284,7 +284,9 @@ def test_result_text_and_html():
 
 # ---- whole messages, word for word ----------------------------------------------------------------
 # What a student reads is the behaviour: these texts were produced before selfcheck was rewritten
-# as problems-as-data with one judge, and a refactoring must leave them unchanged.
+# as problems-as-data with one judge, and a refactoring must leave them unchanged. Changed on purpose
+# since: right values shown to three decimals more than asked for (6 significant digits invited
+# rounding twice), and a Newton q(1) for the sheet's α = 0.1 named as such when another α is asked.
 
 P0 = pinv.right(PS05_ARM.jacobian(sheet.q0()))
 MESSAGES = [
@@ -314,18 +316,17 @@ MESSAGES = [
      "the 2×2 identity (JJ⁺ = I, the right inverse's defining property)."),
     (check_pose_jacobian, PS05_ARM.jacobian(q((10, 90, 6)), pose=True), {"q_deg": (10, 90, 6)},
      "✔ Right: pose Jacobian at q = (10°, 90°, 6)\n"
-     "  • it agrees with the exact value [[-7.64533, -5.90885, -0.173648], [8.80619, -1.04189, 0.984808], "
+     "  • it agrees with the exact value [[-7.645328, -5.908847, -0.173648], [8.806188, -1.041889, 0.984808], "
      "[1, 1, 0]] at the precision you wrote; det = 10·cos α2 = 0: singular here (α2 = ±90°), so J⁻¹ does "
      "not exist."),
     (check_newton_step, [88.67, -0.59, 0.0], {"alpha": 1.0},
      "✘ Not yet: Newton's q(1) with α = 1\n"
-     "  • α1 (°): you have 88.67, the right value is 76.7097 "
-     "(the worked solution's printed value (a slip)).\n"
-     "  • α2 (°): you have -0.59, the right value is -5.90678."),
+     "  • α1 (°): you have 88.67, the right value is 76.70974 (α = 0.1 used).\n"
+     "  • α2 (°): you have -0.59, the right value is -5.90678 (α = 0.1 used)."),
     (check_newton_step, [76.71, 354.093, 5], {"alpha": 1.0},
      "✔ Right: Newton's q(1) with α = 1\n"
-     "  • it agrees with the exact value [76.7097, 354.093, 5] at the precision you wrote; clipped into the "
-     "limits l2 ∈ [5, 10], as the package's solver does (unclipped: [76.7097, -5.90678, 0])."),
+     "  • it agrees with the exact value [76.70974, 354.09322, 5] at the precision you wrote; clipped into "
+     "the limits l2 ∈ [5, 10], as the package's solver does (unclipped: [76.70974, -5.90678, 0])."),
     (check_gradient, [90, 40, np.nan], {},
      "✘ Not yet: ∇E(q) at q = (90°, 0°, 8), t = (5, 10)\n"
      "  • the answer contains NaN at ∂E/∂l2. NaN comes from 0/0 or from an undefined value (e.g. np.nan, "
@@ -348,6 +349,49 @@ def test_html_escapes_and_colours():
     html = check_newton_step([76.71, -5.907, 5], alpha=1.0)._repr_html_()
     assert html == ('<div style="border-left: 4px solid #2e7d32; padding: 4px 10px; margin: 4px 0">'
                     '<b style="color: #2e7d32">✔ Right: Newton&#x27;s q(1) with α = 1</b>'
-                    '<ul style="margin: 4px 0"><li>it agrees with the exact value [76.7097, -5.90678, 5] '
+                    '<ul style="margin: 4px 0"><li>it agrees with the exact value [76.70974, -5.90678, 5] '
                     'at the precision you wrote; clipped into the limits l2 ∈ [5, 10], as the '
-                    'package&#x27;s solver does (unclipped: [76.7097, -5.90678, 0]).</li></ul></div>')
+                    'package&#x27;s solver does (unclipped: [76.70974, -5.90678, 0]).</li></ul></div>')
+
+
+# ---- answers as students hand them in, found by a student's probing ----------------------------------
+def test_a_sympy_or_float32_answer_counts_with_the_digits_it_shows():
+    """sp.N(x, 3) shows −0.0464 but holds −0.0463943…; float32 holds −0.04639999…: both were 'wrong'."""
+    assert check_pinv(sp.N(sp.Matrix(P0), 3)).ok
+    assert check_pinv(np.float32([[-0.0464, 0], [-0.0206, 0], [0, 1]])).ok
+    K = sp.Matrix(PS05_ARM.position(q((30, 45, 7))))
+    assert check_position(K.applyfunc(lambda v: round(v, 3)), (30, 45, 7)).ok
+    assert check_pinv(np.float32([[-0.04644, 0], [-0.02064, 0], [0, 1]])).slips == ("sheet",)
+    assert not check_position(sp.N(K, 2), (30, 45, 7)).ok          # 10, 12: two significant digits
+
+
+def test_the_right_value_is_shown_precisely_enough_to_round_from():
+    r = check_position([10.472, 11.762], (30, 45, 7))             # y = 11.761481…; 11.7615 rounds to 11.762
+    assert "the right value is 11.761481" in r.message
+
+
+def test_a_wildly_wrong_angle_is_told_the_right_value_not_one_shifted_by_turns():
+    r = check_gradient_step([-5066.62, -2291.831, 0])            # α forgotten
+    assert "the right value is 38.4338." in r.message and "-5001" not in r.message
+    near = check_newton_step([88.671, 359.3, 7.2])                 # off by 0.1°, written modulo 360
+    assert "the right value is 359.40932" in near.message           # −0.59068° on the answer's turn
+
+
+def test_more_slips_recognised():
+    assert check_pinv([[-0.04640, 0], [-0.02061, 0], [0, 1]]).slips == ("sheet_svd",)
+    assert "sheet_svd" not in check_pinv([[-0.04640, 0], [-0.02061, 0], [0, 1]], (30, 45, 7)).slips
+    assert check_newton_step([1.5476, -0.0103, 7.2]).slips == ("radians",)
+    assert check_gradient_step([0.6708, -0.4, 7.92]).slips == ("radians",)
+    assert check_pose_jacobian([[0, 0, 1], [-18, -8, 0], [1, 1, 0]]).slips == ("rows_swapped",)
+    assert check_newton_step([-1.329, -0.591, -0.8]).slips == ("step_only",)              # α·Δq, not q(1)
+    assert check_newton_step([-13.29, -5.907, -8]).slips == ("step_only",)                # Δq
+    assert "sheet" not in check_newton_step(sheet.PRINTED["newton_q1"].value, alpha=1.0).slips
+    assert check_newton_step(ik.newton(PS05_ARM, sheet.TARGET, sheet.q0(), alpha=0.1, max_iter=1).qs[1]
+                             * [180 / np.pi, 180 / np.pi, 1], alpha=0.5).slips == ("sheet_alpha",)
+    one_sign = check_pinv([[0.0464, 0], [-0.0206, 0], [0, 1]]).message
+    assert "(the sign is flipped)." in one_sign and "; sign)" not in one_sign
+
+
+def test_a_number_too_large_for_a_float_is_reported_not_raised():
+    r = check_position([10**400, 18])
+    assert not r.ok and r.slips == ("unreadable",) and "too large for a float" in r.message
