@@ -23,7 +23,7 @@ from matplotlib.text import Text
 
 from . import plotting
 
-__all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text"]
+__all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text", "page_script"]
 
 #: Keeps ``.planar-arm-room input`` set to the room for the figure (run as ``this`` = an img).
 ROOM_JS = """
@@ -95,9 +95,17 @@ def fit_to_room(view, smallest=0.45):
         room.placeholder = f"{smallest_text(view.figure):.1f}"
 
     room.observe(resize, "value")
-    script = widgets.HTML(f'<img src="{_PIXEL}" alt="" style="display:none" '
-                          f'onload="{html.escape(ROOM_JS)}">', layout=widgets.Layout(display="none"))
-    return [script, room]
+    return [page_script(ROOM_JS), room]
+
+
+def page_script(js):
+    """A hidden widget that runs `js` in the page when it is shown, with ``this`` an img inside it.
+
+    (An HTML widget's own ``<script>`` does not run; an image's ``onload`` does, in JupyterLab,
+    Voilà and JupyterLite alike.)
+    """
+    return widgets.HTML(f'<img src="{_PIXEL}" alt="" style="display:none" onload="{html.escape(js)}">',
+                        layout=widgets.Layout(display="none"))
 
 
 def smallest_text(fig):

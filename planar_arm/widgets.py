@@ -73,7 +73,7 @@ from .arm import PS05_ARM, as_arm
 from .transforms import wrap_angle
 
 __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
-           "Explorer", "Controls", "StatusLine", "FigureView", "RunTable", "Player", "Runs"]
+           "Explorer", "Controls", "StatusLine", "FigureView", "RunTable", "Player", "Runs", "KEYS_JS"]
 
 INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD  VW⁺Uᵀ", "svd"),
                    ("damped  Jᵀ(JJᵀ+λ²I)⁻¹", "damped"), ("inverse  J⁻¹", "inv")]
@@ -81,6 +81,23 @@ INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD
 SINGULAR = 1e-3
 #: The basin explorer's α slider range per method: where something happens within a cap of about 100.
 ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
+
+#: Run once an explorer is on the page (``this`` is an img inside it): JupyterLab's command-mode
+#: shortcuts stay out of its controls (ArrowDown on a dropdown moved to another cell, "d d" deleted
+#: the explorer's cell), and Tab leaves the figure (ipympl's canvas keeps every key for matplotlib).
+#: Lumino matches a shortcut's selector from the focused element up and stops at an element marked
+#: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus.
+KEYS_JS = """
+const start = (img) => {
+  const root = img.closest('.planar-arm');
+  if (!root) return requestAnimationFrame(() => start(img));
+  root.addEventListener('focusin', (e) => e.target.setAttribute('data-lm-suppress-shortcuts', 'true'));
+  root.addEventListener('keydown', (e) => {
+    if (e.key === 'Tab' && e.target.closest('.jupyter-matplotlib-canvas-div')) e.stopPropagation();
+  }, true);
+};
+start(this);
+"""
 
 PROJECTOR_CSS = """<style>
 .planar-arm-projector .widget-label, .planar-arm-projector .widget-readout,
@@ -473,6 +490,7 @@ class Explorer(widgets.VBox):
             top = [widgets.HBox([col, self.view.widget], layout=widgets.Layout(
                 flex_flow="row wrap", align_items="flex-start"))] if beside else [col, self.view.widget]
             self.children = top + [self.status, *below]
+        self.children += (screen.page_script(KEYS_JS),)
         self.view.refresh()
 
     def control_column(self, controls, beside, fixed=False):
@@ -579,10 +597,14 @@ class Player:
         self.slider.observe(lambda change: on_frame(change["new"]), "value")
 
     def set_range(self, n):
-        """Iterations 0…n, shown at n; a run plays in about 6 s (50 to 250 ms a frame)."""
-        for w in (self.play, self.slider):
-            w.max = max(n, 1)  # a slider needs max > min; k stays 0 when n = 0
-            w.value = n
+        """Iterations 0…n, shown at n; a run plays in about 6 s (50 to 250 ms a frame).
+
+        Both maxima reach the page before either value: the jslink copies Play's new value into
+        the slider as it arrives, and a slider still at its old maximum would clip it (and send
+        the clipped k back, leaving a longer run shown at the old end)."""
+        with self.play.hold_sync(), self.slider.hold_sync():
+            self.play.max = self.slider.max = max(n, 1)   # a slider needs max > min; k stays 0 when n = 0
+        self.play.value = self.slider.value = n
         self.play.interval = int(np.clip(6000 / max(n, 1), 50, 250))
 
 

@@ -108,7 +108,8 @@ def test_projector_layout_has_the_figure_column_and_the_room_script():
     assert column.children[:2] == (w.view.widget, w.status)
     assert w.play in column.children[2].children           # the Play row under the figure
     assert w.table not in column.children and w.table in w.children
-    assert "ResizeObserver" in w.children[-2].value and "onload" in w.children[-2].value
+    scripts = [c.value for c in w.children if "onload" in str(getattr(c, "value", ""))]
+    assert any("ResizeObserver" in s for s in scripts)
     assert screen.ROOM_JS.strip().endswith("start(this);")
     plain = widgets.ik_explorer()
     assert not any("planar-arm-room" in c._dom_classes for c in plain.children)

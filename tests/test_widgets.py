@@ -747,3 +747,37 @@ def test_family_explorer_caches_what_one_solve_draws_and_redraws_it_after_the_ne
     w.sliders["alpha_newton"].value = 1.0          # new paths, a new legend entry
     w.sliders["k"].value = 3
     assert differ() < 0.005
+
+
+# ---- in the page: the keyboard and the iteration slider ---------------------------------------
+EXPLORERS = [widgets.fk_explorer, widgets.jacobian_explorer, widgets.ik_explorer, widgets.race,
+             widgets.family_explorer, lambda: widgets.basin_explorer(n=10)]
+
+
+@pytest.mark.parametrize("make", EXPLORERS, ids=["fk", "jacobian", "ik", "race", "family", "basin"])
+def test_every_explorer_keeps_jupyterlab_shortcuts_out_and_lets_tab_leave_the_figure(make):
+    w = make()
+    script = html.unescape(w.children[-1].value)
+    assert w.children[-1].layout.display == "none" and "onload=" in script
+    assert "data-lm-suppress-shortcuts" in script and "jupyter-matplotlib-canvas-div" in script
+    assert "focusin" in script and "planar-arm" in w._dom_classes     # what the script looks for
+
+
+def test_a_longer_run_sends_both_maxima_before_either_value(monkeypatch):
+    """The page's jslink copies Play's value into the slider as it arrives: were the slider's new
+    max not there yet, it would clip k (a re-solve that lengthened the run stayed at the old end)."""
+    w = widgets.ik_explorer(alpha=1.0)                # 5 iterations
+    sent = []
+    for widget, name in ((w.play, "play"), (w.sliders["k"], "slider")):
+        original = widget.send_state
+        monkeypatch.setattr(widget, "send_state",
+                            lambda key=None, original=original, name=name: (
+                                sent.append((name, sorted([key] if isinstance(key, str) else key or []))),
+                                original(key)))
+    w.sliders["alpha"].value = 0.1                    # 153 iterations
+    order = [(name, k) for name, keys in sent for k in keys if k in ("max", "value")]
+    assert ("play", "max") in order and ("slider", "max") in order
+    last_max = max(order.index(("play", "max")), order.index(("slider", "max")))
+    first_value = min(order.index(("play", "value")), order.index(("slider", "value")))
+    assert last_max < first_value, order
+    assert (w.play.value, w.play.max, w.sliders["k"].value, w.sliders["k"].max) == (153,) * 4

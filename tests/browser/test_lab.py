@@ -376,3 +376,86 @@ def test_play_frame_rate(nb):
         assert again == shown, (
             f"Play {k}: after Play stopped at k = {res['readout']} the figure showed another iterate "
             "than the one it shows when the slider is stepped away from k and back")
+
+
+# The notebook's active cell (its index) and how many cells it has.
+ACTIVE_CELL_JS = """() => {
+  const cells = Array.from(document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-Cell'));
+  return [cells.findIndex((c) => c.classList.contains('jp-mod-active')), cells.length];
+}"""
+
+
+def test_keys_on_an_explorers_controls_stay_with_them(nb):
+    """Lab's command-mode shortcuts must not fire from a focused control: ArrowDown on a dropdown
+    moved to another cell, and 'd d' deleted the explorer's cell."""
+    selects = nb.page.locator(".planar-arm select")
+    if selects.count() == 0:
+        pytest.skip("no explorer with a dropdown in this notebook")
+    select = selects.first
+    select.scroll_into_view_if_needed()
+    nb.page.keyboard.press("Escape")                    # command mode, as after Run All
+    select.focus()                                      # which makes the explorer's cell the active one
+    nb.page.wait_for_timeout(300)
+    assert select.evaluate("(s) => s.hasAttribute('data-lm-suppress-shortcuts')")
+    before = nb.page.evaluate(ACTIVE_CELL_JS)
+    for key in ("ArrowDown", "ArrowUp", "b", "d", "d"):
+        nb.page.keyboard.press(key)
+    nb.page.wait_for_timeout(500)
+    assert nb.page.evaluate(ACTIVE_CELL_JS) == before, "a key on a focused dropdown reached JupyterLab"
+    assert select.evaluate("(s) => s === document.activeElement"), "the dropdown lost the focus"
+
+
+def test_tab_leaves_the_figure(nb):
+    """ipympl's canvas takes every key for matplotlib; Tab must still move the focus on."""
+    canvases = nb.page.locator(".planar-arm .jupyter-matplotlib-canvas-div")
+    if canvases.count() == 0:
+        pytest.skip("no explorer with an ipympl figure in this notebook")
+    canvas = canvases.first
+    canvas.scroll_into_view_if_needed()
+    canvas.focus()
+    assert canvas.evaluate("(c) => c === document.activeElement")
+    nb.page.keyboard.press("Tab")
+    assert not canvas.evaluate("(c) => c.contains(document.activeElement)"), "Tab stayed on the figure"
+
+
+def test_a_longer_run_is_shown_at_its_last_iterate(nb):
+    """Re-solving into a longer run (a smaller step, or a higher cap for a run that hit it) must
+    move the iteration slider, and the figure, to the new last iterate, not leave them at the old
+    end: the slider's new maximum has to reach the page before Play's new value, which the jslink
+    copies into it."""
+    plays = nb.page.locator(".planar-arm .widget-play")
+    if plays.count() == 0:
+        pytest.skip("no IK explorer in this notebook")
+    play = plays.first.element_handle()
+    root = play.evaluate_handle("(el) => el.closest('.planar-arm')")
+    k = play.evaluate_handle(
+        "(p) => p.parentElement.querySelector('.widget-slider .noUi-handle')").as_element()
+
+    def handle(label):
+        return root.evaluate_handle("""(r, label) => Array.from(r.querySelectorAll('.widget-slider'))
+            .find((s) => s.textContent.trim().startsWith(label))?.querySelector('.noUi-handle')""",
+                                    label).as_element()
+
+    def press(slider, key, old_max, timeout_ms):
+        slider.scroll_into_view_if_needed()
+        nb.page.keyboard.press("Escape")
+        slider.focus()
+        nb.page.keyboard.press(key)
+        try:
+            nb.page.wait_for_function("([h, m]) => +h.getAttribute('aria-valuemax') !== m",
+                                      arg=[k, old_max], timeout=timeout_ms)
+            return True
+        except Exception:  # noqa: BLE001 — Playwright's TimeoutError: the run kept its length
+            return False
+
+    step, cap = handle("step α") or handle("α Newton"), handle("cap")
+    assert step is not None and cap is not None, "the explorer has no step-size or cap slider"
+    for attempt in range(3):
+        old_max = float(k.get_attribute("aria-valuemax"))
+        longer = (press(step, "ArrowLeft", old_max, 5000)           # a smaller α: more iterations
+                  or press(cap, "ArrowRight", old_max, 15_000))     # a run on its cap: one more
+        assert longer, "neither a smaller step nor a higher cap made the run longer"
+        nb.page.wait_for_timeout(800)
+        now, top = (float(k.get_attribute(a)) for a in ("aria-valuenow", "aria-valuemax"))
+        nb.log(f"longer run {attempt}: k max {old_max:g} -> {top:g}, k shown {now:g}")
+        assert now == top, f"the run now has {top:g} iterations but the iteration slider shows k = {now:g}"
