@@ -246,19 +246,24 @@ class Controls:
         return widgets.HTML(f"<b style='font-size:{self.style.widget_font}'>{text}</b>")
 
 
-#: A run of non-space characters that holds a digit: a number, with what sticks to it ("1e-06)").
-NUMBER = re.compile(r"\S*\d\S*")
+#: A run of non-space characters that holds a digit: a number, with what sticks to it ("1e-06)"),
+#: and an "= " before it.
+NUMBER = re.compile(r"(?:= )?\S*\d\S*")
 
 
 def unbreakable_numbers(text):
-    """`text` as HTML, each run of non-space characters holding a digit kept on one line.
+    """`text` as HTML, each run of non-space characters holding a digit kept on one line, with
+    the "= " before it.
 
-    A narrow page (a projector's) may otherwise wrap inside a number, as "1e-" / "06".
+    A narrow page (a projector's) may otherwise wrap inside a number, as "1e-" / "06", or
+    between "‖e‖ =" and its value.
 
     Examples
     --------
     >>> unbreakable_numbers("tol 1e-06 & more")
     'tol <span style="white-space:nowrap">1e-06</span> &amp; more'
+    >>> unbreakable_numbers("‖e‖ = 0.5")
+    '‖e‖ <span style="white-space:nowrap">= 0.5</span>'
     """
     return NUMBER.sub(lambda m: f'<span style="white-space:nowrap">{m[0]}</span>',
                       html.escape(text, quote=False))
@@ -867,9 +872,9 @@ def show_jacobian(w):
     singular = int(s.rank) < m            # σ_min below pinv.RANK_TOL · σ_max: 0 to round-off
     ratio, product = (0, 0) if singular else (S[-1] / S[0], np.prod(S))
     sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
-    drawn = ("<br><span style='color:#666'>the arrows and the ellipse: rows x, y only "
-             f"<span style='white-space:nowrap'>(σ = {', '.join(number(v) for v in w.velocity.svd.S)})"
-             "</span></span>") if w.pose.value else ""
+    # on short lines, so that the control column keeps its width
+    drawn = ("<br><span style='color:#666'>arrows and ellipse: rows x, y only<br>"
+             f"(their σ = {', '.join(number(v) for v in w.velocity.svd.S)})</span>") if w.pose.value else ""
     w.numbers.value = (f"<div style='font-size:{f};line-height:1.6'>{sig}<br>"
                        f"σ<sub>min</sub>/σ<sub>max</sub> = {ratio:.3g}<br>"
                        f"w = ∏σ = {product:.3g}{drawn}</div>")
@@ -896,11 +901,12 @@ def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=s
                 alpha=None, max_iter=500, inverse="auto", projector=None):
     r"""Numerical IK, live: Newton's :math:`\Delta q = J^+ e` or gradient descent's :math:`\Delta q = J^T e`.
 
-    Controls: the target t, the start q0, the step size α (log slider; a new method takes
-    its default), the iteration cap, the method and Newton's inverse. Each change re-solves
-    (:func:`planar_arm.ik.solve`). Play (or the iteration slider) walks through k = 0…n:
-    the arm at :math:`q_k`, ghosts of the earlier iterates, the end-effector's path, the
-    error curve, and :math:`q_k`, :math:`\Delta q_k` in degrees. The status line says how
+    Controls: the target t, the start q0, the step size α (log slider; each method keeps its
+    own: the sheet's, or the α it had when last chosen), the iteration cap, the method and
+    Newton's inverse. Each change re-solves (:func:`planar_arm.ik.solve`). Play (or the
+    iteration slider) walks through k = 0…n: the arm at :math:`q_k`, ghosts of the earlier
+    iterates, the end-effector's path, the error curve, and :math:`q_k`, :math:`\Delta q_k` in
+    degrees. The status line says how
     the run ended (``result.message``); a combination that cannot be solved (say
     ``inverse="inv"`` for the 2×3 position Jacobian) is reported there and the last good
     drawing stays.
@@ -949,6 +955,8 @@ def ik_controls(w, method, alpha, inverse):
     w.method, w.inverse = c.method(method), c.dropdown(INVERSE_OPTIONS, inverse, "J⁺ by")
     w.inverse.disabled = method != "newton"
     alpha_slider = c.alpha_slider("alpha", "step α", SHEET_ALPHA[method] if alpha is None else alpha)
+    w.alphas = {**SHEET_ALPHA, method: alpha_slider.value}      # each method's own α, kept across switches
+    w.method.observe(lambda change: w.alphas.update({change["old"]: alpha_slider.value}), "value")
     w.watch([w.method], lambda: ik_method_changed(w))
     w.watch([alpha_slider, w.inverse], w.runs.solve)
     return [c.heading("target t"), *w.target_sliders, c.heading("start q0"), *w.start_sliders,
@@ -956,9 +964,10 @@ def ik_controls(w, method, alpha, inverse):
 
 
 def ik_method_changed(w):
-    """A new method: its own step size, J⁺ by … only for Newton; then solve."""
+    """A new method: its own step size (the sheet's, or what it had when last chosen), J⁺ by … only
+    for Newton; then solve."""
     with w.quiet():
-        w.sliders["alpha"].value = SHEET_ALPHA[w.method.value]
+        w.sliders["alpha"].value = w.alphas[w.method.value]
         w.inverse.disabled = w.method.value != "newton"
     w.runs.solve()
 

@@ -205,12 +205,14 @@ def test_jacobian_explorer_calls_a_rank_deficient_J_singular_without_round_off_f
 def test_jacobian_explorer_says_the_figure_draws_the_position_rows_when_pose_is_ticked():
     w = widgets.jacobian_explorer()
     assert "rows x, y only" not in w.numbers.value
+    width = max(len(line) for line in re.sub("<[^>]+>", "\n", w.numbers.value).splitlines())
     w.pose.value = True                    # the numbers are the 3×3 J's, the ellipse is the 2×3 J's
     position_sigmas = pinv.svd(ARM.jacobian(deg(90, 0, 8))).S.round(3)
     assert w.svd.S.shape == (3,) and not np.allclose(w.svd.S[:2], position_sigmas, atol=1e-3)
     assert_allclose(w.velocity.svd.S, position_sigmas, atol=5e-4)
-    text = re.sub("<[^>]+>", "", w.numbers.value)
-    assert "the arrows and the ellipse: rows x, y only (σ = 19.698, 1)" in text
+    lines = re.sub("<[^>]+>", "\n", w.numbers.value).splitlines()
+    assert "arrows and ellipse: rows x, y only" in lines and "(their σ = 19.698, 1)" in lines
+    assert max(map(len, lines)) <= max(width, len(w.pose.description))  # the column does not widen
     w.pose.value = False
     assert "rows x, y only" not in w.numbers.value
 
@@ -376,11 +378,12 @@ def test_status_line_numbers_do_not_break_across_lines():
     w = widgets.race(target=(-10.5, 10))
     assert w.results[1].message.endswith("is still above tol 1e-06")
     assert 'tol <span style="white-space:nowrap">1e-06</span></div>' in w.status.value
-    for number in re.findall(r"\S*\d\S*", status_text(w)):   # every number sits in a span of its own
+    for number in re.findall(r"(?:= )?\S*\d\S*", status_text(w)):   # every number sits in a span of its own
         assert f'<span style="white-space:nowrap">{number}</span>' in w.status.value
+    assert '<span style="white-space:nowrap">= 5.61</span>' in w.status.value   # with its "= "
     line = widgets.StatusLine(plotting.PLAIN)
     line.say("5 < 6 & ‖e‖ = 2.4e-07 <b>", "error")                  # escaped, then the numbers held
-    assert line.value.count("<span") == 3 and '<span style="white-space:nowrap">2.4e-07</span>' in line.value
+    assert line.value.count("<span") == 3 and '<span style="white-space:nowrap">= 2.4e-07</span>' in line.value
     assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == "✗ 5 < 6 & ‖e‖ = 2.4e-07 <b>"
 
 
@@ -589,7 +592,7 @@ def test_family_explorer_with_full_newton_steps_lands_at_the_lower_limit():
     ([("x", 22.0), ("y", 0.0)], "out of reach for every l2"),      # no solution at all
     ([("alpha_gradient", 1e-4)], "iteration cap reached"),           # tiny α: too slow for the cap
     ([("alpha_gradient", 2.0), ("alpha_newton", 2.0)], "⚠ gradient descent: "),   # huge α
-    ([("max_iter", 1)], "iteration cap reached: 1 iterations"),
+    ([("max_iter", 1)], "iteration cap reached: 1 iteration,"),
 ])
 def test_family_explorer_reports_bad_input_without_raising(family_w, events, says):
     w = family_w
@@ -781,3 +784,16 @@ def test_a_longer_run_sends_both_maxima_before_either_value(monkeypatch):
     first_value = min(order.index(("play", "value")), order.index(("slider", "value")))
     assert last_max < first_value, order
     assert (w.play.value, w.play.max, w.sliders["k"].value, w.sliders["k"].max) == (153,) * 4
+
+
+def test_each_method_keeps_its_own_step_size_across_switches():
+    """Built with α = 1 for Newton, the pose explorer came back from gradient descent at 0.1."""
+    w = widgets.ik_explorer(method="newton", pose=True, target=(5, 10, 5), alpha=1.0)
+    assert w.result.nit == 5
+    w.method.value = "gradient"
+    assert w.sliders["alpha"].value == pytest.approx(sheet.ALPHA_GRADIENT)
+    w.sliders["alpha"].value = 0.005
+    w.method.value = "newton"
+    assert w.sliders["alpha"].value == pytest.approx(1.0) and w.result.nit == 5
+    w.method.value = "gradient"
+    assert w.sliders["alpha"].value == pytest.approx(0.005, rel=1e-2) and w.result.alpha == w.sliders["alpha"].value
