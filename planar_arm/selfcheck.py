@@ -200,20 +200,18 @@ def _fmt(x):
     return f"{float(x) + 0.0:.6g}"
 
 
-def _exact(x, decimals):
-    """`x` as a right value is shown: at most `decimals` decimals (three more than a problem asks for,
-    enough to round from without rounding twice), trailing zeros dropped, no −0."""
-    x = np.asarray(x, float)
-    if x.ndim:
-        return "[" + ", ".join(_exact(v, decimals) for v in x) + "]"
-    return np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
+def _exact(decimals):
+    """How a right value is written: at most `decimals` decimals (three more than a problem asks
+    for, enough to round from without rounding twice), trailing zeros dropped, no −0."""
+    return lambda x: np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
 
 
-def _fmt_array(a):
+def _fmt_array(a, fmt=_fmt):
+    """A number or a nested array as text, ``[[a, b], [c, d]]``, each number written by `fmt`."""
     a = np.asarray(a, float)
     if a.ndim == 0:
-        return _fmt(a)
-    return "[" + ", ".join(_fmt_array(r) for r in a) + "]"
+        return fmt(a)
+    return "[" + ", ".join(_fmt_array(r, fmt) for r in a) + "]"
 
 
 def _q_text(q_deg):
@@ -367,7 +365,7 @@ def _right(a, p):
     tol, _ = _tolerance(a, p.expected, p.min_decimals)
     for value, note in [(p.expected, p.note)] + p.accepted:
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
-            shown = _exact(_clean(_near(value, a, p.angle), p.scale), p.shown)
+            shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), _exact(p.shown))
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
     return None
@@ -386,7 +384,7 @@ def _wrong(a, p):
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
-                f"(the right value is {_exact(p.expected, p.shown)})."], ["precision"]
+                f"(the right value is {_fmt_array(p.expected, _exact(p.shown))})."], ["precision"]
     reasons, slips = [], []
     if p.huge_note and np.max(np.abs(a)) > 1e6 * p.scale:
         slips = ["singular"]
@@ -416,7 +414,7 @@ def _entry_lines(a, wrong, p, live, hints):
     where = list(zip(*np.nonzero(wrong)))
     for i in where[:6]:
         near = _near(p.expected[i], a[i], p.angle[i])    # on the answer's turn, if that is close to it
-        right = _exact(near if abs(near - a[i]) <= 10 else p.expected[i], p.shown)
+        right = _exact(p.shown)(near if abs(near - a[i]) <= 10 else p.expected[i])
         if p.formulas is not None and p.formulas[i]:
             right += f" = {p.formulas[i]}"
         said = _entry_hints(a[i], i, p, live)[:2] if hints else []
@@ -734,7 +732,7 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
         accepted.append((ARM.to_degrees(clipped), "clipped into the limits l2 ∈ [5, 10], as the package's "
-                         f"solver does (unclipped: {_exact(exp, decimals + 3)})"))
+                         f"solver does (unclipped: {_fmt_array(exp, _exact(decimals + 3))})"))
         note = (f"unclipped, l2 = {_fmt(exp[2])} leaves [5, 10], and the package's solver clips it to the "
                 "limit")
     return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],

@@ -906,10 +906,9 @@ def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=s
     Newton's inverse. Each change re-solves (:func:`planar_arm.ik.solve`). Play (or the
     iteration slider) walks through k = 0…n: the arm at :math:`q_k`, ghosts of the earlier
     iterates, the end-effector's path, the error curve, and :math:`q_k`, :math:`\Delta q_k` in
-    degrees. The status line says how
-    the run ended (``result.message``); a combination that cannot be solved (say
-    ``inverse="inv"`` for the 2×3 position Jacobian) is reported there and the last good
-    drawing stays.
+    degrees. The status line says how the run ended (``result.message``); a combination that
+    cannot be solved (say ``inverse="inv"`` for the 2×3 position Jacobian) is reported there and
+    the last good drawing stays.
 
     Parameters
     ----------
@@ -956,16 +955,16 @@ def ik_controls(w, method, alpha, inverse):
     w.inverse.disabled = method != "newton"
     alpha_slider = c.alpha_slider("alpha", "step α", SHEET_ALPHA[method] if alpha is None else alpha)
     w.alphas = {**SHEET_ALPHA, method: alpha_slider.value}      # each method's own α, kept across switches
-    w.method.observe(lambda change: w.alphas.update({change["old"]: alpha_slider.value}), "value")
-    w.watch([w.method], lambda: ik_method_changed(w))
+    w.method.observe(lambda change: w.safely(ik_method_changed, w, change["old"]), "value")
     w.watch([alpha_slider, w.inverse], w.runs.solve)
     return [c.heading("target t"), *w.target_sliders, c.heading("start q0"), *w.start_sliders,
             c.heading("solver"), w.method, w.inverse, alpha_slider, w.sliders["max_iter"]]
 
 
-def ik_method_changed(w):
-    """A new method: its own step size (the sheet's, or what it had when last chosen), J⁺ by … only
-    for Newton; then solve."""
+def ik_method_changed(w, old):
+    """A new method: the `old` one keeps the current step size, the new one gets its own (the
+    sheet's, or what it had when last chosen); J⁺ by … only for Newton; then solve."""
+    w.alphas[old] = w.sliders["alpha"].value
     with w.quiet():
         w.sliders["alpha"].value = w.alphas[w.method.value]
         w.inverse.disabled = w.method.value != "newton"
