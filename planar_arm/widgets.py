@@ -1101,10 +1101,12 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
 
     An n × n grid of starts at a fixed l2 is solved in one batched call
     (:func:`planar_arm.convergence.basin_map`) on every change of the method, the step
-    size α or l2, and drawn into the same image (:meth:`~planar_arm.plotting.BasinPlot.update`).
-    "colour by" switches between the branch reached, the iterations taken and the kind of
-    failure. The status line gives the shares and the time taken. Where most starts fail,
-    each runs the whole cap: the cap is kept modest.
+    size α, the iteration cap or l2, and drawn into the same image
+    (:meth:`~planar_arm.plotting.BasinPlot.update`). "colour by" switches between the branch
+    reached, the iterations taken and the kind of failure. The status line gives the shares
+    and the time taken. A start that runs out of iterations may be slow or unstable: raise
+    the cap to tell them apart (a slow run then converges). Where most starts fail, each runs
+    the whole cap, so the first cap is modest.
 
     Parameters
     ----------
@@ -1116,13 +1118,16 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     by : {"branch", "nit", "failure"}
     l2 : float
         The starts' l2, in [5, 10].
-    n, max_iter : int
-        Grid points per axis (about 0.2 s an event at 100 when most starts converge); the cap.
+    n : int
+        Grid points per axis (at 100 an event takes a fraction of a second, longer where
+        most starts run the whole cap).
+    max_iter : int
+        The cap's start; its slider spans 1…1000 (further for a larger start).
 
     Returns
     -------
     Explorer
-        With ``sliders`` (``"alpha"`` (log), ``"l2"``), ``method`` and ``colour_by`` (Dropdowns),
+        With ``sliders`` (``"alpha"`` (log), ``"max_iter"``, ``"l2"``), ``method`` and ``colour_by`` (Dropdowns),
         ``map`` (the last convergence.BasinMap), ``seconds`` (its time), ``basin_plot`` (plotting.BasinPlot).
 
     Examples
@@ -1152,36 +1157,38 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
     choice(method, "method", ik.METHODS)
     choice(by, "by", convergence.BASIN_VIEWS)
     w.target, w.n = convergence.as_position(target), count(n, "n", 2)
-    w.max_iter = count(max_iter, "max_iter", 1)
+    max_iter = count(max_iter, "max_iter", 1)
     alpha = BASIN_ALPHA[method] if alpha is None else positive(alpha, "alpha")
     c = w.controls
     w.method = c.method(method)
     alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
     l2_slider = c.slider("l2", "start l2", scalar(l2, "l2"), *w.arm.joints[2].limits, 0.05, False,
                          ".2f")
+    cap = c.int_slider("max_iter", "cap", max_iter, 1, max(1000, max_iter), False)
     w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
                              by, "colour by")
     w.watch([w.method], lambda: basin_method_changed(w))
-    w.watch([alpha_slider, l2_slider], lambda: update_basins(w))
+    w.watch([alpha_slider, cap, l2_slider], lambda: update_basins(w))
     w.watch([w.colour_by], lambda: recolour_basins(w))
-    return [c.heading("solver"), w.method, alpha_slider, c.heading("starts (α1, α2) on a grid, at"),
+    return [c.heading("solver"), w.method, alpha_slider, cap, c.heading("starts (α1, α2) on a grid, at"),
             l2_slider, c.heading("view"), w.colour_by]
 
 
 def solve_basins(w):
     """Solve the grid for the current controls; the status line gives the shares and the time."""
-    start = time.perf_counter()
+    start, cap = time.perf_counter(), w.sliders["max_iter"].value
     w.map = m = convergence.basin_map(w.arm, w.target, l2=w.sliders["l2"].value, n=w.n, method=w.method.value,
-                                      alpha=w.sliders["alpha"].value, max_iter=w.max_iter)
+                                      alpha=w.sliders["alpha"].value, max_iter=cap)
     w.seconds = time.perf_counter() - start
     shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
     converged = float(np.mean(m.result.success))      # the starts labelled with a branch
     took = f"{w.seconds:.2f}\u00a0s"                  # a no-break space: the time keeps its unit
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
-            f"starts solved at once in {took} (cap {w.max_iter} iterations)", shares]
+            f"starts solved at once in {took} (cap {cap} iterations)", shares]
     if m.fraction("iteration cap") > 0.5:
-        text.append(f"most starts ran all {w.max_iter} iterations without converging — that is "
-                    "what the time is spent on; try another α")
+        text.append(f"most starts ran all {cap} iterations without converging — that is what the "
+                    "time is spent on; try another α, or a larger cap: a slow run converges under it, "
+                    "an unstable one does not")
     elif converged < 0.5:
         text.append("no start converges" if converged == 0 else "most starts do not converge")
     w.say(text, "warn" if converged < 0.5 else "ok")

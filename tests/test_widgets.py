@@ -693,6 +693,19 @@ def test_basin_explorer_says_when_most_starts_fail(basin_w, method, alpha):
     assert "⚠" in status_text(w)
 
 
+@pytest.mark.parametrize("method, alpha", [("gradient", 0.013), ("newton", 1.9)])
+def test_basin_explorer_cap_tells_slow_from_unstable(basin_w, method, alpha):
+    w = basin_w
+    w.method.value = method
+    w.sliders["alpha"].value = alpha
+    assert w.map.fraction("iteration cap") > 0.5 and "or a larger cap" in status_text(w)
+    w.sliders["max_iter"].value = 600                  # slow, not unstable: under a larger cap they converge
+    assert w.map.fraction("iteration cap") < 0.05 and w.map.nit.max() > 100
+    assert "(cap 600 iterations)" in status_text(w) and "most starts ran" not in status_text(w)
+    w.sliders["alpha"].value = 0.1 if method == "gradient" else 2.5     # unstable: no cap helps
+    assert w.map.fraction("iteration cap") + w.map.fraction("diverged") > 0.5
+
+
 def test_basin_explorer_warns_when_no_start_can_converge():
     w = widgets.basin_explorer(target=(21, 0), n=10)          # beyond the reach 20 from everywhere
     assert w.map.counts == {"out of reach": 100}
