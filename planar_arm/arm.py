@@ -20,7 +20,7 @@ import numpy as np
 from . import transforms
 from ._validate import as_float, as_vectors, non_negative, scalar
 
-__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "PS05_ARM"]
+__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "L1", "L2_LIMITS", "PS05_ARM"]
 
 
 @dataclass(frozen=True)
@@ -441,12 +441,14 @@ def as_arm(arm, name="arm"):
     return arm
 
 
-def _ps05_arm():
-    return Arm(revolute("a1", label="α1"), link(10.0), revolute("a2", label="α2"),
-               prismatic("l2", (5.0, 10.0), label="l2"), name="PS05 arm")
+#: The sheet's fixed link l1 and the limits of its prismatic joint l2. To teach another arm of
+#: the same shape, change them here: the closed form, the symbolic derivations, the self-checks
+#: and the convergence lab read them too.
+L1 = 10.0
+L2_LIMITS = (5.0, 10.0)
 
-
-#: The sheet's arm: R(α1) T(10) R(α2) T(l2), l2 ∈ [5, 10].
-PS05_ARM = _ps05_arm()
+#: The sheet's arm: R(α1) T(l1) R(α2) T(l2), l1 = 10, l2 ∈ [5, 10].
+PS05_ARM = Arm(revolute("a1", label="α1"), link(L1), revolute("a2", label="α2"),
+               prismatic("l2", L2_LIMITS, label="l2"), name="PS05 arm")
 
 deg = transforms.deg

@@ -1,7 +1,9 @@
 r"""Exact formulas for the sheet's arm :math:`R(\alpha_1)T(l_1)R(\alpha_2)T(l_2)`: ground truth.
 
 These are written out by hand (the sheet's multiplied-out matrices) and never call
-:class:`planar_arm.arm.Arm`, so the tests can compare two independent routes.
+:class:`planar_arm.arm.Arm`, so the tests can compare two independent routes; they take only
+the numbers l1 and l2's limits from :mod:`planar_arm.arm` (:data:`~planar_arm.arm.L1`,
+:data:`~planar_arm.arm.L2_LIMITS`).
 
 * :func:`position`, :func:`jacobian` — the sheet's K(q) and J = DK, term by term;
 * :func:`position_family` — every solution of K(q) = t: for each l2, two elbows;
@@ -13,13 +15,11 @@ from typing import NamedTuple
 import numpy as np
 
 from ._validate import as_finite, as_vector, as_vectors, positive
+from .arm import L1, L2_LIMITS
 from .transforms import wrap_angle as wrap
 
 __all__ = ["position", "jacobian", "pose_jacobian_det", "PositionFamily", "position_family",
            "pose_solutions", "L1", "L2_LIMITS"]
-
-L1 = 10.0
-L2_LIMITS = (5.0, 10.0)
 
 
 def position(q, l1=L1):

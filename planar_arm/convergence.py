@@ -27,11 +27,11 @@ import numpy as np
 
 from . import closed_form, ik, pinv
 from ._validate import as_finite, as_vector, as_vectors, choice, count, positive, scalar
-from .arm import as_arm
+from .arm import L1, L2_LIMITS, as_arm
 from .ik import IKResult
 from .transforms import wrap_angle
 
-__all__ = ["BRANCHES", "as_position", "runs_with_history", "Family", "family_degrees", "Nearest",
+__all__ = ["BRANCHES", "as_position", "lab_arm", "runs_with_history", "Family", "family_degrees", "Nearest",
            "nearest_branch", "branch_of", "LABELS", "BASIN_VIEWS", "BasinMap", "basin_map", "basin_labels",
            "KINDS", "StepSweep", "step_sweep", "Order", "convergence_order", "predicted_rate", "MAX_GRID"]
 
@@ -59,9 +59,16 @@ def as_position(target):
     return t
 
 
-def _sheet_like(arm):
-    if as_arm(arm).n != 3 or not arm.revolute_mask[1]:
-        raise ValueError("arm must have three joints with α2 (q[1]) revolute, like the sheet's, "
+def lab_arm(arm):
+    """`arm` if it is the sheet's: the family and the branches are the closed form of
+    R(α1) T(l1) R(α2) T(l2) with :data:`~planar_arm.arm.L1` and :data:`~planar_arm.arm.L2_LIMITS`
+    (:mod:`~planar_arm.closed_form`); ValueError otherwise."""
+    chain = [(e.kind, e.length) for e in as_arm(arm).elements]
+    if chain != [("revolute", 0), ("link", L1), ("revolute", 0), ("prismatic", 0)] \
+            or tuple(arm.joints[2].limits) != L2_LIMITS:
+        raise ValueError(f"arm must be the sheet's, R(α1) T({L1:g}) R(α2) T(l2) with l2 in "
+                         f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]: the solution family is its closed form "
+                         "(to teach another such arm, change L1 and L2_LIMITS in planar_arm/arm.py), "
                          f"got {arm!r}")
     return arm
 
@@ -349,7 +356,7 @@ def basin_map(arm, target, l2=8.0, n=200, method="newton", alpha=None, max_iter=
     >>> m.label.shape, m.counts
     ((20, 20), {'branch α2 ≥ 0': 200, 'branch α2 < 0': 200})
     """
-    _sheet_like(arm)
+    lab_arm(arm)
     t = as_position(target)
     n, l2 = count(n, "n", minimum=2), scalar(l2, "l2")
     if n > MAX_GRID:
@@ -522,7 +529,7 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     >>> s.kind.tolist(), round(s.bound_start, 5)
     (['converged', 'converged', 'unstable'], 0.00515)
     """
-    _sheet_like(arm)
+    lab_arm(arm)
     t = as_position(target)
     choice(method, "method", ik.METHODS)
     q0 = arm.check(as_vector(q0, "q0", arm.n), check_limits=limits == "clip")

@@ -38,6 +38,7 @@ import numpy as np
 
 from . import ik, pinv, sheet
 from ._validate import as_finite, positive
+from .arm import L1, L2_LIMITS
 from .convergence import as_position
 
 __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "check_newton_step",
@@ -45,6 +46,8 @@ __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "che
 
 ARM = sheet.ARM
 _JOINTS = ("α1", "α2", "l2")
+_L1 = f"{L1:g}"                 # l1 as the formulas write it
+_LIMITS = f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]"
 _DEG = 180.0 / np.pi
 
 
@@ -467,10 +470,10 @@ def _per_degree(J):
 
 
 _LOCAL = ("the second link points along α1 + α2: α2 is measured from link 1, not from the x axis "
-          "(the chain R(α1)·T(10)·R(α2) turns by both angles before T(l2))")
-_K_FORMULAS = ["l2·cos(α1+α2) + 10·cos α1", "l2·sin(α1+α2) + 10·sin α1"]
-_J_FORMULAS = [["−l2·sin(α1+α2) − 10·sin α1", "−l2·sin(α1+α2)", "cos(α1+α2)"],
-               ["l2·cos(α1+α2) + 10·cos α1", "l2·cos(α1+α2)", "sin(α1+α2)"]]
+          f"(the chain R(α1)·T({_L1})·R(α2) turns by both angles before T(l2))")
+_K_FORMULAS = [f"l2·cos(α1+α2) + {_L1}·cos α1", f"l2·sin(α1+α2) + {_L1}·sin α1"]
+_J_FORMULAS = [[f"−l2·sin(α1+α2) − {_L1}·sin α1", "−l2·sin(α1+α2)", "cos(α1+α2)"],
+               [f"l2·cos(α1+α2) + {_L1}·cos α1", "l2·cos(α1+α2)", "sin(α1+α2)"]]
 
 
 def _derivatives(rows):
@@ -493,15 +496,15 @@ def check_position(answer, q_deg=sheet.Q0_DEG):
     a1, a2, l2 = q
     mistakes = [
         _degrees_as_radians(q_deg, ARM.position(q_deg, check_limits=False)),
-        Mistake("local_angle", [l2 * np.cos(a2) + 10 * np.cos(a1), l2 * np.sin(a2) + 10 * np.sin(a1)],
+        Mistake("local_angle", [l2 * np.cos(a2) + L1 * np.cos(a1), l2 * np.sin(a2) + L1 * np.sin(a1)],
                 _LOCAL + ".", "α2 used without α1"),
-        Mistake("order", [l2 + 10 * np.cos(a2), 10 * np.sin(a2)],
+        Mistake("order", [l2 + L1 * np.cos(a2), L1 * np.sin(a2)],
                 "the factors were multiplied in the reverse order: in world coordinates the chain is "
                 "R(α1)·T(l1)·R(α2)·T(l2)·(0, 0, 1)ᵀ, base first."),
         Mistake("lengths_swapped",
-                [10 * np.cos(a1 + a2) + l2 * np.cos(a1), 10 * np.sin(a1 + a2) + l2 * np.sin(a1)],
-                "l1 and l2 are swapped: the fixed link l1 = 10 comes first from the base, the prismatic l2 "
-                "second."),
+                [L1 * np.cos(a1 + a2) + l2 * np.cos(a1), L1 * np.sin(a1 + a2) + l2 * np.sin(a1)],
+                f"l1 and l2 are swapped: the fixed link l1 = {_L1} comes first from the base, the prismatic "
+                "l2 second."),
         Mistake("swapped", K[::-1], "x and y are swapped: K(q) = (x_e, y_e)."),
         Mistake("sign", K * [1, -1], "a sign of sin is flipped: R(α) = [[cos α, −sin α], [sin α, cos α]] "
                 "turns counter-clockwise for α > 0.", "sign of the sin terms"),
@@ -539,12 +542,12 @@ def check_jacobian(answer, q_deg=sheet.Q0_DEG):
         Mistake("sign", J * [[1, 1, 1], [-1, -1, 1]],
                 "the sign of the y row's angle entries is flipped: d/dα sin α = +cos α.",
                 "d/dα sin α = +cos α"),
-        Mistake("local_angle", [[-10 * np.sin(a1), -l2 * np.sin(a2), np.cos(a2)],
-                                [10 * np.cos(a1), l2 * np.cos(a2), np.sin(a2)]],
+        Mistake("local_angle", [[-L1 * np.sin(a1), -l2 * np.sin(a2), np.cos(a2)],
+                                [L1 * np.cos(a1), l2 * np.cos(a2), np.sin(a2)]],
                 _LOCAL + ", so both angle columns contain sin(α1+α2), cos(α1+α2).", "α2 used without α1"),
         Mistake("missing_l1", J[:, [1, 1, 2]],
-                "the α1 column misses the fixed link: turning α1 swings link 1 too, which adds −10·sin α1 "
-                "(x) and 10·cos α1 (y).", "missing the 10·sin α1 / 10·cos α1 term"),
+                f"the α1 column misses the fixed link: turning α1 swings link 1 too, which adds "
+                f"−{_L1}·sin α1 (x) and {_L1}·cos α1 (y).", f"missing the {_L1}·sin α1 / {_L1}·cos α1 term"),
         Mistake("rows_swapped", J[::-1], "the rows are swapped: row 1 is ∂x/∂q, row 2 is ∂y/∂q."),
         Mistake("transpose", J.T, "that is Jᵀ, the transpose: J has one row per output (x, y) and one column "
                 "per joint (α1, α2, l2)."),
@@ -570,9 +573,9 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
     q_deg, q = _q(q_deg)
     pose_J = ARM.jacobian(q, pose=True)
     J = pose_J[:2]
-    det = 10 * np.cos(q[1])
+    det = L1 * np.cos(q[1])
     singular = abs(det) < 1e-9
-    note = f"det = 10·cos α2 = {_fmt(0.0 if singular else det)}: " + (
+    note = f"det = {_L1}·cos α2 = {_fmt(0.0 if singular else det)}: " + (
         "singular here (α2 = ±90°), so J⁻¹ does not exist" if singular
         else "invertible here, so Newton can use J⁻¹")
     theta_depends = "θ = α1 + α2 depends on both angles: the row is (1, 1, 0)."
@@ -721,7 +724,7 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
         Mistake("radians", q1, "that is q(1) with its angles in radians: give them in degrees (·180/π), as "
                 "the sheet does.", "in radians, not degrees"),
         Mistake("step_only", ARM.to_degrees(alpha * dq), "that is the step α·Δq (angles in degrees): q(1) "
-                "adds it to q0 = (90°, 0°, 8)."),
+                f"adds it to q0 = {_q_text(sheet.Q0_DEG)}."),
         Mistake("step_only", ARM.to_degrees(dq), "that is Δq itself (angles in degrees): q(1) = q0 + α·Δq."),
     ]
     if alpha != sheet_alpha:
@@ -731,9 +734,9 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     accepted, note = [], "angles are compared modulo 360°"
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
-        accepted.append((ARM.to_degrees(clipped), "clipped into the limits l2 ∈ [5, 10], as the package's "
+        accepted.append((ARM.to_degrees(clipped), f"clipped into the limits l2 ∈ {_LIMITS}, as the package's "
                          f"solver does (unclipped: {_fmt_array(exp, _exact(decimals + 3))})"))
-        note = (f"unclipped, l2 = {_fmt(exp[2])} leaves [5, 10], and the package's solver clips it to the "
+        note = (f"unclipped, l2 = {_fmt(exp[2])} leaves {_LIMITS}, and the package's solver clips it to the "
                 "limit")
     return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
                    "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers", mistakes,

@@ -46,7 +46,8 @@ class Printed:
     value : ndarray
         As printed (degrees for angles).
     decimals : int
-        How many decimals the sheet shows; agreement is judged at that precision.
+        How many decimals the sheet shows; agreement is judged at that precision (0: an exact
+        integer).
     slip : str or None
         Why the printed value is wrong, where it is.
     """
@@ -152,10 +153,13 @@ def computed():
 
 
 def _agrees(printed, value):
+    """Whether `value` is what the sheet prints: its integers exactly, its decimals to 1.5 units
+    of the last digit shown (the sheet rounds along the way: 88.670 for 88.6711)."""
+    atol = 1e-9 if printed.decimals == 0 else 1.5 * 10.0**-printed.decimals
     # SVD factors are unique only up to the signs of singular-vector pairs; compare what is unique.
     if printed.name in ("U_q0", "Vt_q0"):
-        return bool(np.allclose(np.abs(printed.value), np.abs(value), atol=1.5 * 10.0**-printed.decimals))
-    return bool(np.allclose(printed.value, value, atol=1.5 * 10.0**-printed.decimals, rtol=0))
+        return bool(np.allclose(np.abs(printed.value), np.abs(value), atol=atol, rtol=0))
+    return bool(np.allclose(printed.value, value, atol=atol, rtol=0))
 
 
 def compare(names=None):

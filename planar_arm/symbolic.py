@@ -38,6 +38,7 @@ from typing import NamedTuple
 import numpy as np
 import sympy as sp
 
+from . import arm, sheet
 from ._validate import as_vector, as_vectors, choice
 
 __all__ = ["A1", "A2", "L2", "Q", "L1", "L1_SYMBOL", "TX", "TY", "rot", "trans", "chain",
@@ -50,14 +51,14 @@ __all__ = ["A1", "A2", "L2", "Q", "L1", "L1_SYMBOL", "TX", "TY", "rot", "trans",
 A1, A2, L2 = sp.symbols("alpha_1 alpha_2 l_2", real=True)
 #: The joint vector q = (α1, α2, l2) as a column.
 Q = sp.ImmutableMatrix([A1, A2, L2])
-#: The sheet's fixed link length.
-L1 = sp.Integer(10)
+#: The sheet's fixed link length, :data:`planar_arm.arm.L1` as an exact number.
+L1 = sp.nsimplify(arm.L1)
 #: l1 as a symbol, for the general arm.
 L1_SYMBOL = sp.Symbol("l_1", positive=True)
 #: Target symbols, for E(t) with a general target.
 TX, TY = sp.symbols("t_x t_y", real=True)
-#: The sheet's target (5, 10).
-TARGET = (sp.Integer(5), sp.Integer(10))
+#: The sheet's target (5, 10), :data:`planar_arm.sheet.TARGET` as exact numbers.
+TARGET = tuple(sp.nsimplify(v) for v in sheet.TARGET)
 
 
 # ---- checking what comes in ---------------------------------------------------------
@@ -497,11 +498,11 @@ def pinv_right(q):
     return numeric(right_pinv().matrix)(q)
 
 
-def error_function(q, t=(5, 10)):
+def error_function(q, t=sheet.TARGET):
     """E(q) from the symbolic derivation, shape (...)."""
     return numeric(E(tuple(as_vector(t, "t", 2).tolist())))(q)
 
 
-def gradient(q, t=(5, 10)):
+def gradient(q, t=sheet.TARGET):
     """∇E(q) from the symbolic derivation, shape (..., 3)."""
     return numeric(grad_E(tuple(as_vector(t, "t", 2).tolist())))(q)

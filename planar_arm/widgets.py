@@ -27,7 +27,7 @@ and keeps the last good drawing.
 Parameters the explorers share (each explorer's docstring adds its own, and where it differs):
 
 arm : Arm
-    The arm; default the sheet's, :data:`planar_arm.PS05_ARM`.
+    The arm; default the sheet's, :data:`planar_arm.sheet.ARM` (:data:`planar_arm.PS05_ARM`).
 q0_deg : sequence of float, shape (n,)
     The joint sliders' start (the IK start q0), angles in degrees; default the sheet's
     (90°, 0°, 8). It must lie within the joint limits.
@@ -69,7 +69,7 @@ import numpy as np
 
 from . import convergence, ik, pinv, plotting, screen, sheet
 from ._validate import as_finite, choice, count, positive, scalar
-from .arm import PS05_ARM, as_arm
+from .arm import L2_LIMITS, as_arm
 from .transforms import wrap_angle
 
 __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
@@ -652,6 +652,9 @@ class Runs:
         w.pose_target = bool(pose)
         c, r = w.controls, 1.1 * w.arm.reach
         t = checked_target(target, w.pose_target)
+        if np.max(np.abs(t[:2])) > r:
+            raise ValueError(f"target = ({t[0]:g}, {t[1]:g}) is outside the target sliders' range "
+                             f"[−{r:g}, {r:g}] (1.1 × this arm's reach {w.arm.reach:g}): give one within it")
         w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
                             c.slider("y", "y", t[1], -r, r, 0.1, False)]
         if w.pose_target:
@@ -741,7 +744,7 @@ def arm_figure(w, title):
     return fig, ax, plotting.WorkspaceArtist(ax, w.arm, w.projector).disc
 
 
-def fk_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
+def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
     """Forward kinematics, live: sliders α1, α2 (degrees) and l2 (within its limits [5, 10]).
 
     Shows the arm (with its frames F0…Fm), the end-effector pose (x_e, y_e, θ_e) and the
@@ -802,7 +805,7 @@ def show_forward_kinematics(w):
 
 
 # ---- the Jacobian -------------------------------------------------------------------
-def jacobian_explorer(arm=PS05_ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, projector=None):
+def jacobian_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5, projector=None):
     r"""The Jacobian, live: J(q) as a table, its columns as velocity arrows, the manipulability ellipse.
 
     The arrows are :math:`s\,J_{:,i}` for the angles (the end-effector's displacement for a
@@ -897,7 +900,7 @@ def show_jacobian(w):
 SHEET_ALPHA = {"newton": sheet.ALPHA_NEWTON, "gradient": sheet.ALPHA_GRADIENT}
 
 
-def ik_explorer(method="newton", pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG,
+def ik_explorer(method="newton", pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG,
                 alpha=None, max_iter=500, inverse="auto", projector=None):
     r"""Numerical IK, live: Newton's :math:`\Delta q = J^+ e` or gradient descent's :math:`\Delta q = J^T e`.
 
@@ -990,7 +993,7 @@ def race_runs(w):
             ("gradient", w.sliders["alpha_gradient"].value, "auto")]
 
 
-def race(pose=False, arm=PS05_ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newton=sheet.ALPHA_NEWTON,
+def race(pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newton=sheet.ALPHA_NEWTON,
          alpha_gradient=sheet.ALPHA_GRADIENT, max_iter=500, projector=None):
     """Newton and gradient descent side by side on the same target and start, stepped by one Play.
 
@@ -1041,11 +1044,11 @@ def family_report(w, results):
     t = results[0].target
     if np.all(np.isnan(convergence.family_degrees(t).a2)):
         lines.append((f"no solution to draw: t = ({number(t[0])}, {number(t[1])}) is out of reach "
-                      "for every l2 in [5, 10]", "warn"))
+                      f"for every l2 in [{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]", "warn"))
     return lines
 
 
-def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alpha_newton=sheet.ALPHA_NEWTON,
+def family_explorer(arm=sheet.ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alpha_newton=sheet.ALPHA_NEWTON,
                     alpha_gradient=sheet.ALPHA_GRADIENT, projector=None, max_iter=500):
     r"""Where the iterates go: the solution family in joint space with both runs on top, live.
 
@@ -1061,8 +1064,8 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
     Parameters
     ----------
     arm, target, q0_deg, alpha_newton, alpha_gradient, projector, max_iter
-        As in the module's list; `arm` is the sheet's (the family is its closed form), `target`
-        a position (x, y).
+        As in the module's list; `arm` must be the sheet's (the family is its closed form,
+        :func:`planar_arm.convergence.lab_arm`), `target` a position (x, y).
 
     Returns
     -------
@@ -1077,7 +1080,7 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
     >>> [round(float(r.q[2]), 3) for r in w.results]          # l2 where each landed
     [5.004, 7.244]
     """
-    w = Explorer(arm, projector)
+    w = Explorer(convergence.lab_arm(arm), projector)
     controls = race_controls(w, False, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
     fig = plotting.new_figure(plotting.LAB_SIZE, projector)
 
@@ -1095,8 +1098,8 @@ def family_explorer(arm=PS05_ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alph
 BASIN_ALPHA = {"newton": 1.0, "gradient": sheet.ALPHA_GRADIENT}
 
 
-def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=None, by="branch", l2=8.0,
-                   n=100, max_iter=100, projector=None):
+def basin_explorer(arm=sheet.ARM, target=sheet.TARGET, method="newton", alpha=None, by="branch",
+                   l2=sheet.Q0_DEG[2], n=100, max_iter=100, projector=None):
     r"""Basins of attraction, live: which solution branch each start (α1, α2) reaches.
 
     An n × n grid of starts at a fixed l2 is solved in one batched call
@@ -1104,31 +1107,26 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     size α, the iteration cap or l2, and drawn into the same image
     (:meth:`~planar_arm.plotting.BasinPlot.update`). "colour by" switches between the branch
     reached, the iterations taken and the kind of failure. The status line gives the shares
-    and the time taken. A start that runs out of iterations may be slow or unstable: raise
-    the cap to tell them apart (a slow run then converges). Where most starts fail, each runs
-    the whole cap, so the first cap is modest.
+    and the time. A start that runs out of iterations is slow or unstable: under a larger cap
+    a slow one converges. Where most starts fail, each runs the whole cap.
 
     Parameters
     ----------
     arm, target, method, projector
-        As in the module's list; `target` a position (x, y).
+        As in the module's list; `arm` the sheet's (see :func:`family_explorer`), `target` (x, y).
     alpha : float, optional
-        Default 1 for Newton, 0.01 for gradient descent (and on a method change); the slider
-        spans [0.05, 2.5] for Newton and [0.001, 0.1] for gradient descent (:data:`ALPHA_RANGES`).
+        Default 1 for Newton, 0.01 for gradient descent (also on a method change); :data:`ALPHA_RANGES`.
     by : {"branch", "nit", "failure"}
     l2 : float
-        The starts' l2, in [5, 10].
-    n : int
-        Grid points per axis (at 100 an event takes a fraction of a second, longer where
-        most starts run the whole cap).
-    max_iter : int
-        The cap's start; its slider spans 1…1000 (further for a larger start).
+        The starts' l2, within l2's limits; default q0's (the sheet's 8).
+    n, max_iter : int
+        Grid points per axis; the cap's start (its slider spans 1…1000, or up to a larger start).
 
     Returns
     -------
     Explorer
-        With ``sliders`` (``"alpha"`` (log), ``"max_iter"``, ``"l2"``), ``method`` and ``colour_by`` (Dropdowns),
-        ``map`` (the last convergence.BasinMap), ``seconds`` (its time), ``basin_plot`` (plotting.BasinPlot).
+        With ``sliders`` (``"alpha"`` (log), ``"max_iter"``, ``"l2"``), ``method``, ``colour_by``
+        (Dropdowns), ``map`` (convergence.BasinMap), ``seconds``, ``basin_plot`` (plotting.BasinPlot).
 
     Examples
     --------
@@ -1139,7 +1137,7 @@ def basin_explorer(arm=PS05_ARM, target=sheet.TARGET, method="newton", alpha=Non
     >>> w.map.method, w.map.alpha
     ('gradient', 0.01)
     """
-    w = Explorer(arm, projector)
+    w = Explorer(convergence.lab_arm(arm), projector)
     controls = basin_controls(w, target, method, alpha, by, l2, n, max_iter)
     try:
         solve_basins(w)

@@ -58,3 +58,12 @@ def test_every_slip_is_explained():
     for name in sheet.slips():
         assert len(sheet.PRINTED[name].slip) > 40
     assert len(sheet.FORMULA_SLIPS) >= 3
+
+
+def test_an_integer_the_sheet_prints_must_match_exactly(monkeypatch):
+    """Its decimals may be off by a rounding along the way (1.5 units of the last digit), its
+    integers (K, J, e, Jᵀe) are exact: e = (6, −9) is not the computed (5, −8)."""
+    monkeypatch.setitem(sheet.PRINTED, "e_q0", sheet.Printed("e_q0", "e", np.array([6.0, -9.0]), 0))
+    monkeypatch.setitem(sheet.PRINTED, "S_q0", sheet.Printed("S_q0", "σ", np.array([19.699, 1.0]), 3))
+    rows = sheet.compare(["e_q0", "S_q0"])
+    assert [r["agrees"] for r in rows] == [False, True]          # 19.699 is 1.3 units from 19.6977

@@ -13,7 +13,8 @@ import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 from PIL import Image
 
-from planar_arm import PS05_ARM, closed_form, convergence, deg, ik, pinv, plotting, sheet, widgets
+from planar_arm import (PS05_ARM, Arm, closed_form, convergence, deg, ik, link, pinv, plotting, prismatic, revolute,
+                        sheet, widgets)
 
 ARM = PS05_ARM
 Q0 = ARM.from_degrees(sheet.Q0_DEG)
@@ -328,7 +329,7 @@ def test_ik_explorer_pose_and_the_singular_start():
 
 @pytest.mark.parametrize("kwargs, name", [
     ({"method": "newtn"}, "method"), ({"alpha": 0}, "alpha"), ({"alpha": 5.0}, "alpha"),
-    ({"max_iter": 0}, "max_iter"), ({"target": (1, 2, 3)}, "target"), ({"target": (40, 0)}, "x"),
+    ({"max_iter": 0}, "max_iter"), ({"target": (1, 2, 3)}, "target"), ({"target": (40, 0)}, r"target = \(40, 0\) is outside the target sliders' range \[−22, 22\]"),
     ({"q0_deg": (90, 0, 4)}, "l2"), ({"inverse": "inv"}, "inverse"), ({"inverse": "lu"}, "inverse"),
 ])
 def test_ik_explorer_rejects_bad_arguments_naming_them(kwargs, name):
@@ -731,6 +732,18 @@ def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypa
 def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
     with pytest.raises(ValueError, match=name):
         widgets.basin_explorer(**kwargs)
+
+
+@pytest.mark.parametrize("arm", [
+    Arm(revolute("a1"), link(4), revolute("a2"), link(3), revolute("a3"), link(2)),     # 3R: no l2
+    Arm(revolute("a1"), link(4), revolute("a2"), link(3)),                                # 2R
+    Arm(revolute("a1"), link(12), revolute("a2"), prismatic("l2", (5, 10))),              # another l1
+], ids=["3R", "2R", "l1=12"])
+@pytest.mark.parametrize("make", [widgets.family_explorer, widgets.basin_explorer])
+def test_lab_explorers_refuse_an_arm_their_closed_form_does_not_describe(make, arm):
+    with pytest.raises(ValueError, match=r"arm must be the sheet's, R\(α1\) T\(10\) R\(α2\) T\(l2\) with l2 in "
+                                         r"\[5, 10\]: the solution family is its closed form"):
+        make(arm=arm, target=(3, 4))
 
 
 def test_lab_explorers_in_projector_mode_are_larger_with_larger_fonts():
