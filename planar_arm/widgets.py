@@ -84,7 +84,8 @@ ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
 
 #: Run once an explorer is on the page (``this`` is an img inside it): JupyterLab's command-mode
 #: shortcuts stay out of its controls (ArrowDown on a dropdown moved to another cell, "d d" deleted
-#: the explorer's cell), and Tab leaves the figure (ipympl's canvas keeps every key for matplotlib).
+#: the explorer's cell), and Tab leaves every ipympl figure on the page, the notebook's own figures
+#: too (ipympl's canvas keeps every key for matplotlib, so Tab could not get past a figure).
 #: Lumino matches a shortcut's selector from the focused element up and stops at an element marked
 #: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus.
 KEYS_JS = """
@@ -92,8 +93,12 @@ const start = (img) => {
   const root = img.closest('.planar-arm');
   if (!root) return requestAnimationFrame(() => start(img));
   root.addEventListener('focusin', (e) => e.target.setAttribute('data-lm-suppress-shortcuts', 'true'));
-  root.addEventListener('keydown', (e) => {
-    if (e.key === 'Tab' && e.target.closest('.jupyter-matplotlib-canvas-div')) e.stopPropagation();
+  if (window.planarArmTab) return;
+  window.planarArmTab = true;
+  document.addEventListener('keydown', (e) => {
+    if (e.key === 'Tab' && e.target.closest && e.target.closest('.jupyter-matplotlib-canvas-div')) {
+      e.stopPropagation();
+    }
   }, true);
 };
 start(this);

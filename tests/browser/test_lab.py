@@ -418,6 +418,22 @@ def test_tab_leaves_the_figure(nb):
     assert not canvas.evaluate("(c) => c.contains(document.activeElement)"), "Tab stayed on the figure"
 
 
+def test_tab_leaves_the_notebooks_own_figures_too(nb):
+    """A figure the notebook draws itself (plt.subplots under %matplotlib widget) is an ipympl
+    canvas as well: once an explorer is on the page, Tab moves past it too (it could not get past
+    one before, so the explorers after it could not be reached by Tab)."""
+    own = nb.page.evaluate_handle("""() => Array.from(document.querySelectorAll(
+        '.jp-NotebookPanel:not(.lm-mod-hidden) .jupyter-matplotlib-canvas-div'))
+        .find((c) => !c.closest('.planar-arm')) || null""").as_element()
+    if own is None:
+        pytest.skip("no figure outside an explorer in this notebook")
+    own.scroll_into_view_if_needed()
+    own.focus()
+    assert own.evaluate("(c) => c === document.activeElement")
+    nb.page.keyboard.press("Tab")
+    assert not own.evaluate("(c) => c.contains(document.activeElement)"), "Tab stayed on the figure"
+
+
 def test_a_longer_run_is_shown_at_its_last_iterate(nb):
     """Re-solving into a longer run (a smaller step, or a higher cap for a run that hit it) must
     move the iteration slider, and the figure, to the new last iterate, not leave them at the old
