@@ -73,8 +73,11 @@ def lab_arm(arm):
     return arm
 
 
-def runs_with_history(result, name="result"):
-    """One IKResult or a sequence of them, each a single-start run with its history, as a list."""
+def runs_with_history(result, name="result", single=False):
+    """One IKResult or a sequence of them, each a single-start run with its history, as a list
+    (with `single`, exactly one IKResult, not a sequence)."""
+    if single and not isinstance(result, IKResult):
+        raise ValueError(f"{name} must be an IKResult, got {type(result).__name__}")
     results = list(result) if isinstance(result, (list, tuple)) else [result]
     if not results:
         raise ValueError(f"{name} must hold at least one IKResult")
@@ -85,13 +88,6 @@ def runs_with_history(result, name="result"):
             raise ValueError(f"{name} must come from a single-start solve (ik.solve, ik.newton, "
                              f"ik.gradient_descent) with its history, got q of shape {np.shape(r.q)}")
     return results
-
-
-def _single(result, name="result"):
-    """One IKResult of a single-start run with its history; a sequence of them is refused."""
-    if not isinstance(result, IKResult):
-        raise ValueError(f"{name} must be an IKResult, got {type(result).__name__}")
-    return runs_with_history(result, name)[0]
 
 
 # ---- 1. the solution family ---------------------------------------------------------------
@@ -569,7 +565,7 @@ class Order(NamedTuple):
 
 def _errors(errors):
     if isinstance(errors, IKResult):
-        errors = _single(errors, "errors").errors
+        errors = runs_with_history(errors, "errors", single=True)[0].errors
     e = as_finite(errors, "errors")
     if e.ndim != 1:
         raise ValueError(f"errors must be a 1-D history (or an IKResult), got shape {e.shape}")
@@ -664,7 +660,7 @@ def predicted_rate(arm, result):
     >>> round(predicted_rate(PS05_ARM, r), 3), round(float(convergence_order(r).rate), 3)
     (0.639, 0.639)
     """
-    r = _single(result)
+    r = runs_with_history(result, single=True)[0]
     S = pinv.svd(as_arm(arm).jacobian(r.q, pose=r.pose, check_limits=False)).S
     if r.method == "gradient":
         gains = S**2

@@ -700,7 +700,7 @@ def _history_arrays(records, B):
 
 
 # ---- the messages ------------------------------------------------------------------------------
-def _iterations(n):
+def iterations_text(n):
     """'1 iteration', '5 iterations'."""
     return f"{n} iteration" + ("" if n == 1 else "s")
 
@@ -714,23 +714,23 @@ def _at_limits(arm, q):
 
 def _message(arm, status, nit, err, tol, q, max_iter, t):
     if status == "converged":
-        return f"converged in {_iterations(nit)} (‖e‖ = {err:.2g} < tol {tol:g})"
+        return f"converged in {iterations_text(nit)} (‖e‖ = {err:.2g} < tol {tol:g})"
     if status == "diverged":
-        return (f"diverged after {_iterations(nit)}: the error grew without bound — "
+        return (f"diverged after {iterations_text(nit)}: the error grew without bound — "
                 "try a smaller step size α")
     if status == "max_iter":
         stuck = _at_limits(arm, q)
-        return (f"iteration cap reached: {_iterations(max_iter)}, ‖e‖ = {err:.3g} is still above tol {tol:g}"
-                + (f" ({stuck} sits on its limit)" if stuck else ""))
+        return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
+                f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else ""))
     if status == "out_of_reach":
         r = np.hypot(t[0], t[1])
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
                 f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
     if status == "limit":
         return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
-                f"‖e‖ = {err:.3g} after {_iterations(nit)}")
+                f"‖e‖ = {err:.3g} after {iterations_text(nit)}")
     if status == "singular":
-        return (f"singular Jacobian after {_iterations(nit)}: its inverse does not exist here — "
+        return (f"singular Jacobian after {iterations_text(nit)}: its inverse does not exist here — "
                 "use inverse='svd' or 'damped'")
-    return (f"stalled after {_iterations(nit)}: ‖e‖ = {err:.3g}, and the step no longer moves the joints "
+    return (f"stalled after {iterations_text(nit)}: ‖e‖ = {err:.3g}, and the step no longer moves the joints "
             "(a critical point of E such as a local minimum, or a tol below what the step can resolve)")

@@ -25,11 +25,8 @@ from . import plotting
 
 __all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text", "page_script"]
 
-#: Keeps ``.planar-arm-room input`` set to the room for the figure (run as ``this`` = an img).
+#: Keeps ``.planar-arm-room input`` set to the room for the figure (a :func:`page_script` body).
 ROOM_JS = """
-const start = (img) => {
-  const root = img.closest('.planar-arm');
-  if (!root) return requestAnimationFrame(() => start(img));
   const room = root.querySelector('.planar-arm-room input');
   const column = root.querySelector('.planar-arm-figure');
   const panel = root.closest('.jp-WindowedPanel-outer, .jp-Notebook');
@@ -49,8 +46,6 @@ const start = (img) => {
   new ResizeObserver(measure).observe(root.parentElement);
   window.addEventListener('resize', measure);
   measure();
-};
-start(this);
 """
 
 #: The largest room taken, (width, height) in CSS pixels: a 4K screen's; a larger figure would
@@ -98,12 +93,16 @@ def fit_to_room(view, smallest=0.45):
     return [page_script(ROOM_JS), room]
 
 
-def page_script(js):
-    """A hidden widget that runs `js` in the page when it is shown, with ``this`` an img inside it.
+def page_script(body):
+    """A hidden widget that runs the JavaScript `body` in the page once its explorer is there,
+    with ``root`` the explorer's element (``.planar-arm``).
 
     (An HTML widget's own ``<script>`` does not run; an image's ``onload`` does, in JupyterLab,
-    Voilà and JupyterLite alike.)
+    Voilà and JupyterLite alike. The image is inside the explorer, which may reach the page
+    after it: the script waits a frame at a time until it finds the explorer.)
     """
+    js = ("const start = (img) => {\n  const root = img.closest('.planar-arm');\n"
+          "  if (!root) return requestAnimationFrame(() => start(img));\n" + body + "};\nstart(this);\n")
     return widgets.HTML(f'<img src="{_PIXEL}" alt="" style="display:none" onload="{html.escape(js)}">',
                         layout=widgets.Layout(display="none"))
 

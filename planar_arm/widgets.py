@@ -82,26 +82,29 @@ SINGULAR = 1e-3
 #: The basin explorer's α slider range per method: where something happens within a cap of about 100.
 ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
 
-#: Run once an explorer is on the page (``this`` is an img inside it): JupyterLab's command-mode
+#: Run once an explorer is on the page (a :func:`~planar_arm.screen.page_script` body): Lab's command-mode
 #: shortcuts stay out of its controls (ArrowDown on a dropdown moved to another cell, "d d" deleted
 #: the explorer's cell), and Tab leaves every ipympl figure on the page, the notebook's own figures
 #: too (ipympl's canvas keeps every key for matplotlib, so Tab could not get past a figure).
 #: Lumino matches a shortcut's selector from the focused element up and stops at an element marked
-#: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus.
+#: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus. Home and End
+#: on a slider go to the ends of its range now (noUiSlider's keys keep the range the slider was made
+#: with: End on "iteration k" stopped at the first run's length): through the readout, which clamps.
 KEYS_JS = """
-const start = (img) => {
-  const root = img.closest('.planar-arm');
-  if (!root) return requestAnimationFrame(() => start(img));
   root.addEventListener('focusin', (e) => e.target.setAttribute('data-lm-suppress-shortcuts', 'true'));
-  if (window.planarArmTab) return;
-  window.planarArmTab = true;
+  if (window.planarArmKeys) return;
+  window.planarArmKeys = true;
   document.addEventListener('keydown', (e) => {
-    if (e.key === 'Tab' && e.target.closest && e.target.closest('.jupyter-matplotlib-canvas-div')) {
-      e.stopPropagation();
-    }
+    const t = e.target;
+    if (e.key === 'Tab' && t.closest?.('.jupyter-matplotlib-canvas-div')) return e.stopPropagation();
+    const readout = (e.key === 'Home' || e.key === 'End') && t.classList?.contains('noUi-handle')
+      && t.closest('.planar-arm .widget-slider')?.querySelector('.widget-readout[contenteditable=true]');
+    if (!readout) return;
+    e.preventDefault();
+    e.stopPropagation();
+    readout.textContent = e.key === 'End' ? '999999999' : '-999999999';
+    readout.dispatchEvent(new KeyboardEvent('keydown', {key: 'Enter', keyCode: 13, bubbles: true}));
   }, true);
-};
-start(this);
 """
 
 PROJECTOR_CSS = """<style>
@@ -1177,21 +1180,33 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
             l2_slider, c.heading("view"), w.colour_by]
 
 
+def percent(count, total):
+    """count/total in percent with 3 significant digits, "> 99.9" rather than a rounded 100.
+
+    Examples
+    --------
+    >>> percent(1, 10000), percent(5000, 10000), percent(9999, 10000), percent(7, 7)
+    ('0.01', '50', '> 99.9', '100')
+    """
+    text = f"{100 * count / total:.3g}"
+    return "> 99.9" if text == "100" and count < total else text
+
+
 def solve_basins(w):
     """Solve the grid for the current controls; the status line gives the shares and the time."""
     start, cap = time.perf_counter(), w.sliders["max_iter"].value
     w.map = m = convergence.basin_map(w.arm, w.target, l2=w.sliders["l2"].value, n=w.n, method=w.method.value,
                                       alpha=w.sliders["alpha"].value, max_iter=cap)
     w.seconds = time.perf_counter() - start
-    shares = ", ".join(f"{100 * c / m.label.size:.3g}% {name}" for name, c in m.counts.items())
+    shares = ", ".join(f"{percent(c, m.label.size)}% {name}" for name, c in m.counts.items())
     converged = float(np.mean(m.result.success))      # the starts labelled with a branch
     took = f"{w.seconds:.2f}\u00a0s"                  # a no-break space: the time keeps its unit
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
-            f"starts solved at once in {took} (cap {cap} iterations)", shares]
+            f"starts solved at once in {took} (cap {ik.iterations_text(cap)})", shares]
     if m.fraction("iteration cap") > 0.5:
-        text.append(f"most starts ran all {cap} iterations without converging — that is what the "
-                    "time is spent on; try another α, or a larger cap: a slow run converges under it, "
-                    "an unstable one does not")
+        text.append(f"most starts ran the whole cap of {ik.iterations_text(cap)} without converging — that "
+                    "is what the time is spent on; try another α, or a larger cap: a slow run converges "
+                    "under it, an unstable one does not")
     elif converged < 0.5:
         text.append("no start converges" if converged == 0 else "most starts do not converge")
     w.say(text, "warn" if converged < 0.5 else "ok")

@@ -109,8 +109,7 @@ def test_projector_layout_has_the_figure_column_and_the_room_script():
     assert w.play in column.children[2].children           # the Play row under the figure
     assert w.table not in column.children and w.table in w.children
     scripts = [c.value for c in w.children if "onload" in str(getattr(c, "value", ""))]
-    assert any("ResizeObserver" in s for s in scripts)
-    assert screen.ROOM_JS.strip().endswith("start(this);")
+    assert any("ResizeObserver" in s and "start(this);" in s for s in scripts)     # wrapped by page_script
     plain = widgets.ik_explorer()
     assert not any("planar-arm-room" in c._dom_classes for c in plain.children)
 

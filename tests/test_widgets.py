@@ -690,8 +690,16 @@ def test_basin_explorer_says_when_most_starts_fail(basin_w, method, alpha):
     w.sliders["alpha"].value = alpha
     assert w.map.alpha == pytest.approx(alpha)
     assert w.map.fraction("iteration cap") + w.map.fraction("diverged") > 0.5
-    assert "most starts ran all 100 iterations" in status_text(w) or "diverged" in status_text(w)
+    assert "most starts ran the whole cap of 100 iterations" in status_text(w) or "diverged" in status_text(w)
     assert "⚠" in status_text(w)
+
+
+def test_basin_explorer_counts_a_cap_of_one_and_never_rounds_a_share_to_all(basin_w):
+    w = basin_w
+    w.sliders["max_iter"].value = 1
+    assert "(cap 1 iteration)" in status_text(w) and "the whole cap of 1 iteration without" in status_text(w)
+    w = widgets.basin_explorer(max_iter=2)              # 2 of 10,000 starts converge: the rest is not "100%"
+    assert "0.01% branch α2 ≥ 0, 0.01% branch α2 < 0, > 99.9% iteration cap" in status_text(w)
 
 
 @pytest.mark.parametrize("method, alpha", [("gradient", 0.013), ("newton", 1.9)])

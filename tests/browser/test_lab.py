@@ -475,3 +475,12 @@ def test_a_longer_run_is_shown_at_its_last_iterate(nb):
         now, top = (float(k.get_attribute(a)) for a in ("aria-valuenow", "aria-valuemax"))
         nb.log(f"longer run {attempt}: k max {old_max:g} -> {top:g}, k shown {now:g}")
         assert now == top, f"the run now has {top:g} iterations but the iteration slider shows k = {now:g}"
+    # Home and End reach the new range's ends (noUiSlider's own keys keep the first run's length)
+    k.scroll_into_view_if_needed()
+    nb.page.keyboard.press("Escape")
+    k.focus()
+    for key, want in (("Home", 0.0), ("End", top)):
+        nb.page.keyboard.press(key)
+        nb.page.wait_for_timeout(800)
+        now = float(k.get_attribute("aria-valuenow"))
+        assert now == want, f"{key} on the iteration slider gave k = {now:g}, not {want:g}"
