@@ -612,9 +612,13 @@ class Player:
     def set_range(self, n):
         """Iterations 0…n, shown at n; a run plays in about 6 s (50 to 250 ms a frame).
 
-        Both maxima reach the page before either value: the jslink copies Play's new value into
-        the slider as it arrives, and a slider still at its old maximum would clip it (and send
-        the clipped k back, leaving a longer run shown at the old end)."""
+        No value reaches the page past a maximum: the jslink copies Play's new value into the
+        slider as it arrives, and a slider still at its old maximum would clip it (and send the
+        clipped k back, leaving a longer run shown at the old end). So for a longer run both
+        maxima go first; for a shorter one both values (a smaller maximum would clip the old
+        value on its way, and a run of 0 iterations was shown at k = 1)."""
+        if n < self.slider.value:
+            self.play.value = self.slider.value = n
         with self.play.hold_sync(), self.slider.hold_sync():
             self.play.max = self.slider.max = max(n, 1)   # a slider needs max > min; k stays 0 when n = 0
         self.play.value = self.slider.value = n

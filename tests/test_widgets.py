@@ -800,24 +800,43 @@ def test_every_explorer_keeps_jupyterlab_shortcuts_out_and_lets_tab_leave_the_fi
     assert "focusin" in script and "planar-arm" in w._dom_classes     # what the script looks for
 
 
-def test_a_longer_run_sends_both_maxima_before_either_value(monkeypatch):
-    """The page's jslink copies Play's value into the slider as it arrives: were the slider's new
-    max not there yet, it would clip k (a re-solve that lengthened the run stayed at the old end)."""
-    w = widgets.ik_explorer(alpha=1.0)                # 5 iterations
+def sent_states(w, monkeypatch):
+    """What the explorer's Play and iteration slider send to the page, in order: (widget, trait)."""
     sent = []
     for widget, name in ((w.play, "play"), (w.sliders["k"], "slider")):
         original = widget.send_state
         monkeypatch.setattr(widget, "send_state",
                             lambda key=None, original=original, name=name: (
-                                sent.append((name, sorted([key] if isinstance(key, str) else key or []))),
+                                sent.extend((name, k) for k in sorted([key] if isinstance(key, str) else key or [])
+                                            if k in ("max", "value")),
                                 original(key)))
+    return sent
+
+
+def test_a_longer_run_sends_both_maxima_before_either_value(monkeypatch):
+    """The page's jslink copies Play's value into the slider as it arrives: were the slider's new
+    max not there yet, it would clip k (a re-solve that lengthened the run stayed at the old end)."""
+    w = widgets.ik_explorer(alpha=1.0)                # 5 iterations
+    order = sent_states(w, monkeypatch)
     w.sliders["alpha"].value = 0.1                    # 153 iterations
-    order = [(name, k) for name, keys in sent for k in keys if k in ("max", "value")]
     assert ("play", "max") in order and ("slider", "max") in order
     last_max = max(order.index(("play", "max")), order.index(("slider", "max")))
     first_value = min(order.index(("play", "value")), order.index(("slider", "value")))
     assert last_max < first_value, order
     assert (w.play.value, w.play.max, w.sliders["k"].value, w.sliders["k"].max) == (153,) * 4
+
+
+def test_a_shorter_run_sends_both_values_before_either_maximum(monkeypatch):
+    """A smaller maximum first would clip the old k on its way to the page (and the jslink sends
+    the clipped value back): a run of 0 iterations was shown at k = 1."""
+    w = widgets.ik_explorer(pose=True, inverse="inv", alpha=1.0)      # 12 iterations
+    order = sent_states(w, monkeypatch)
+    w.sliders["a2"].value = 90                        # singular at the start: 0 iterations
+    assert w.result.nit == 0 and ("slider", "value") in order and ("slider", "max") in order
+    first_max = min(order.index(("play", "max")), order.index(("slider", "max")))
+    assert order[:first_max] and all(k == "value" for _, k in order[:first_max]), order
+    assert {name for name, _ in order[:first_max]} == {"play", "slider"}, order
+    assert (w.play.value, w.sliders["k"].value, w.play.max, w.sliders["k"].max) == (0, 0, 1, 1)
 
 
 def test_each_method_keeps_its_own_step_size_across_switches():
