@@ -157,9 +157,8 @@ def _agrees(printed, value):
     of the last digit shown (the sheet rounds along the way: 88.670 for 88.6711)."""
     atol = 1e-9 if printed.decimals == 0 else 1.5 * 10.0**-printed.decimals
     # SVD factors are unique only up to the signs of singular-vector pairs; compare what is unique.
-    if printed.name in ("U_q0", "Vt_q0"):
-        return bool(np.allclose(np.abs(printed.value), np.abs(value), atol=atol, rtol=0))
-    return bool(np.allclose(printed.value, value, atol=atol, rtol=0))
+    unique = np.abs if printed.name in ("U_q0", "Vt_q0") else np.asarray
+    return bool(np.allclose(unique(printed.value), unique(value), atol=atol, rtol=0))
 
 
 def compare(names=None):

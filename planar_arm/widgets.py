@@ -90,8 +90,14 @@ ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
 #: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus. Home and End
 #: on a slider go to the ends of its range now (noUiSlider's keys keep the range the slider was made
 #: with: End on "iteration k" stopped at the first run's length): through the readout, which clamps.
+#: Play's icon buttons are named as they take the focus or the pointer.
 KEYS_JS = """
   root.addEventListener('focusin', (e) => e.target.setAttribute('data-lm-suppress-shortcuts', 'true'));
+  const named = (e) => {                          // Play's three icon buttons get a name (and a tooltip)
+    const b = e.target.closest?.('.widget-play button');
+    if (b && !b.title) b.title = ['play / pause', 'stop', 'repeat'][[...b.parentElement.children].indexOf(b)];
+  };
+  ['focusin', 'pointerover'].forEach((kind) => root.addEventListener(kind, named));
   if (window.planarArmKeys) return;
   window.planarArmKeys = true;
   document.addEventListener('keydown', (e) => {
@@ -739,9 +745,8 @@ def run_line(r, text):
 
 def messages(results):
     """The status lines of IK runs: each run's message (after its method's name if there are several)."""
-    if len(results) == 1:
-        return [run_line(results[0], results[0].message)]
-    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: {r.message}") for r in results]
+    named = len(results) > 1
+    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: " * named + r.message) for r in results]
 
 
 # ---- forward kinematics -------------------------------------------------------------

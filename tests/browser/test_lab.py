@@ -405,17 +405,21 @@ def test_keys_on_an_explorers_controls_stay_with_them(nb):
     assert select.evaluate("(s) => s === document.activeElement"), "the dropdown lost the focus"
 
 
-def test_tab_leaves_the_figure(nb):
-    """ipympl's canvas takes every key for matplotlib; Tab must still move the focus on."""
-    canvases = nb.page.locator(".planar-arm .jupyter-matplotlib-canvas-div")
-    if canvases.count() == 0:
-        pytest.skip("no explorer with an ipympl figure in this notebook")
-    canvas = canvases.first
+def press_tab_on(nb, canvas):
+    """Focus an ipympl canvas, press Tab: the focus must move on (the canvas takes every key)."""
     canvas.scroll_into_view_if_needed()
     canvas.focus()
     assert canvas.evaluate("(c) => c === document.activeElement")
     nb.page.keyboard.press("Tab")
     assert not canvas.evaluate("(c) => c.contains(document.activeElement)"), "Tab stayed on the figure"
+
+
+def test_tab_leaves_the_figure(nb):
+    """ipympl's canvas takes every key for matplotlib; Tab must still move the focus on."""
+    canvases = nb.page.locator(".planar-arm .jupyter-matplotlib-canvas-div")
+    if canvases.count() == 0:
+        pytest.skip("no explorer with an ipympl figure in this notebook")
+    press_tab_on(nb, canvases.first)
 
 
 def test_tab_leaves_the_notebooks_own_figures_too(nb):
@@ -427,11 +431,20 @@ def test_tab_leaves_the_notebooks_own_figures_too(nb):
         .find((c) => !c.closest('.planar-arm')) || null""").as_element()
     if own is None:
         pytest.skip("no figure outside an explorer in this notebook")
-    own.scroll_into_view_if_needed()
-    own.focus()
-    assert own.evaluate("(c) => c === document.activeElement")
-    nb.page.keyboard.press("Tab")
-    assert not own.evaluate("(c) => c.contains(document.activeElement)"), "Tab stayed on the figure"
+    press_tab_on(nb, own)
+
+
+def test_plays_buttons_have_names(nb):
+    """Play's three buttons are icons only: each gets a name (its title) as it takes the focus."""
+    buttons = nb.page.locator(".planar-arm .widget-play button")
+    if buttons.count() == 0:
+        pytest.skip("no Play button in this notebook")
+    names = []
+    for i in range(3):
+        buttons.nth(i).scroll_into_view_if_needed()
+        buttons.nth(i).focus()
+        names.append(buttons.nth(i).get_attribute("title"))
+    assert names == ["play / pause", "stop", "repeat"], names
 
 
 def test_a_longer_run_is_shown_at_its_last_iterate(nb):

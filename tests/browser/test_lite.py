@@ -29,7 +29,8 @@ from ._harness import (REPO, ConsoleLog, StaticServer, checked_outputs, log_timi
 from .test_lab import CLOSE_JS, OpenNotebook, open_and_run
 # Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
 from .test_lab import (test_cells_run_without_errors, test_keys_on_an_explorers_controls_stay_with_them,  # noqa: F401
-                       test_no_console_errors, test_slider_drag_changes_figure, test_slider_takes_arrow_keys,
+                       test_no_console_errors, test_plays_buttons_have_names, test_slider_drag_changes_figure,
+                       test_slider_takes_arrow_keys,
                        test_tab_leaves_the_figure, test_tab_leaves_the_notebooks_own_figures_too,
                        test_widgets_render)
 
