@@ -27,7 +27,7 @@ import numpy as np
 
 from . import closed_form, ik, pinv
 from ._validate import as_finite, as_vector, as_vectors, choice, count, positive, scalar
-from .arm import L1, L2_LIMITS, as_arm
+from .arm import L1, L2_LIMITS, PS05_ARM, as_arm
 from .ik import IKResult
 from .transforms import wrap_angle
 
@@ -60,12 +60,12 @@ def as_position(target):
 
 
 def lab_arm(arm):
-    """`arm` if it is the sheet's: the family and the branches are the closed form of
-    R(α1) T(l1) R(α2) T(l2) with :data:`~planar_arm.arm.L1` and :data:`~planar_arm.arm.L2_LIMITS`
-    (:mod:`~planar_arm.closed_form`); ValueError otherwise."""
-    chain = [(e.kind, e.length) for e in as_arm(arm).elements]
-    if chain != [("revolute", 0), ("link", L1), ("revolute", 0), ("prismatic", 0)] \
-            or tuple(arm.joints[2].limits) != L2_LIMITS:
+    """`arm` if it is the sheet's chain, :data:`~planar_arm.arm.PS05_ARM`'s: the family and the
+    branches are the closed form of R(α1) T(l1) R(α2) T(l2) with :data:`~planar_arm.arm.L1` and
+    :data:`~planar_arm.arm.L2_LIMITS` (:mod:`~planar_arm.closed_form`); ValueError otherwise."""
+    def chain(a):           # each factor's kind and length, and l2's limits (α's may have any)
+        return [(e.kind, e.length, e.limits if e.kind == "prismatic" else None) for e in a.elements]
+    if chain(as_arm(arm)) != chain(PS05_ARM):
         raise ValueError(f"arm must be the sheet's, R(α1) T({L1:g}) R(α2) T(l2) with l2 in "
                          f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]: the solution family is its closed form "
                          "(to teach another such arm, change L1 and L2_LIMITS in planar_arm/arm.py), "

@@ -746,7 +746,7 @@ def run_line(r, text):
 def messages(results):
     """The status lines of IK runs: each run's message (after its method's name if there are several)."""
     named = len(results) > 1
-    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: " * named + r.message) for r in results]
+    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: {r.message}" if named else r.message) for r in results]
 
 
 # ---- forward kinematics -------------------------------------------------------------
