@@ -89,8 +89,8 @@ _ENTRIES = [
        "from the slipped Δq; the correct angles are −13.290° and −5.907°, and l2 changes by −8"),
     _p("newton_q1", "Newton's q(1) = q0 + 0.1 Δq (degrees, degrees, length)", [88.670, 359.319, 8.8], 3,
        "0° − 0.591° is −0.591° ≡ 359.409°, not 359.319° (an arithmetic slip), and l2 "
-       "becomes 8 − 0.8 = 7.2, not 8.8 (the sign slip of Δq); α1 = 88.671° up to rounding"),
-    _p("gradient_step_q0", "gradient descent's Jᵀ(q0)(t − K(q0)) = −∇E(q0)", [-90, -40, -8], 0),
+       "becomes 8 − 0.8 = 7.2, not 8.8 (the sign slip of Δq); its 88.670° carries the J⁺ slip (88.671°)"),
+    _p("gradient_Jt_q0", "Jᵀ(q0), which the gradient step multiplies e by", [[-18, 0], [-8, 0], [0, 1]], 0),
     _p("gradient_alpha_step_q0", "α Jᵀ e with α = 0.01 (radians, radians, length)", [-0.9, -0.4, -0.08], 2),
     _p("gradient_alpha_step_q0_deg", "the same step with the angles in degrees", [-51.57, -22.92, -0.08], 2),
     _p("gradient_q1", "gradient descent's q(1) with α = 0.01 (degrees, degrees, length)",
@@ -145,7 +145,7 @@ def computed():
         "newton_dq0": dq,
         "newton_dq0_deg": to_deg(dq),
         "newton_q1": to_deg(q + ALPHA_NEWTON * dq) % [360, 360, np.inf],
-        "gradient_step_q0": g,
+        "gradient_Jt_q0": J.T,
         "gradient_alpha_step_q0": ALPHA_GRADIENT * g,
         "gradient_alpha_step_q0_deg": to_deg(ALPHA_GRADIENT * g),
         "gradient_q1": to_deg(q + ALPHA_GRADIENT * g) % [360, 360, np.inf],
@@ -154,7 +154,7 @@ def computed():
 
 def _agrees(printed, value):
     """Whether `value` is what the sheet prints: its integers exactly, its decimals to 1.5 units
-    of the last digit shown (the sheet rounds along the way: 88.670 for 88.6711)."""
+    of the last digit shown (the sheet rounds along the way: −0.04640 for −0.046392)."""
     atol = 1e-9 if printed.decimals == 0 else 1.5 * 10.0**-printed.decimals
     # SVD factors are unique only up to the signs of singular-vector pairs; compare what is unique.
     unique = np.abs if printed.name in ("U_q0", "Vt_q0") else np.asarray

@@ -131,7 +131,7 @@ def test_ik_first_steps_are_the_sheet_corrected(capsys):
     q1 = np.array(d["trace"][1]["q"])
     assert_allclose(q1 % [360, 360, np.inf], computed["newton_q1"], atol=1e-9)       # 88.671°, 359.409°, 7.2
     _, d = run_json(capsys, "ik", "--method", "gradient", "--alpha", sheet.ALPHA_GRADIENT)
-    assert_allclose(d["trace"][0]["dq"], computed["gradient_step_q0"], atol=1e-12)   # Jᵀe = (−90, −40, −8)
+    assert_allclose(d["trace"][0]["dq"], [-90, -40, -8], atol=1e-12)                 # Jᵀe = −∇E(q0)
     assert_allclose(np.array(d["trace"][1]["q"]) % [360, 360, np.inf], computed["gradient_q1"], atol=1e-9)
 
 
