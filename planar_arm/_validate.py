@@ -14,9 +14,14 @@ def as_float(x, name):
     """`x` as a float array (NaN and inf allowed); ValueError naming `name` if it is not numeric.
 
     The check the inner steps of the solvers make: cheap, for arrays they mostly get from a
-    checked caller."""
+    checked caller. Booleans, text and complex numbers are not numbers here."""
     try:
-        return np.asarray(x, dtype=float)
+        a = np.asarray(x)
+        if a.dtype.kind in "bcSUV":
+            raise TypeError
+        if a.dtype == object:                 # e.g. sympy numbers; float() refuses None and complex
+            a = np.array([float(v) for v in a.flat]).reshape(a.shape)
+        return a.astype(float, copy=False)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number or an array of numbers, got {x!r}") from None
 
@@ -77,10 +82,11 @@ def non_negative(x, name):
     return float(a)
 
 
-def count(x, name, minimum=0):
-    """An int >= minimum."""
-    if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or x < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {x!r}")
+def count(x, name, minimum=0, maximum=np.inf):
+    """An int in [minimum, maximum]."""
+    if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or not minimum <= x <= maximum:
+        bounds = f">= {minimum}" if maximum == np.inf else f"in {minimum} … {maximum}"
+        raise ValueError(f"{name} must be an integer {bounds}, got {x!r}")
     return int(x)
 
 

@@ -209,7 +209,7 @@ class Arm:
                 i = int(np.nonzero(np.any((low | high).reshape(-1, self.n), axis=0))[0][0])
                 bad = q[..., i][(low | high)[..., i]].flat[0]
                 lo, hi = self.limits[i]
-                raise ValueError(f"{self.joints[i].name} = {bad:g} is outside its limits [{lo:g}, {hi:g}]")
+                raise ValueError(f"{self.joints[i].name} = {bad:.10g} is outside its limits [{lo:g}, {hi:g}]")
         return q
 
     def clip(self, q):

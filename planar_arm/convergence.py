@@ -285,7 +285,7 @@ class BasinMap:
         >>> basin_map(PS05_ARM, [5, 10], n=8).at(90, 0)        # the sheet's start, at l2 = 8
         'branch α2 < 0'
         """
-        a1, a2 = (float(as_finite(v, name)) for v, name in ((a1, "a1"), (a2, "a2")))
+        a1, a2 = scalar(a1, "a1"), scalar(a2, "a2")
         step = 360.0 / self.a1.size
         j, i = (int(np.round((180.0 - (180.0 - v) % 360.0 + 180.0) / step)) % self.a1.size for v in (a1, a2))
         return LABELS[int(self.label[i, j])]
@@ -599,7 +599,7 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     Raises
     ------
     ValueError
-        If fewer than two pairs fall in the window.
+        If fewer than two pairs with different ‖e_k‖ fall in the window.
 
     Examples
     --------
@@ -612,8 +612,9 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     lo, hi, floor = _window(lo, hi, floor)
     a, b = e[:-1], e[1:]
     keep = (a >= lo) & (a <= hi) & (b >= floor) & (b <= hi)
-    if keep.sum() < 2:
-        raise ValueError(f"errors has {int(keep.sum())} pair(s) (‖e_k‖, ‖e_k+1‖) in the window "
+    pairs = np.unique(a[keep]).size            # a slope needs two different ‖e_k‖
+    if pairs < 2:
+        raise ValueError(f"errors has {pairs} pair(s) (‖e_k‖, ‖e_k+1‖) with different ‖e_k‖ in the window "
                          f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], "
                          "need at least 2: "
                          "solve with a smaller tol, or widen the window")

@@ -99,7 +99,9 @@ def gradient_step(J, e):
 
 
 def _matvec(M, v):
-    """The matrix-vector product M v for stacks: M (..., a, b), v (..., b) → (..., a)."""
+    """The matrix-vector product M v for stacks: M (..., a, b), v = e (..., b) → (..., a)."""
+    if v.shape[-1:] != M.shape[-1:]:
+        raise ValueError(f"e must have shape (..., {M.shape[-1]}), one entry per row of J, got {v.shape}")
     return np.einsum("...ij,...j->...i", M, v)
 
 
@@ -226,7 +228,7 @@ class IKResult:
            0 |    90.000     0.000     8.000 |     0.000    18.000 |  9.433981
            1 |    88.671    -0.591     7.200 |     0.473    17.193 |  8.499157
         """
-        width = decimals + 6
+        width = count(decimals, "decimals") + 6
 
         def cells(values):
             return " ".join(f"{v:{width}.{decimals}f}" for v in np.round(values, decimals) + 0.0)
@@ -489,7 +491,7 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     >>> dq.round(4), respect_limits(PS05_ARM, t, q, J, t - x, dq, alpha=1.0).round(4) + 0.0
     (array([ 1.6373, -4.6373, -0.6275]), array([ 1.7, -4.7,  0. ]))
     """
-    target, dq = as_float(target, "target"), as_float(dq, "dq")
+    target, dq, alpha = as_float(target, "target"), as_float(dq, "dq"), positive(alpha, "alpha")
     blocked = as_arm(arm).limit_side(q) * dq > 0          # on a limit, and the step points outward
     if not blocked.any():
         return dq
@@ -588,6 +590,8 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
                                                          inverse, damping, limits)
     q0s = _starts(arm, q0s, "q0s", limits)
     shape = q0s.shape[:-1]
+    if not q0s.size:
+        raise ValueError(f"q0s must hold at least one start, got shape {q0s.shape}")
     with np.errstate(all="ignore"):         # runs that diverge overflow; they are labelled, not warned about
         end, records = _iterate_many(arm, t, q0s.reshape(-1, arm.n), method, alpha, tol, max_iter,
                                      inverse, damping, limits, history)

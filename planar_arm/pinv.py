@@ -254,7 +254,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
     as not existing where :math:`\lvert\det AA^T\rvert \le \varepsilon^2 (\operatorname{tr} AA^T)^m`
     for ``"right"`` (dependent rows) and where
     :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}` for ``"inv"`` (a singular square
-    A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` (for λ > 0, which is not checked here) always
+    A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` (λ > 0) always
     exist. For m = 2 these determinant tests match the rank test of :func:`right` and
     :func:`inverse` (σ_min ≤ ε σ_max, up to a factor below 2); for larger m they also flag some
     non-singular but badly conditioned matrices.
@@ -285,7 +285,7 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":
-        return _damped(A, damping)
+        return _damped(A, positive(damping, "damping"))
     if method == "right":
         G = A @ A.mT
         return A.mT @ _inverse_or_nan(G, RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1])

@@ -300,10 +300,13 @@ def _read(answer, shape):
     if answer is None:
         return None, "there is no answer yet (got None): put your numbers in a list or an array"
     try:
-        a = np.array(_as_written(answer), dtype=float)
+        written = _as_written(answer)
+        if np.iscomplexobj(written):
+            raise TypeError("complex numbers have no place in this answer")
+        a = np.array(written, dtype=float)
     except OverflowError:
         return None, "could not read the answer as numbers: one is too large for a float (above 1.8e308)"
-    except (TypeError, ValueError) as exc:
+    except Exception as exc:          # whatever the answer is; RecursionError for a list inside itself
         text = str(exc)
         if "sequence" in text or "inhomogeneous" in text:
             why = "its rows have different lengths"

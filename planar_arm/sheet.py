@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import ik, pinv
+from ._validate import choice, texts
 from .arm import PS05_ARM
 
 __all__ = ["ARM", "Q0_DEG", "TARGET", "ALPHA_NEWTON", "ALPHA_GRADIENT", "q0",
@@ -166,7 +167,7 @@ def compare(names=None):
 
     Parameters
     ----------
-    names : iterable of str, optional
+    names : sequence of str, optional
         Keys of :data:`PRINTED`; default all.
 
     Returns
@@ -177,8 +178,8 @@ def compare(names=None):
     """
     values = computed()
     rows = []
-    for name in names or PRINTED:
-        p = PRINTED[name]
+    for name in PRINTED if names is None else texts(names, "names"):
+        p = PRINTED[choice(name, "names entry", tuple(PRINTED))]
         rows.append({"name": name, "what": p.what, "printed": p.value, "computed": values[name],
                      "agrees": _agrees(p, values[name]), "slip": p.slip})
     return rows

@@ -68,7 +68,7 @@ import ipywidgets as widgets
 import numpy as np
 
 from . import convergence, ik, pinv, plotting, screen, sheet
-from ._validate import as_finite, choice, count, positive, scalar
+from ._validate import as_finite, as_vector, choice, count, positive, scalar
 from .arm import L2_LIMITS, as_arm
 from .transforms import wrap_angle
 
@@ -81,6 +81,8 @@ INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD
 SINGULAR = 1e-3
 #: The basin explorer's α slider range per method: where something happens within a cap of about 100.
 ALPHA_RANGES = {"newton": (0.05, 2.5), "gradient": (1e-3, 0.1)}
+#: The largest iteration cap an explorer takes: a re-solve stays within seconds.
+MAX_CAP = 5000
 
 #: Run once an explorer is on the page (a :func:`~planar_arm.screen.page_script` body): Lab's command-mode
 #: shortcuts stay out of its controls (ArrowDown on a dropdown moved to another cell, "d d" deleted
@@ -236,8 +238,9 @@ class Controls:
 
     def joints(self, arm, q_deg, continuous, what="q0_deg"):
         """One slider per joint of `arm`, degrees for angles; `q_deg` is checked against the limits."""
+        q_deg = as_vector(q_deg, what, arm.n)
         try:
-            q = arm.check(arm.from_degrees(as_finite(q_deg, what)))
+            q = arm.check(arm.from_degrees(q_deg))
         except ValueError as err:
             raise ValueError(f"{what}: {err}") from None
         q[arm.revolute_mask] = wrap_angle(q[arm.revolute_mask])
@@ -678,9 +681,7 @@ class Runs:
         if w.pose_target:
             w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
         w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
-        max_iter = count(max_iter, "max_iter", 1)
-        if max_iter > 5000:
-            raise ValueError(f"max_iter must be at most 5000, got {max_iter}")
+        max_iter = count(max_iter, "max_iter", 1, MAX_CAP)
         c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
         w.table = RunTable(w.arm, w.style)
         w.player = Player(c, lambda k: w.safely(self.show, k))
@@ -1137,7 +1138,7 @@ def basin_explorer(arm=sheet.ARM, target=sheet.TARGET, method="newton", alpha=No
     l2 : float
         The starts' l2, within l2's limits; default q0's (the sheet's 8).
     n, max_iter : int
-        Grid points per axis; the cap's start (its slider spans 1…1000, or up to a larger start).
+        Grid points per axis; the cap's start, at most :data:`MAX_CAP` (its slider spans 1…1000 or more).
 
     Returns
     -------
@@ -1172,7 +1173,7 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
     choice(method, "method", ik.METHODS)
     choice(by, "by", convergence.BASIN_VIEWS)
     w.target, w.n = convergence.as_position(target), count(n, "n", 2)
-    max_iter = count(max_iter, "max_iter", 1)
+    max_iter = count(max_iter, "max_iter", 1, MAX_CAP)
     alpha = BASIN_ALPHA[method] if alpha is None else positive(alpha, "alpha")
     c = w.controls
     w.method = c.method(method)

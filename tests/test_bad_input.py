@@ -23,6 +23,7 @@ PASSED_TO_MATPLOTLIB = {"fig", "ax", "color", "colors", "alpha", "zorder"}
 #: Passed wherever a function takes them (unless that is the argument under test), to keep it quick.
 QUICK = {"alphas": [0.001, 0.01], "max_frames": 3, "max_iter": 50}
 RUN = ik.newton(PS05_ARM, sheet.TARGET, sheet.q0())
+J0 = PS05_ARM.jacobian(sheet.q0())
 MAP = convergence.basin_map(PS05_ARM, sheet.TARGET, n=6)
 SWEEP = convergence.step_sweep(PS05_ARM, sheet.TARGET, sheet.q0(), alphas=[0.001, 0.01])
 
@@ -46,7 +47,7 @@ def good(folder):
 
 def public_functions():
     modules = [transforms, arm, pinv, ik, closed_form, convergence, rotations3d, numdiff, symbolic,
-               selfcheck, plotting]
+               selfcheck, sheet, plotting]
     found = [(f"{m.__name__.split('.')[-1]}.{name}", getattr(m, name)) for m in modules
              for name in m.__all__ if inspect.isfunction(inspect.unwrap(getattr(m, name)))]
     methods = [(f"Arm.{name}", getattr(PS05_ARM, name)) for name in dir(PS05_ARM)
@@ -91,7 +92,7 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: symbolic.J_minor((1, 1)), r"columns must be one of \(0, 1\), \(0, 2\)"),
     (lambda: symbolic.position({}), "q must be a number"),
     (lambda: ik.history_rows(RUN, [999]), f"rows must lie in 0 … {RUN.nit}"),
-    (lambda: ik.gradient_step(None, [5.0, -8.0]), "J must be finite"),
+    (lambda: ik.gradient_step(None, [5.0, -8.0]), "J must be a number or an array of numbers, got None"),
     (lambda: ik.newton_step([1.0, 2.0], [5.0, -8.0]), r"A must have shape \(\.\.\., m, n\)"),
     (lambda: ik.solve(PS05_ARM, sheet.TARGET, sheet.q0(), method=np.zeros(2)), "method must be one of"),
     (lambda: PS05_ARM.factor_labels([sheet.q0()] * 2), r"q must be one joint vector, shape \(3,\)"),
@@ -99,6 +100,19 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.export(plotting.new_figure(), None), "path must be a file name"),
     (lambda: closed_form.position_family(sheet.TARGET, limits=(10, 5)), "limits must be"),
     (lambda: symbolic.K(l1=-1), "l1 must be a length > 0 or a symbol"),
+    (lambda: ik.solve_batch(PS05_ARM, sheet.TARGET, np.zeros((0, 3))), "q0s must hold at least one start"),
+    (lambda: ik.newton_step(J0, [5.0, -8.0, 1.0]), r"e must have shape \(\.\.\., 2\)"),
+    (lambda: ik.solve(PS05_ARM, sheet.TARGET, sheet.q0(), alpha=True), "alpha must be a number"),
+    (lambda: ik.solve(PS05_ARM, [5 + 1j, 10], sheet.q0()), "target must be a number"),
+    (lambda: ik.solve(PS05_ARM, "5 10", sheet.q0()), "target must be a number"),
+    (lambda: ik.respect_limits(PS05_ARM, sheet.TARGET, sheet.q0(), J0, [5.0, -8.0],
+                               RUN.dqs[0], alpha=-1.0), "alpha must be a single number > 0"),
+    (lambda: RUN.table(decimals=None), "decimals must be an integer >= 0"),
+    (lambda: pinv.pseudo_inverse(J0, "damped", -1.0), "damping must be a single number > 0"),
+    (lambda: MAP.at([90, 0], 0), "a1 must be a single number"),
+    (lambda: convergence.convergence_order([1e-2] * 5), "pair.*with different ‖e_k‖"),
+    (lambda: PS05_ARM.check([0.0, 0.0, 10.0000001]), r"l2 = 10\.0000001 is outside its limits"),
+    (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):

@@ -228,6 +228,8 @@ def test_pose_jacobian_slips_and_determinant():
 
 # ---- malformed answers give a message, not an exception ----------------------------------------
 
+SELF_REFERENCE = []
+SELF_REFERENCE.append(SELF_REFERENCE)
 CHECKS = [check_position, check_jacobian, check_pinv, check_gradient, check_pose_jacobian]
 STEPS = [check_newton_step, check_gradient_step]
 
@@ -241,6 +243,8 @@ STEPS = [check_newton_step, check_gradient_step]
     ([1.0, 2.0, 3.0, 4.0, 5.0], ["shape"]),
     (sp.Matrix([[sp.Symbol("x"), 1]]), ["symbols"]),
     ({"x": 1}, ["could not read"]),
+    (np.array([0 + 5j, 18 - 3j, 1j]), ["complex"]),         # numpy would drop the imaginary parts
+    (SELF_REFERENCE, ["could not read", "recursion"]),
 ])
 def test_malformed_answers_are_explained(check, answer, words):
     r = check(answer)

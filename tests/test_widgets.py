@@ -129,6 +129,8 @@ def test_fk_explorer_rejects_a_start_outside_the_limits():
         widgets.fk_explorer(q0_deg=(90, 0, 12))
     with pytest.raises(ValueError, match="q0_deg"):
         widgets.fk_explorer(q0_deg=(90, 0))
+    with pytest.raises(ValueError, match=r"^q0_deg must have shape \(3,\), got \(1, 3\)$"):
+        widgets.fk_explorer(q0_deg=[[90, 0, 8]])
 
 
 # ---- the Jacobian -------------------------------------------------------------------
@@ -736,6 +738,7 @@ def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypa
     ({"method": "bfgs"}, "method"), ({"by": "colour"}, "by"), ({"l2": 12}, "l2"), ({"n": 1}, "n"),
     ({"alpha": 0}, "alpha"), ({"target": (1, 2, 3)}, "target"), ({"method": "gradient", "alpha": 1.0}, "alpha"),
     ({"l2": []}, "l2"), ({"n": 10**6}, "n must be at most 1000"), ({"arm": None}, "arm must be a planar_arm.Arm"),
+    ({"max_iter": 10**6}, "max_iter must be an integer in 1 … 5000, got 1000000"),
 ])
 def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
     with pytest.raises(ValueError, match=name):
