@@ -52,6 +52,9 @@ class Element:
 
 
 def _limits(limits, name):
+    """A joint's `limits` checked, as (lower, upper) floats (and its `name`: a joint needs one)."""
+    if not (isinstance(name, str) and name):
+        raise ValueError(f"name must be a non-empty str, got {name!r}")
     what = f"limits of {name}"
     limits = as_float(limits, what)
     if limits.shape != (2,):

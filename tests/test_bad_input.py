@@ -113,6 +113,7 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: convergence.convergence_order([1e-2] * 5), "pair.*with different ‖e_k‖"),
     (lambda: PS05_ARM.check([0.0, 0.0, 10.0000001]), r"l2 = 10\.0000001 is outside its limits"),
     (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
+    (lambda: arm.revolute(["a"]), r"name must be a non-empty str, got \['a'\]"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):
