@@ -327,7 +327,7 @@ def basin_map(arm, target, l2=8.0, n=200, method="newton", alpha=None, max_iter=
     Parameters
     ----------
     arm : Arm
-        The sheet's arm, or another with three joints and α2 = q[1] revolute.
+        The sheet's arm (:func:`lab_arm`).
     target : array_like, shape (2,)
     l2 : float, default 8
         The starts' prismatic length, within its limits.
@@ -579,7 +579,8 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     the slope of log‖e_{k+1}‖ against log‖e_k‖ (least squares), fitted over the asymptotic
     part: the pairs with ‖e_k‖ in [lo, hi] and ‖e_{k+1}‖ in [floor, hi], above round-off
     (≈ 1e-15 here). Newton with α = 1 gives p ≈ 2; Newton with a shorter step α < 1 p ≈ 1 with
-    rate ≈ |1 − α| (:func:`predicted_rate`, also for the damped inverse); gradient descent p ≈ 1.
+    rate ≈ |1 − α|; the damped inverse and gradient descent p ≈ 1 (:func:`predicted_rate` gives
+    each linear rate).
 
     Parameters
     ----------

@@ -13,8 +13,8 @@ angle error is wrapped to (−π, π]. Not converging is a result (``success=Fal
 status), never an exception.
 
 Read in this order: the two steps; :func:`solve`, whose loop :func:`_iterate` computes the
-error, tests when to stop, takes the step ``q = q + alpha * dq`` and applies the joint-limit
-policy :func:`respect_limits`; then the fast path, :func:`solve_batch`, the same loop over
+error, tests when to stop, applies the joint-limit policy :func:`respect_limits` to Newton's step
+and takes the step ``q = q + alpha * dq``; then the fast path, :func:`solve_batch`, the same loop over
 arrays of many starts at once for basin-of-attraction maps.
 """
 
@@ -174,7 +174,8 @@ class IKResult:
         :math:`\lVert t - K(q_k) \rVert`.
     dqs : ndarray, shape (nit + 1, n)
         The step :math:`\Delta q_k` taken at :math:`q_k`, before α (radians and lengths, as
-        on the sheet); NaN where none was taken (the last iterate). With ``limits="clip"``
+        on the sheet); NaN where none was computed: at the last iterate, unless the run stalled
+        (then the step too small to move q). With ``limits="clip"``
         it is Newton's step after :func:`respect_limits`, before q is clipped into the limits,
         so :math:`q_{k+1} - q_k` may differ from :math:`\alpha\,\Delta q_k` (the clip, and free
         angles wrapped to (−π, π]).
@@ -256,7 +257,7 @@ class HistoryRow(NamedTuple):
     error : float
         :math:`\\lVert e_k \\rVert`.
     dq : ndarray, shape (n,), or None
-        The step :math:`\\Delta q_k` (before α); None at the last iterate.
+        The step :math:`\\Delta q_k` (before α); None where none was computed (see ``IKResult.dqs``).
     """
 
     k: int
@@ -319,7 +320,8 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     if method == "gradient":
         return t, alpha, tol, max_iter, None, None
     m = t.size
-    inverse = ("inv" if m == arm.n else "right") if inverse is None else inverse
+    if inverse is None:
+        inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
     choice(inverse, "inverse", INVERSES)
     if inverse == "inv" and m != arm.n:
         raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
@@ -354,7 +356,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     max_iter : int, optional
         At most this many steps (default 500; a history of at most max_iter + 1 entries).
     inverse : {"right", "svd", "damped", "inv"}, optional
-        Newton's inverse; default "inv" for a square Jacobian, else "right".
+        Newton's inverse (see :func:`respect_limits`); default "inv", "right", "svd" for J square, wide, tall.
     damping : float, default 0.1
         λ for ``inverse="damped"``.
     limits : {"clip", "ignore"}
@@ -369,7 +371,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     --------
     >>> from planar_arm import PS05_ARM, deg
     >>> r = solve(PS05_ARM, [5, 10], deg(90, 0, 8), limits="ignore")
-    >>> r.success, round(float(r.q[2]), 2)
+    >>> r.success, round(float(r.q[2]), 2)              # l2 far below 5: limits ignored
     (True, 1.18)
     """
     t, alpha, tol, max_iter, inverse, damping = _options(arm, target, method, alpha, tol, max_iter,
@@ -436,9 +438,8 @@ def _free_angles(arm):
 
 def _wrap_free_angles(q, free_angles):
     r"""The fast path's :func:`wrap_angle` of those joints of q (B, n), in place: one joint's
-    values (contiguous) at a time, and the remainder (slow: it costs more than the rest of an
-    iteration) taken only where :math:`\pi - a` lies outside [0, 2π), the only places where it
-    changes anything."""
+    values (contiguous) at a time, and the remainder (the costly part) taken only where
+    :math:`\pi - a` lies outside [0, 2π), the only places where it changes anything."""
     for j in free_angles:
         r = np.pi - q[:, j]
         outside = (r < 0) | (r >= 2 * np.pi)
@@ -462,7 +463,8 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     There are two ways to respect such a limit: clip (take the step, then clip q into the
     limits), or freeze the joint (zero its column of J) and solve the step again without it.
     Where a joint is blocked, the step whose clipped result lands nearer the target is kept;
-    elsewhere Δq comes back unchanged.
+    elsewhere Δq comes back unchanged. The frozen step is solved with the right pseudo-inverse (the
+    SVD for a pose, or where what is left of J loses rank), whatever inverse the run chose.
 
     Parameters
     ----------
@@ -525,7 +527,8 @@ def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, dam
            limits="clip"):
     r"""Newton's method: :math:`q_{k+1} = q_k + \alpha\,J(q_k)^{+}\,[t - K(q_k)]`.
 
-    See :func:`solve` for the parameters.
+    For a position target beyond the reach, Newton aims at the closest point of the reach disc
+    instead of t (its Δq is J⁺ times the error to that point). See :func:`solve` for the parameters.
 
     Examples
     --------
@@ -668,20 +671,18 @@ def _rows(a, which):
 
 def _newton_steps(J, e, inverse, damping=0.1):
     r""":func:`newton_step` for many starts, J (B, m, n). The fast path: for two-row J and the
-    right or damped inverse, :math:`J^T (JJ^T + \lambda^2 I)^{-1} e` with the 2×2 inverse
+    right inverse, :math:`J^T (JJ^T)^{-1} e` with the 2×2 inverse
     written out, :math:`\operatorname{adj}(G)/\det G`, entry by entry over the starts (numpy's
     small-matrix routines cost ~10× more); NaN where G = JJᵀ fails the rank test of
     :func:`planar_arm.pinv.pseudo_inverse`."""
-    if J.shape[-2] != 2 or inverse not in ("right", "damped"):
-        return newton_step(J, e, inverse, damping)
-    lam2 = damping**2 if inverse == "damped" else 0.0
+    if J.shape[-2] != 2 or inverse != "right":
+        return newton_step(J, e, inverse, damping)       # (damped by the SVD, as pinv.damped explains)
     (a, b), e0, e1 = J.transpose(1, 2, 0), e[:, 0], e[:, 1]       # the rows of J, as n arrays over the starts
-    g00, g01, g11 = (a * a).sum(axis=0) + lam2, (a * b).sum(axis=0), (b * b).sum(axis=0) + lam2
+    g00, g01, g11 = (a * a).sum(axis=0), (a * b).sum(axis=0), (b * b).sum(axis=0)
     det = g00 * g11 - g01 * g01
     u0, u1 = g11 * e0 - g01 * e1, g00 * e1 - g01 * e0                          # adj(G) e
     dq = (a * u0 + b * u1).T / det[:, None]
-    if inverse == "right":
-        dq[~(np.abs(det) > pinv.RANK_TOL**2 * (g00 + g11) ** 2)] = np.nan
+    dq[~(np.abs(det) > pinv.RANK_TOL**2 * (g00 + g11) ** 2)] = np.nan
     return dq
 
 

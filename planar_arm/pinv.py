@@ -220,8 +220,10 @@ def _damped(A, lam):
     r""":func:`damped` without checks, computed through the SVD :math:`A = U\,\mathrm{diag}(\sigma)\,V^T`
     as :math:`V\,\mathrm{diag}\big(\sigma / (\sigma^2 + \lambda^2)\big)\,U^T`, the same matrix. Written
     as :math:`(\sigma/h)/h` with :math:`h = \sqrt{\sigma^2 + \lambda^2}` (``np.hypot``), it stays
-    finite and right where the formula as written fails: λ² below rounding beside :math:`AA^T` (a singular A
-    then has a singular :math:`AA^T + \lambda^2 I`), or λ² overflowing (λ > 1e154)."""
+    finite where the formula as written fails: λ² below rounding beside :math:`AA^T` (a singular A
+    then has a singular :math:`AA^T + \lambda^2 I`), or λ² overflowing (λ > 1e154). (Finite, not
+    small: a λ below the rounding noise of a zero singular value, about 1e-16 σ_max, inverts that
+    noise almost as 1/σ.)"""
     U, S, Vt = np.linalg.svd(A, full_matrices=False)
     h = np.hypot(S, lam)
     return Vt.mT @ ((S / h / h)[..., :, None] * U.mT)
@@ -249,12 +251,12 @@ def inverse(A):
 def pseudo_inverse(A, method="right", damping=0.1):
     r"""The solvers' entry: :math:`A^+` by `method` for a stack of matrices, some of which may have none.
 
-    A must be finite, of shape (..., m, n), and square for ``"inv"`` (ValueError otherwise);
-    nothing else raises: where the chosen inverse does not exist the result is NaN. It counts
-    as not existing where :math:`\lvert\det AA^T\rvert \le \varepsilon^2 (\operatorname{tr} AA^T)^m`
-    for ``"right"`` (dependent rows) and where
-    :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}` for ``"inv"`` (a singular square
-    A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` (λ > 0) always
+    A must be finite, of shape (..., m, n), and square for ``"inv"``, `method` one of the four and
+    `damping` > 0 for ``"damped"`` (ValueError otherwise); nothing else raises: where the chosen
+    inverse does not exist the result is NaN. It counts as not existing where
+    :math:`\lvert\det AA^T\rvert \le \varepsilon^2 (\operatorname{tr} AA^T)^m` for ``"right"``
+    (dependent rows) and where :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}`
+    for ``"inv"`` (a singular square A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` always
     exist. For m = 2 these determinant tests match the rank test of :func:`right` and
     :func:`inverse` (σ_min ≤ ε σ_max, up to a factor below 2); for larger m they also flag some
     non-singular but badly conditioned matrices.

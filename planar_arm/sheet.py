@@ -3,7 +3,8 @@ r"""The problem sheet PS05 as data: its givens, and every number its worked solu
 Each printed number is kept exactly as the sheet writes it, next to a function that
 computes it with this package. Where the sheet's hand arithmetic slipped, the entry
 says so and why; :func:`compare` lines the two up for the notebooks and the tests.
-Angles are in degrees here, as on the sheet.
+Angles are in degrees where the sheet uses degrees; the steps Δq it prints in radians
+stay radians (each entry's ``what`` says which).
 """
 
 from dataclasses import dataclass
@@ -45,7 +46,7 @@ class Printed:
     what : str
         What it is, in words.
     value : ndarray
-        As printed (degrees for angles).
+        As printed (angles in the sheet's units, see the module's note).
     decimals : int
         How many decimals the sheet shows; agreement is judged at that precision (0: an exact
         integer).

@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from planar_arm import PS05_ARM, deg, ik, sheet
+from planar_arm.arm import Arm, link, revolute
 from planar_arm.numdiff import central_differences
 
 from conftest import random_q
@@ -289,3 +290,22 @@ def test_newton_step_is_nan_where_the_inverse_does_not_exist():
     assert np.isnan(dq[1]).all()
     assert np.isfinite(ik.newton_step(J, e, "svd")).all()
     assert_allclose(ik.newton_step(J[1], e, "svd"), np.linalg.pinv(J[1]) @ e, atol=1e-12)
+
+
+def test_a_damped_batch_ends_as_the_single_solves_even_with_a_tiny_damping():
+    """λ² = 1e-20 vanishes beside JJᵀ: the fast path damps through the SVD, like pinv.damped."""
+    arm2 = Arm(revolute("a1"), link(1.0), revolute("a2"), link(1.0))
+    starts = np.column_stack([np.linspace(-3, 3, 13), np.zeros(13)])
+    batch = ik.solve_batch(arm2, [1.2, 0.9], starts, inverse="damped", damping=1e-10)
+    singles = [ik.solve(arm2, [1.2, 0.9], q, inverse="damped", damping=1e-10) for q in starts]
+    assert list(batch.status) == [r.status for r in singles]
+    assert_allclose(batch.q, [r.q for r in singles], atol=1e-9)
+
+
+def test_a_tall_jacobian_defaults_to_the_svd():
+    """Two joints and a pose target (x, y, θ): J is 3×2, so neither J⁻¹ nor the right formula exists."""
+    arm2 = Arm(revolute("a1"), link(4.0), revolute("a2"), link(3.0))
+    target = arm2.pose(np.array([0.3, 0.5]))
+    r = ik.newton(arm2, target, np.array([0.2, 0.7]))
+    assert r.inverse == "svd" and r.success
+    assert_allclose(arm2.pose(r.q), target, atol=1e-6)
