@@ -728,9 +728,11 @@ def _message(arm, status, nit, err, tol, q, max_iter, t):
         return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
                 f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else ""))
     if status == "out_of_reach":
-        r = np.hypot(t[0], t[1])
+        r, stuck = np.hypot(t[0], t[1]), _at_limits(arm, q)
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
-                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g}")
+                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g} after "
+                + ("the whole cap, " if nit == max_iter else "") + iterations_text(nit)
+                + (f", with {stuck} on its limit" if stuck else ""))
     if status == "limit":
         return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
                 f"‖e‖ = {err:.3g} after {iterations_text(nit)}")

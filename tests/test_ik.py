@@ -309,3 +309,13 @@ def test_a_tall_jacobian_defaults_to_the_svd():
     r = ik.newton(arm2, target, np.array([0.2, 0.7]))
     assert r.inverse == "svd" and r.success
     assert_allclose(arm2.pose(r.q), target, atol=1e-6)
+
+
+def test_an_out_of_reach_message_keeps_how_the_run_ended():
+    """Out of reach is the reason; the cap, or a joint on its limit, is how it ended: both are said."""
+    q0 = deg(90, 0, 8)
+    slow = ik.newton(PS05_ARM, [25, 5], q0, alpha=0.000275, max_iter=50)
+    assert slow.status == "out_of_reach" and slow.message.endswith("after the whole cap, 50 iterations")
+    stretched = ik.newton(PS05_ARM, [25, 5], q0)
+    assert stretched.status == "out_of_reach" and stretched.nit < 50
+    assert stretched.message.endswith(f"after {stretched.nit} iterations, with l2 = 10 on its limit")

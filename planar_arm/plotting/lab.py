@@ -307,6 +307,10 @@ def basin_title(m):
     return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
 
 
+def stars_label(maps):
+    return f"exact solutions at l2 = {maps[0].l2:g}"
+
+
 def many(items, kind, name):
     """One `kind` or a non-empty sequence of them, as a list."""
     if isinstance(items, kind):
@@ -366,7 +370,7 @@ class BasinPlot:
         """The legend's entries; with the iteration view, also its colour bar."""
         s = style(projector)
         star = Line2D([], [], ls="none", marker="*", ms=1.65 * s.marker, color="white", mec="black",
-                      mew=0.4 * s.line, label=f"exact solutions at l2 = {maps[0].l2:g}")
+                      mew=0.4 * s.line, label=stars_label(maps))
         if self.by == "nit":
             style_colorbar(self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02),
                            "iterations to converge", projector)
@@ -389,6 +393,7 @@ class BasinPlot:
             im.set_data(basin_values(m, self.by))
             sol.set_data(*solutions_at(m))
             ax.title.set_text(basin_title(m))
+        self.legend.get_texts()[-1].set_text(stars_label(maps))     # the stars are its last entry
         if self.by == "nit":                 # the colour scale follows the new maps (and its colour bar)
             for im in self.images:
                 im.norm.vmax = nit_top(maps)
