@@ -345,14 +345,15 @@ class FigureView:
     def resize(self, width, height):
         """Show the same figure (same artists) at `width` × `height` CSS pixels.
 
-        It is laid out again at its own resolution, so text keeps its size in pixels; below
-        half its first width, or where that does not fit, its first layout is drawn with
-        fewer pixels per inch instead (text and all shrink together). Under ipympl the corner
-        handle stays off (this sizing owns the figure's size), and half a second later the
-        page is told the size once more: it can handle ipympl's resize message before the new
-        size arrives (and size the canvas to the old one); told again, it sizes the canvas and
-        asks for a whole picture (not the difference from one it may have lost). No other
-        thread draws the figure meanwhile (:class:`~planar_arm.plotting.theme.LockedFigure`).
+        It is laid out again at its own resolution, so text keeps its size in pixels; where that
+        does not fit, at 90, 80 or 70 % of it (text a little smaller); where none fits (never at
+        less than half its first width in inches), its first layout is drawn with fewer pixels per
+        inch instead (text and all shrink together). Under ipympl the corner handle stays off
+        (this sizing owns the figure's size), and half a second later the page is told the size
+        once more: it can handle ipympl's resize message before the new size arrives (and size the
+        canvas to the old one); told again, it sizes the canvas and asks for a whole picture (not
+        the difference from one it may have lost). No other thread draws the figure meanwhile
+        (:class:`~planar_arm.plotting.theme.LockedFigure`).
         """
         fig, (w0, h0) = self.figure, self.inches
         with plotting.drawing_lock(fig):
@@ -361,11 +362,16 @@ class FigureView:
             # Whole pixels, and a millionth of one more: Agg truncates the size in pixels
             # (matplotlib < 3.9 with no tolerance), so 919.9999… would lose a column.
             width, height = round(width), round(height)
-            # inches first, then dpi: every size the page is told on the way is the last one
-            fig.set_size_inches((width * ratio + 1e-6) / dpi, (height * ratio + 1e-6) / dpi,
-                                forward=False)
-            fig.set_dpi(dpi)
-            if width < 0.5 * w0 * self.dpi or not plotting.relayout(fig):
+
+            def fits(scale):        # the same pixels at `scale` × the resolution: does the layout fit?
+                # inches first, then dpi: every size the page is told on the way is the last one
+                fig.set_size_inches((width * ratio + 1e-6) / (dpi * scale),
+                                    (height * ratio + 1e-6) / (dpi * scale), forward=False)
+                fig.set_dpi(dpi * scale)
+                return plotting.relayout(fig)
+
+            scales = [s for s in (1, 0.9, 0.8, 0.7) if width >= 0.5 * s * w0 * self.dpi]  # (below: no room)
+            if not any(fits(scale) for scale in scales):
                 fig.set_size_inches(w0, h0, forward=False)
                 fig.set_dpi(dpi * width / (w0 * self.dpi))
                 plotting.relayout(fig)

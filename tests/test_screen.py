@@ -40,8 +40,8 @@ def test_the_figure_takes_the_width_it_is_given_at_its_aspect_ratio(race):
     room_of(race).value = "2000 300"                      # height-limited
     assert png_size(race) == (round(300 * w0 / h0), 300)
     room_of(race).value = "100 50"                        # never narrower than 0.45 of its first width
-    assert png_size(race)[0] == round(0.45 * w0 * dpi)
-    assert_allclose(np.divide(*race.figure.get_size_inches()), w0 / h0)
+    width, height = png_size(race)
+    assert width == round(0.45 * w0 * dpi) and abs(height - width * h0 / w0) <= 1
 
 
 def test_a_room_that_is_not_two_numbers_changes_nothing(race):
@@ -88,14 +88,20 @@ def test_a_resized_figure_is_laid_out_again_decorations_keep_their_size():
     assert differ.mean() < 0.005
 
 
-def test_a_small_room_draws_the_first_layout_with_fewer_pixels_per_inch():
-    w = widgets.family_explorer(projector=True)       # below half its first width
+def test_a_small_room_lowers_the_resolution_a_little_then_draws_the_first_layout(monkeypatch):
+    w = widgets.family_explorer(projector=True)
     first = [ax.get_position().bounds for ax in w.figure.axes]
-    (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
-    room_of(w).value = f"{0.45 * w0 * dpi:.0f} 2000"
+    (w0, h0), dpi, text = w.figure.get_size_inches(), w.figure.dpi, screen.smallest_text(w.figure)
+    room_of(w).value = f"{0.45 * w0 * dpi:.0f} 2000"      # its own resolution does not fit, 80 % does
+    assert w.figure.dpi == pytest.approx(0.8 * dpi)
+    assert float(room_of(w).placeholder) == pytest.approx(0.8 * text, abs=0.1)      # not 45 %: readable
+    relayout = plotting.relayout                           # where no layout fits: the first, smaller
+    monkeypatch.setattr(plotting, "relayout", lambda fig: relayout(fig) and False)
+    room_of(w).value = f"{0.46 * w0 * dpi:.0f} 2000"
     assert_allclose(w.figure.get_size_inches(), (w0, h0))
-    assert w.figure.dpi == pytest.approx(0.45 * dpi, rel=1e-3)
+    assert w.figure.dpi == pytest.approx(0.46 * dpi, rel=1e-3)
     assert_allclose([ax.get_position().bounds for ax in w.figure.axes], first, atol=0.01)  # laid out anew
+    monkeypatch.undo()
     room_of(w).value = f"{w0 * dpi + 200:.0f} 2000"    # more room than designed: same text, more room
     assert w.figure.dpi == dpi and w.figure.get_size_inches()[0] > w0
 
