@@ -79,7 +79,8 @@ class PositionFamily(NamedTuple):
     q : ndarray, shape (2, k, 3)
         ``q[b, i]`` is the solution on branch b at ``l2[i]``: branch 0 has α2 ≥ 0
         (the second link turns counter-clockwise, so the elbow sits to the right of the line from
-        the base to t), branch 1 has α2 ≤ 0. NaN where that l2 cannot reach t.
+        the base to t), branch 1 has α2 ≤ 0 (at α2 = 0, the arm stretched, both rows hold the same
+        solution, which ``convergence.branch_of`` counts as branch 0). NaN where that l2 cannot reach t.
     """
 
     l2: np.ndarray

@@ -21,7 +21,8 @@ def central_differences(f, x, h=1e-6):
     Returns
     -------
     D : ndarray, shape (..., m, n) or (..., n)
-        Column i is the derivative along :math:`x_i`. The error is O(h²).
+        Column i is the derivative along :math:`x_i`. The error is O(h²) plus rounding of about
+        ε·|f|/h (ε the float precision): some 1e-9 for this arm at the default h.
 
     Examples
     --------

@@ -83,7 +83,8 @@ def to_quaternion(R):
     r"""The unit quaternion (w, x, y, z) of a rotation matrix, with w ≥ 0.
 
     Uses the largest of w, x, y, z as the pivot, so it also works for half-turns
-    (trace R = −1), where the short formula :math:`w = \sqrt{1 + \operatorname{tr} R}/2` fails.
+    (trace R = −1), where the short formula :math:`w = \sqrt{1 + \operatorname{tr} R}/2` gives
+    w = 0 and x, y, z, found by dividing by w, are lost.
 
     Examples
     --------
