@@ -21,7 +21,8 @@ The wheels, and where they come from:
 The site's ``pyodide-lock.json`` lists exactly the shipped wheels (with the hashes of the
 files shipped) and the course's own packages with their dependencies. The kernel loads a
 lock package when a cell imports it, so the first ``from planar_arm import ...`` brings
-numpy, matplotlib, sympy and the widgets, and no notebook needs an install cell. PyPI
+numpy, matplotlib, sympy and the widgets, and no notebook needs an install cell; matplotlib
+and ipympl it loads at its start, for a notebook whose first cell is ``%matplotlib widget`` alone. PyPI
 fallback is off: nothing is fetched from another host.
 
 settings/overrides.json sets the site's JupyterLab (4.4) settings: the command-mode
@@ -201,7 +202,10 @@ def lite_json() -> dict:
     return {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
         "appName": "planar-arm",
         "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
-            "disablePyPIFallback": True, "pipliteUrls": []}}}}
+            "disablePyPIFallback": True, "pipliteUrls": [],
+            # matplotlib and ipympl at the kernel's start: `%matplotlib widget` alone in a new
+            # notebook's first cell imports nothing itself, so nothing would load them before it
+            "loadPyodideOptions": {"packages": ["matplotlib", "ipympl"]}}}}}
 
 
 def contents(notebooks_dir: Path, dest: Path) -> Path:

@@ -26,7 +26,7 @@ import pytest
 
 from ._harness import (REPO, ConsoleLog, StaticServer, checked_outputs, log_timing, notebooks,
                        outputs_text, play_buttons, press_play)
-from .test_lab import CLOSE_JS, OpenNotebook, open_and_run
+from .test_lab import CELLS_JS, CLOSE_JS, OPEN_JS, RUN_ALL_JS, OpenNotebook, open_and_run, wait_kernel
 # Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
 from .test_lab import (test_cells_run_without_errors, test_keys_on_an_explorers_controls_stay_with_them,  # noqa: F401
                        test_no_console_errors, test_plays_buttons_have_names, test_slider_drag_changes_figure,
@@ -164,3 +164,27 @@ def test_lite_play_advances(nb):
 def test_lite_no_request_left_the_machine(nb, lite_page):
     _, _, elsewhere = lite_page  # since the site was opened
     assert not elsewhere, "requests to other hosts (aborted):\n" + "\n".join(sorted(set(elsewhere)))
+
+
+def test_lite_a_new_notebook_may_start_with_the_magic_alone(lite_page, artifacts):
+    """An instructor's own notebook in the site, `%matplotlib widget` alone in its first cell, runs
+    as in JupyterLab (Pyodide loads a package for a cell that imports it; the magic imports none)."""
+    page, _, _ = lite_page
+    name = "instructor-notebook.ipynb"
+    cells = [{"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [], "source": s}
+             for s in ("%matplotlib widget", "from planar_arm import widgets\nwidgets.fk_explorer()")]
+    content = {"cells": cells, "nbformat": 4, "nbformat_minor": 5, "metadata": {
+        "kernelspec": {"name": "python", "display_name": "Python (Pyodide)", "language": "python"}}}
+    page.evaluate("async ([name, content]) => { await window.jupyterapp.serviceManager.contents.save("
+                  "name, {type: 'notebook', format: 'json', content}); }", [name, content])
+    page.evaluate(OPEN_JS, name)
+    wait_kernel(page, name, 120)
+    page.evaluate(RUN_ALL_JS, RUN_ALL_TIMEOUT_MS)
+    wait_kernel(page, name, 60)
+    errors = [c["errors"] for c in page.evaluate(CELLS_JS) if c["errors"]]
+    figures = page.evaluate("() => window.jupyterapp.shell.currentWidget.node.querySelectorAll("
+                            "'.planar-arm .jupyter-matplotlib-canvas-div canvas').length")
+    page.screenshot(path=str(artifacts / "lite-instructor-notebook.png"))
+    page.evaluate(CLOSE_JS)
+    assert not errors, f"a new notebook with the magic alone in its first cell failed: {errors}"
+    assert figures, "the explorer's ipympl figure is not on the page"
