@@ -116,7 +116,7 @@ def test_every_figure_colours_a_run_by_its_method():
     newton, gradient = ik.newton(ARM, T, Q0, alpha=0.1), ik.gradient_descent(ARM, T, Q0)
     colours = [to_hex(plotting.theme.METHOD_COLOURS[m]) for m in ("newton", "gradient")]
     race = plotting.IKFigure(ARM, ("Newton", "gradient descent")).set_results([newton, gradient])
-    legend = race.axes[-1].get_legend()
+    legend = race.error_curve.legend
     for i, colour in enumerate(colours):
         drawn = [race.iterates[i].path, race.iterates[i].trail, race.error_curve.lines[i],
                  race.error_curve.markers[i], legend.legend_handles[i]]
@@ -278,30 +278,29 @@ def test_export_of_a_live_widget_figure_keeps_its_axes(tmp_path):
 
 
 @pytest.mark.parametrize("projector", [False, True])
-def test_error_curves_keep_out_of_the_legend_of_several_runs(projector):
-    # Gradient descent toward (−10.5, 10) stalls at ‖e‖ ≈ 5.6 for all 500 iterations: without
-    # room above the curves it runs straight through the legend in the top right corner.
+@pytest.mark.parametrize("width", [None, 0.67])
+def test_the_legend_of_several_runs_sits_under_every_panel(projector, width):
+    # Gradient descent toward (−10.5, 10) stalls at ‖e‖ ≈ 5.6 for all 500 iterations: a legend in
+    # the error panel's corner had it run through it, and covered the panel once the figure narrowed.
     t = np.array([-10.5, 10.0])
     runs = [ik.newton(ARM, t, Q0, alpha=0.1), ik.gradient_descent(ARM, t, Q0)]
     assert runs[1].status == "max_iter" and runs[1].errors.min() > 1
     f = plotting.IKFigure(ARM, ("Newton", "gradient descent"), projector=projector).set_results(runs)
+    if width:                                             # the projector race after a far target
+        f.figure.set_size_inches(f.figure.get_size_inches() * width)
     plotting.finish(f.figure)
     f.figure.canvas.draw()
-    ax, renderer = f.axes[-1], f.figure.canvas.get_renderer()
-    box = ax.get_legend().get_window_extent(renderer)
-    assert ax.get_window_extent(renderer).contains(box.x1 - 1, box.y1 - 1)
-    assert f.error_curve.cursor.get_window_extent(renderer).y1 < box.y0   # the k cursor stops under it
-    for line in f.error_curve.lines:
-        xy = ax.transData.transform(line.get_xydata())
-        along = np.linspace(0, 1, 50)[:, None, None]       # points along every segment
-        points = (xy[:-1] + along * (xy[1:] - xy[:-1])).reshape(-1, 2)
-        inside = (points[:, 0] >= box.x0) & (points[:, 0] <= box.x1) & (points[:, 1] >= box.y0)
-        assert not inside.any(), f"{line.get_label()} runs through the legend"
+    renderer = f.figure.canvas.get_renderer()
+    box = f.error_curve.legend.get_window_extent(renderer)
+    assert f.figure.bbox.contains(box.x0, box.y0) and f.figure.bbox.contains(box.x1, box.y1)
+    for ax in f.axes:                                     # below every panel and its tick labels
+        assert box.y1 <= ax.get_tightbbox(renderer).y0 + 1, f"the legend overlaps {ax.get_title()!r}"
+    assert [t.get_text() for t in f.error_curve.legend.get_texts()] == ["Newton", "gradient descent"]
 
 
 def test_one_error_curve_has_no_legend_and_fills_the_height():
     f = plotting.IKFigure(ARM, ("",)).set_results([ik.newton(ARM, T, Q0, alpha=0.1)])
-    assert f.axes[-1].get_legend() is None
+    assert f.error_curve.legend is None and not f.figure.legends
     assert f.axes[-1].get_ylim() == (1e-8, 100.0)   # the decade below tol/20; the decade above 2‖e0‖ = 19
     assert 1e-6 in f.axes[-1].get_yticks()                  # tol's decade is labelled
 

@@ -307,8 +307,8 @@ class ErrorCurve:
     r"""The error :math:`\lVert t - K(q_k) \rVert` against k on a log axis, for one or more runs.
 
     A dot and a vertical cursor mark the current iteration; a dotted line the tolerance.
-    With several runs a legend names them in the top right corner, and the y axis reaches
-    high enough that no curve runs through it.
+    With several runs a legend under the figure names them (inside the axes, wherever it sat,
+    some run's curve would pass under it).
 
     Parameters
     ----------
@@ -323,6 +323,8 @@ class ErrorCurve:
     cursor, tol_line : Line2D
     tol_label : Text
         "tol" above the tolerance's line.
+    legend : Legend or None
+        With several runs.
     """
 
     def __init__(self, ax, labels=(None,), colors=CURVES, projector=None):
@@ -331,19 +333,16 @@ class ErrorCurve:
         ax.set_yscale("log")
         ax.set(xlim=(0, 1), ylim=(1e-7, 1e2), xlabel="iteration k", title="error ‖t − K(q$_k$)‖")
         ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
-        #: The share of the height (in decades) the curves may fill: with several runs the legend
-        #: takes the top quarter.
-        self.room = 1.0 if len(labels) == 1 else 0.75
         self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
         self.tol_label = ax.text(0.045, 1e-6, "tol", transform=ax.get_yaxis_transform(), ha="left",
                                  va="bottom", fontsize=0.85 * s.font, color="#666666")   # right of k = 0
-        self.cursor = ax.axvline(0, ymax=self.room, color="#888888", lw=0.3 * s.line)   # under the legend
+        self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
         self.lines, self.markers = [], []
         for label, color in zip(labels, colors):
             self.lines.append(ax.plot([], [], color=color, lw=0.6 * s.line, label=label)[0])
             self.markers.append(ax.plot([], [], "o", color=color, ms=0.9 * s.marker)[0])
-        if len(self.lines) > 1:
-            ax.legend(loc="upper right", fontsize=0.85 * s.font, frameon=False)
+        self.legend = (legend(ax.figure, self.lines, "lower center", projector, ncols=len(self.lines))
+                       if len(self.lines) > 1 else None)
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
@@ -352,8 +351,8 @@ class ErrorCurve:
         """Draw curve `i` (its line, its dot and its legend entry) in `color`."""
         self.lines[i].set_color(color)
         self.markers[i].set_color(color)
-        if self.ax.get_legend():
-            self.ax.get_legend().legend_handles[i].set_color(color)
+        if self.legend:
+            self.legend.legend_handles[i].set_color(color)
 
     def set_result(self, result, i=0):
         """Plot the errors of `result` as curve `i` and rescale; returns self."""
@@ -383,16 +382,13 @@ class ErrorCurve:
 
         The bottom is the decade below tol/20, or the round-off floor 1e-16 where an error lies
         lower (a quadratic tail drops fast): two levels, not one per run. The top stays while
-        the errors fit under it and reach within two decades of it; only the lower `room` of
-        the decades counts, the rest is the legend's.
+        the errors fit under it and reach within two decades of it.
         """
         low = np.floor(np.log10(tol / 20))
         if errors[errors > 0].min() < 2 * 10.0 ** low:
             low = -16.0
-        ceiling = 10.0 ** (low + self.room * (np.log10(top) - low)) if top else 0.0
-        if not ceiling / 100 <= errors.max() <= ceiling:
-            high = np.log10(errors.max() * 2)
-            top = 10.0 ** np.ceil(high + (1 / self.room - 1) * (high - low))
+        if not top / 100 <= errors.max() <= top:
+            top = 10.0 ** np.ceil(np.log10(errors.max() * 2))
         stride, tol_decade = np.ceil((np.log10(top) - low) / 6), np.floor(np.log10(tol))
         first = tol_decade - stride * np.floor((tol_decade - low) / stride)
         ticks = 10.0 ** np.arange(first, np.log10(top) + 0.5, stride)
@@ -536,8 +532,8 @@ class IKFigure:
             self.arm_artists.append(ArmArtist(ax, arm, projector=projector))
         self.error_curve = ErrorCurve(self.axes[-1], titles if n > 1 else (None,), projector=projector)
         self.static.append(self.error_curve.tol_label)
-        if self.axes[-1].get_legend():
-            self.static.append(self.axes[-1].get_legend())
+        if self.error_curve.legend:
+            self.static.append(self.error_curve.legend)
         self.results = [None] * n
         self.k = 0
 
