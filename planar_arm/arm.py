@@ -20,7 +20,8 @@ import numpy as np
 from . import transforms
 from ._validate import as_float, as_vectors, non_negative, scalar
 
-__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "L1", "L2_LIMITS", "PS05_ARM"]
+__all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "L1", "L2_LIMITS", "L2_LIMITS_TEXT",
+           "PS05_ARM"]
 
 
 @dataclass(frozen=True)
@@ -449,6 +450,8 @@ def as_arm(arm, name="arm"):
 #: and the convergence lab read them too.
 L1 = 10.0
 L2_LIMITS = (5.0, 10.0)
+#: l2's limits as messages and hints write them, "[5, 10]".
+L2_LIMITS_TEXT = f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]"
 
 #: The sheet's arm: R(α1) T(l1) R(α2) T(l2), l1 = 10, l2 ∈ [5, 10].
 PS05_ARM = Arm(revolute("a1", label="α1"), link(L1), revolute("a2", label="α2"),

@@ -27,7 +27,7 @@ import numpy as np
 
 from . import closed_form, ik, pinv
 from ._validate import as_finite, as_vector, as_vectors, choice, count, positive, scalar
-from .arm import L1, L2_LIMITS, PS05_ARM, as_arm
+from .arm import L1, L2_LIMITS_TEXT, PS05_ARM, as_arm
 from .ik import IKResult
 from .transforms import wrap_angle
 
@@ -66,10 +66,9 @@ def lab_arm(arm):
     def chain(a):           # each factor's kind and length, and l2's limits (α's may have any)
         return [(e.kind, e.length, e.limits if e.kind == "prismatic" else None) for e in a.elements]
     if chain(as_arm(arm)) != chain(PS05_ARM):
-        raise ValueError(f"arm must be the sheet's, R(α1) T({L1:g}) R(α2) T(l2) with l2 in "
-                         f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]: the solution family is its closed form "
-                         "(to teach another such arm, change L1 and L2_LIMITS in planar_arm/arm.py), "
-                         f"got {arm!r}")
+        raise ValueError(f"arm must be the sheet's, R(α1) T({L1:g}) R(α2) T(l2) with l2 in {L2_LIMITS_TEXT}: "
+                         "the solution family is its closed form (to teach another such arm, change L1 "
+                         f"and L2_LIMITS in planar_arm/arm.py), got {arm!r}")
     return arm
 
 

@@ -38,7 +38,7 @@ import numpy as np
 
 from . import ik, pinv, sheet
 from ._validate import as_finite, positive
-from .arm import L1, L2_LIMITS
+from .arm import L1, L2_LIMITS_TEXT
 from .convergence import as_position
 
 __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "check_newton_step",
@@ -47,7 +47,6 @@ __all__ = ["CheckResult", "check_position", "check_jacobian", "check_pinv", "che
 ARM = sheet.ARM
 _JOINTS = ("α1", "α2", "l2")
 _L1 = f"{L1:g}"                 # l1 as the formulas write it
-_LIMITS = f"[{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]"
 _DEG = 180.0 / np.pi
 
 
@@ -737,10 +736,10 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     accepted, note = [], "angles are compared modulo 360°"
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
-        accepted.append((ARM.to_degrees(clipped), f"clipped into the limits l2 ∈ {_LIMITS}, as the package's "
-                         f"solver does (unclipped: {_fmt_array(exp, _exact(decimals + 3))})"))
-        note = (f"unclipped, l2 = {_fmt(exp[2])} leaves {_LIMITS}, and the package's solver clips it to the "
-                "limit")
+        accepted.append((ARM.to_degrees(clipped), f"clipped into the limits l2 ∈ {L2_LIMITS_TEXT}, as the "
+                         f"package's solver does (unclipped: {_fmt_array(exp, _exact(decimals + 3))})"))
+        note = (f"unclipped, l2 = {_fmt(exp[2])} leaves {L2_LIMITS_TEXT}, and the package's solver clips it "
+                "to the limit")
     return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
                    "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers", mistakes,
                    min_decimals=decimals, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)

@@ -69,7 +69,7 @@ import numpy as np
 
 from . import convergence, ik, pinv, plotting, screen, sheet
 from ._validate import as_finite, as_vector, choice, count, positive, scalar
-from .arm import L2_LIMITS, as_arm
+from .arm import L2_LIMITS_TEXT, as_arm
 from .transforms import wrap_angle
 
 __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
@@ -1068,7 +1068,7 @@ def family_report(w, results):
     t = results[0].target
     if np.all(np.isnan(convergence.family_degrees(t).a2)):
         lines.append((f"no solution to draw: t = ({number(t[0])}, {number(t[1])}) is out of reach "
-                      f"for every l2 in [{L2_LIMITS[0]:g}, {L2_LIMITS[1]:g}]", "warn"))
+                      f"for every l2 in {L2_LIMITS_TEXT}", "warn"))
     return lines
 
 
