@@ -144,6 +144,28 @@ def test_export_writes_a_projector_sized_png_and_leaves_the_figure_alone(tmp_pat
         assert im.size == (1280, 720)
 
 
+def test_an_exported_slide_of_square_panels_keeps_its_texts_apart(tmp_path):
+    # Boxes of every text as drawn into the file: the suptitle, the panels' titles and
+    # x labels, the legend. A box aspect needs two layout passes, and one left them on
+    # top of each other (the suptitle over the panel titles, the x labels over the legend).
+    plot = plotting.plot_basins([convergence.basin_map(ARM, T, n=12),
+                                 convergence.basin_map(ARM, T, n=12, method="gradient")])
+    boxes = []
+
+    def record(event):
+        r = event.renderer
+        texts = plot.fig.texts + [t for ax in plot.fig.axes for t in (ax.title, ax.xaxis.label)]
+        boxes[:] = [(t.get_text(), t.get_window_extent(r)) for t in texts if t.get_text()]
+        boxes.append(("legend", plot.legend.get_window_extent(r)))
+
+    plot.fig.canvas.mpl_connect("draw_event", record)
+    plotting.export(plot.fig, tmp_path / "basins.png")
+    assert len(boxes) == 6
+    for i, (a, box) in enumerate(boxes):
+        for b, other in boxes[i + 1:]:
+            assert not box.overlaps(other), f"{a!r} overlaps {b!r} on the slide"
+
+
 def test_export_enlarges_small_fonts(tmp_path):
     from matplotlib.figure import Figure
     fig = Figure(figsize=(4, 3))

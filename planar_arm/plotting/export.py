@@ -86,6 +86,7 @@ def export(fig, path, projector=True, size=PROJECTOR_SIZE, min_font=14.0):
         fig.set_size_inches((w + 1e-3) / dpi, (h + 1e-3) / dpi, forward=False)
         fig.set_layout_engine("constrained")
         with StaticBackground.paused_in(fig):     # laid out and drawn with every part
+            fig.draw_without_rendering()          # a fixed box aspect fits on the second pass
             fig.savefig(path, dpi=dpi)
     finally:
         fig.set_size_inches(kept[0], forward=False)
@@ -188,7 +189,7 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     max_frames : int, default 40
     fps : float, default 4
     dpi : float, default 100
-        Pixels per inch of the figure (in projector mode about 1100 × 540 px for one run
+        Pixels per inch of the figure (in projector mode about 1000 × 490 px for one run
         at 100, wider for more, with 17 pt text).
     hold : int, default 4
     projector : bool, optional
