@@ -123,6 +123,9 @@ def test_every_figure_colours_a_run_by_its_method():
         assert [to_hex(a.get_color()) for a in drawn] == [colour] * 5
     single = plotting.IKFigure(ARM, ("",)).set_results([gradient])
     assert to_hex(single.error_curve.lines[0].get_color()) == colours[1]
+    # The target takes a colour no run has (green, gradient descent's, hid it on its path).
+    runs = {to_hex(c) for c in [*plotting.theme.METHOD_COLOURS.values(), *plotting.theme.OTHER_RUNS]}
+    assert {to_hex(t.marker.get_color()) for t in race.targets}.isdisjoint(runs)
     family = plotting.plot_family(T, [newton, gradient])
     assert [to_hex(pair[0].get_color()) for pair in family.paths] == colours
     fig, ax, lines = plotting.plot_order([newton, ik.newton(ARM, T, Q0, alpha=0.5), gradient])
@@ -222,7 +225,7 @@ def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():
         assert_allclose(m1.get_xydata()[0], [r.qs[j, 2], np.degrees(ik.wrap_angle(r.qs[j, 0]))])
     assert plot.label.get_text() == "k = 30"
     plot.show(100)
-    assert plot.label.get_text() == "k = 100 (gradient descent done at 42)"
+    assert plot.label.get_text() == "k = 100 (gradient descent ended at 42)"
     t = [-6.0, 9.0]
     rn1, rg1 = ik.newton(ARM, t, Q0, alpha=1.0), ik.gradient_descent(ARM, t, Q0)
     plot.update([rn1, rg1], target=t)

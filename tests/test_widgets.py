@@ -351,7 +351,7 @@ def test_race_steps_both_runs_with_one_play():
     assert_allclose(w.arm_artists[1].end_point, ARM.position(gradient.qs[30]), atol=1e-9)
     w.sliders["k"].value = 100
     assert_allclose(w.arm_artists[1].end_point, ARM.position(gradient.qs[42]), atol=1e-9)
-    assert w.ik_figure.labels[1].get_text() == "k = 42 (done)"
+    assert w.ik_figure.labels[1].get_text() == "k = 42 (its end)"
     w.sliders["alpha_newton"].value = 1.0
     assert w.results[0].nit <= 12 and w.play.max == 42
 
@@ -552,7 +552,7 @@ def test_family_explorer_iteration_slider_moves_a_marker_along_both_paths(family
             assert_allclose(marker.get_xydata()[0], path[j])
     label = w.family_plot.label.get_text()
     assert label.startswith(f"k = {k}")
-    assert ("gradient descent done at 42" in label) == (k > 42)
+    assert ("gradient descent ended at 42" in label) == (k > 42)
     assert f"q<sub>{min(k, 42)}</sub>" in w.table.value
 
 

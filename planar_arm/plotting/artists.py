@@ -23,8 +23,8 @@ from matplotlib.patches import Circle
 from .. import ik, pinv
 from .._validate import as_finite, count, positive, texts
 from ..arm import as_arm
-from .theme import (ARROWS, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE, LINK,
-                    PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, run_colours, style, style_axes)
+from .theme import (ARROWS, BLACK, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE,
+                    LINK, PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, run_colours, style, style_axes)
 
 __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
            "ErrorCurve", "VelocityArtist", "IKFigure", "run_title"]
@@ -227,9 +227,9 @@ class TargetArtist:
     def __init__(self, ax, target=None, reach=20.0, projector=None):
         s = style(projector)
         self._size = 0.09 * positive(reach, "reach")
-        self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec="white",
-                              mew=0.5, zorder=8)[0]
-        self.heading = ax.plot([], [], "--", color=TARGET, lw=0.5 * s.line, zorder=8)[0]
+        self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec=BLACK,
+                              mew=0.25 * s.line, zorder=8)[0]
+        self.heading = ax.plot([], [], "--", color=BLACK, lw=0.4 * s.line, zorder=7.9)[0]
         if target is not None:
             self.update(target)
 
@@ -525,7 +525,9 @@ class IKFigure:
         for ax, title in zip(self.axes, titles):             # runs are coloured by set_results
             arm_axes(ax, arm, title, projector)
             self.static.append(WorkspaceArtist(ax, arm, projector).disc)
-            self.labels.append(ax.text(0.03, 0.97, "", transform=ax.transAxes, ha="left", va="top",
+            # k in the lower left corner, outside the reach disc: runs from the sheet's start
+            # begin at its top, K(q0) = (0, 18)
+            self.labels.append(ax.text(0.03, 0.03, "", transform=ax.transAxes, ha="left", va="bottom",
                                        fontsize=s.font, zorder=10))
             self.targets.append(TargetArtist(ax, None, arm.reach, projector))
             self.iterates.append(IterateArtist(ax, arm, projector=projector))
@@ -559,7 +561,7 @@ class IKFigure:
                 j = int(np.clip(k, 0, r.nit))
                 it.update(j)
                 artist.update(r.qs[j])
-                label.set_text(f"k = {j}" + (" (done)" if j < k else ""))
+                label.set_text(f"k = {j}" + (" (its end)" if j < k else ""))
         self.error_curve.update(k)
         return self
 

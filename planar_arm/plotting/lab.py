@@ -233,9 +233,9 @@ class FamilyPlot:
             qd = np.degrees(wrap_angle(r.qs[j, :2]))
             for marker, col in zip(markers, (1, 0)):
                 marker.set_data([r.qs[j, 2]], [qd[col]])
-        done = [f"{ik.METHOD_NAMES.get(r.method, r.method)} done at {r.nit}"
-                for r in self.results if r.nit < self.k]
-        self.label.set_text(f"k = {self.k}" + (f" ({', '.join(done)})" if done else ""))
+        ended = [f"{ik.METHOD_NAMES.get(r.method, r.method)} ended at {r.nit}"
+                 for r in self.results if r.nit < self.k]
+        self.label.set_text(f"k = {self.k}" + (f" ({', '.join(ended)})" if ended else ""))
         return self
 
 

@@ -97,7 +97,7 @@ BLUE, ORANGE, GREEN, VERMILLION = "#0072B2", "#E69F00", "#009E73", "#D55E00"
 PURPLE, SKY, YELLOW, BLACK, GREY = "#CC79A7", "#56B4E9", "#F0E442", "#000000", "#8C8C8C"
 # What they draw.
 LINK, CYLINDER, ROD, TRAVEL = "#2b3a55", "#6b7f9e", ORANGE, "#f5d9a0"
-JOINT_FACE, GRIPPER, TARGET, GHOST = "white", VERMILLION, GREEN, "#7f8c8d"
+JOINT_FACE, GRIPPER, TARGET, GHOST = "white", VERMILLION, YELLOW, "#7f8c8d"   # the target: no run's colour
 FRAME_X, FRAME_Y = VERMILLION, GREEN
 GRID, LIGHT = "#dddddd", "#E6E6E6"
 #: Curves told apart by a parameter (step sizes, dampings), and the Jacobian's arrows (joints).
