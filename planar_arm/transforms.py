@@ -95,7 +95,7 @@ def deg(*angles_and_lengths):
     >>> deg(90, 0, 8).round(6)
     array([1.570796, 0.      , 8.      ])
     """
-    q = as_finite(np.array(angles_and_lengths, dtype=float), "q")
+    q = as_finite(angles_and_lengths, "angles_and_lengths")
     q[:-1] = np.radians(q[:-1])
     return q
 

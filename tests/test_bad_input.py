@@ -114,6 +114,7 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: PS05_ARM.check([0.0, 0.0, 10.0000001]), r"l2 = 10\.0000001 is outside its limits"),
     (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
     (lambda: arm.revolute(["a"]), r"name must be a non-empty str, got \['a'\]"),
+    (lambda: transforms.deg("a", 0, 8), "angles_and_lengths must be a number"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):

@@ -1,6 +1,7 @@
 """The stored notebooks are documents: stripped except the checked cells' text, in sheet order."""
 
 import re
+import sys
 from pathlib import Path
 
 import nbformat
@@ -42,6 +43,13 @@ def test_stored_without_stray_outputs(nb):
                 assert set(out.data) == {"text/plain"}, (cell.source[:80], set(out.data))
 
 
+def test_stored_printing_is_in_one_piece(nb):
+    """The kernel splits a cell's printing by timing; stored split, a refresh would show a diff."""
+    for cell in nb.cells:
+        kinds = [o.output_type for o in cell.get("outputs", [])]
+        assert ["stream", "stream"] not in [kinds[i:i + 2] for i in range(len(kinds) - 1)], cell.source[:80]
+
+
 def test_checked_cells_have_stored_text(nb):
     """A checked cell with no count or no output would compare nothing."""
     cells = [c for c in nb.cells if c.cell_type == "code" and checked(c)]
@@ -63,3 +71,16 @@ def test_opens_with_the_question_and_checks_itself(nb):
     code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
     assert "assert" in code
     assert "sys.path" not in code, "notebooks import the installed package"
+
+
+def test_the_site_index_summarises_each_notebook_in_whole_sentences(nb):
+    """The static site's index shows each notebook's first paragraph, which in 01, 05 and 07
+    leads into a list or a formula: cut there, it stopped in mid-sentence ("… it has")."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        from build_site import title_and_summary, whole_sentences
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    title, summary = title_and_summary(nb)
+    assert title and summary and summary[-1] in ".?!", (title, summary[-60:])
+    assert whole_sentences("One. Two, with a list:") == "One."

@@ -150,8 +150,15 @@ def note_html(cell_index: int, name: str, lite_url: str) -> str:
             f'<a href="ipynb/{html.escape(name)}.ipynb">download</a>)</div>')
 
 
+def whole_sentences(block: str) -> str:
+    """`block` up to its last full stop (or ? or !): a paragraph that leads into a list or a
+    formula would otherwise end the summary in mid-sentence."""
+    return block if re.search(r"[.?!]\W*$", block) else (re.findall(r"(?s).*[.?!](?=\s)", block) or [""])[0]
+
+
 def title_and_summary(nb) -> tuple[str | None, str | None]:
-    """First markdown heading, and first markdown paragraph that is not a heading."""
+    """First markdown heading, and the whole sentences of the first markdown paragraph that
+    is not a heading."""
     title = summary = None
     for cell in nb.cells:
         if cell.cell_type != "markdown":
@@ -168,7 +175,7 @@ def title_and_summary(nb) -> tuple[str | None, str | None]:
                 if not block:
                     continue
             if summary is None and not block.startswith(("<", "!", "|", "```", "$$")):
-                summary = block
+                summary = whole_sentences(block) or None
             if title is not None and summary is not None:
                 return title, summary
     return title, summary
@@ -309,7 +316,8 @@ def write_index(out: Path, entries: list[dict], title: str, mathjax_url: str,
             n = e["animations"]
             extra = f" &middot; {n} animation{'s' if n > 1 else ''}"
         items.append(INDEX_ITEM.format(
-            page=html.escape(e["page"]), title=html.escape(e["title"]),
+            page=html.escape(e["page"]),
+            title=re.sub(r"^<p>|</p>\s*$", "", markdown2html_mistune(e["title"])),  # *and*: emphasis
             summary=markdown2html_mistune(e["summary"]) if e["summary"] else "",
             name=html.escape(e["name"]), extra=extra,
             live=html.escape(live_url(lite_url, e["name"]))))

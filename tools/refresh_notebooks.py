@@ -37,15 +37,27 @@ def text_only(output):
     return None
 
 
+def joined(outputs):
+    """`outputs` with each run of printed text in one piece: the kernel sends a cell's
+    printing in as many pieces as timing makes, and the stored notebook must not depend on it."""
+    kept = []
+    for output in outputs:
+        if kept and output.output_type == "stream" == kept[-1].output_type and output.name == kept[-1].name:
+            kept[-1].text += output.text
+        else:
+            kept.append(output)
+    return kept
+
+
 def strip(nb):
-    """Keep the checked cells' text outputs and counts; empty everything else."""
+    """Keep the checked cells' text outputs, in one piece, and counts; empty everything else."""
     nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
         if cell.cell_type != "code":
             continue
         if is_checked(cell):
-            cell.outputs = [o for o in map(text_only, cell.outputs) if o is not None]
+            cell.outputs = joined([o for o in map(text_only, cell.outputs) if o is not None])
         else:
             cell.outputs, cell.execution_count = [], None
     return nb
