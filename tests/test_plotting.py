@@ -350,3 +350,38 @@ def test_the_tolerance_line_is_labelled_and_follows_tol():
     assert label.get_text() == "tol"
     assert label.get_position()[1] == 1e-4 == f.error_curve.tol_line.get_ydata()[0]
     assert label in f.static                                   # drawn once, with the cached axes
+
+
+# Machado, Oliveira and Fernandes (2009), severity 1, on linear RGB.
+DICHROMACY = {"deuteranopia": [[0.367322, 0.860646, -0.227968], [0.280085, 0.672501, 0.047413],
+                               [-0.011820, 0.042940, 0.968881]],
+              "protanopia": [[0.152286, 1.052583, -0.204868], [0.114503, 0.786281, 0.099216],
+                             [-0.003882, -0.048116, 1.051998]]}
+
+
+def linear(rgb):
+    """sRGB in [0, 1] to linear light."""
+    return np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+
+
+def cielab(rgb):
+    """CIE L*a*b* (D65) of sRGB colours in [0, 1], shape (n, 3)."""
+    xyz = linear(rgb) @ np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722],
+                             [0.0193, 0.1192, 0.9505]]).T / [0.95047, 1.0, 1.08883]
+    f = np.where(xyz > 0.008856, np.cbrt(xyz), 7.787 * xyz + 16 / 116)
+    return np.stack([116 * f[:, 1] - 16, 500 * (f[:, 0] - f[:, 1]), 200 * (f[:, 1] - f[:, 2])], axis=1)
+
+
+@pytest.mark.parametrize("vision", DICHROMACY)
+def test_a_basin_map_tells_its_labels_apart_without_red_green(vision):
+    """Every two labels (and the failure view's converged grey) at least 15 ΔE apart as a
+    dichromat sees them; grey "stuck at a limit" and purple "stalled" were 8 apart."""
+    from matplotlib.colors import to_rgb
+    from planar_arm.plotting.lab import LABEL_COLOURS
+    from planar_arm.plotting.theme import LIGHT
+    rgb = np.array([to_rgb(c) for c in (*LABEL_COLOURS, LIGHT)])
+    seen = np.clip(linear(rgb) @ np.array(DICHROMACY[vision]).T, 0, 1)       # linear light
+    seen = np.where(seen <= 0.0031308, 12.92 * seen, 1.055 * seen ** (1 / 2.4) - 0.055)   # to sRGB
+    lab = cielab(seen)
+    gaps = np.linalg.norm(lab[:, None] - lab[None], axis=-1)[np.triu_indices(len(lab), 1)]
+    assert gaps.min() >= 15, gaps.min()

@@ -19,16 +19,17 @@ from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, a
                            convergence_order, family_degrees, runs_with_history)
 from ..transforms import wrap_angle
 from .artists import run_title
-from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION, YELLOW,
-                    legend, new_figure, run_colours, style, style_axes, style_colorbar)
+from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREEN, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION,
+                    YELLOW, legend, new_figure, run_colours, style, style_axes, style_colorbar)
 
 __all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
            "plot_order"]
 
 #: Width and height in inches of a lab figure (before projector mode's scale).
 LAB_SIZE = (9.0, 5.2)
-#: A basin map's colour per label (:data:`planar_arm.convergence.LABELS`).
-LABEL_COLOURS = (BLUE, ORANGE, VERMILLION, BLACK, GREY, YELLOW, PURPLE)
+#: A basin map's colour per label (:data:`planar_arm.convergence.LABELS`): all Okabe–Ito, no two
+#: alike under deuteranopia or protanopia (grey and purple were; grey also looked like converged).
+LABEL_COLOURS = (BLUE, ORANGE, VERMILLION, BLACK, SKY, YELLOW, GREEN)
 #: How a step-size sweep shades each kind of failure, and its legend entry.
 KIND_SHADES = {"slow": ("#BDBDBD", "too slow for the cap"), "unstable": (VERMILLION, "wanders or diverges"),
                "stuck": (PURPLE, "stuck (limit, stall)")}
