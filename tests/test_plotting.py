@@ -385,3 +385,28 @@ def test_a_basin_map_tells_its_labels_apart_without_red_green(vision):
     lab = cielab(seen)
     gaps = np.linalg.norm(lab[:, None] - lab[None], axis=-1)[np.triu_indices(len(lab), 1)]
     assert gaps.min() >= 15, gaps.min()
+
+
+@pytest.mark.filterwarnings("ignore:Passing unrecognized arguments to super\\(Toolbar\\)")   # ipympl's pyplot
+@pytest.mark.parametrize("projector", [False, True])
+def test_a_notebooks_own_plot_grows_with_projector_mode_and_styles_its_legend(projector):
+    """Projector mode's fonts in a plot of the plain size ran the 05 and 02 titles into each
+    other and off the edge, under legends fixed at 8 pt."""
+    import matplotlib.pyplot as plt
+    plotting.set_projector(projector)
+    try:
+        fig, (left, right) = plotting.subplots(1, 2, figsize=(9, 3.8))
+        right.plot([0, 1], label="a curve")
+        right.legend()
+        plotting.theme.style_axes(right)
+        s = plotting.style()
+        assert_allclose(fig.get_size_inches(), (11.5, 3.8 * 11.5 / 9) if projector else (9, 3.8))
+        assert right.get_legend().get_texts()[0].get_fontsize() == 0.85 * s.font
+        assert fig.get_layout_engine() is not None
+        narrow, _ = plotting.subplots(figsize=(6, 3.5))         # room to grow by the whole scale
+        assert_allclose(narrow.get_size_inches(), np.multiply((6, 3.5), s.scale))
+        with pytest.raises(ValueError, match="figsize must be"):
+            plotting.subplots(figsize=(9, -1))
+    finally:
+        plotting.set_projector(False)
+        plt.close("all")

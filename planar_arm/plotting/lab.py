@@ -471,7 +471,8 @@ def sweep_handles(sweeps, shaded, s):
     handles += [Patch(color=KIND_SHADES[k][0], alpha=0.35, label=KIND_SHADES[k][1])
                 for k in KIND_SHADES if k in shaded]
     if any(sw.method == "gradient" for sw in sweeps):
-        handles += [Line2D([], [], color="black", ls=ls, lw=0.4 * s.line, label=f"bound 2/σ_max², {where}")
+        handles += [Line2D([], [], color="black", ls=ls, lw=0.4 * s.line,
+                           label=f"bound 2/σ$_\\max^2$, {where}")
                     for ls, where in (("--", "start"), ("-.", "solution"))]
     if any(sw.method == "newton" for sw in sweeps):
         handles.append(Line2D([], [], color="black", ls=(0, (1, 1)), lw=0.5 * s.line,

@@ -25,9 +25,9 @@ from matplotlib.figure import Figure
 
 from .._validate import as_finite, positive
 
-__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock",
-           "new_figure", "freeze_layout", "StaticBackground", "relayout", "finish", "legend", "style_axes",
-           "tick_look", "style_colorbar", "run_colours"]
+__all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock", "inches",
+           "new_figure", "WIDEST", "subplots", "freeze_layout", "StaticBackground", "relayout", "finish",
+           "legend", "style_axes", "tick_look", "style_colorbar", "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -102,6 +102,8 @@ FRAME_X, FRAME_Y = VERMILLION, GREEN
 GRID, LIGHT = "#dddddd", "#E6E6E6"
 #: Curves told apart by a parameter (step sizes, dampings), and the Jacobian's arrows (joints).
 CURVES = (BLUE, VERMILLION, PURPLE, GREEN)
+#: ... and their markers, which tell them apart where colours do not (purple and green, to deuteranopia).
+MARKERS = ("o", "s", "^", "D")
 ARROWS = (BLUE, SKY, GREEN, GREY)      # the two turning joints in blues; not the rod's orange
 #: The two branches of the solution family.
 BRANCH_COLOURS = (BLUE, ORANGE)
@@ -150,6 +152,14 @@ def drawing_lock(fig):
     return getattr(fig, "lock", contextlib.nullcontext())
 
 
+def inches(figsize):
+    """`figsize` checked: (width, height) in inches, both > 0, as an array."""
+    size = as_finite(figsize, "figsize")
+    if size.shape != (2,) or not (size > 0).all():
+        raise ValueError(f"figsize must be (width, height) in inches, both > 0, got {figsize!r}")
+    return size
+
+
 def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     """A figure that is not managed by pyplot (so a notebook never shows it twice).
 
@@ -170,11 +180,7 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     -------
     LockedFigure
     """
-    s = style(projector)
-    size = as_finite(figsize, "figsize")
-    if size.shape != (2,) or not (size > 0).all():
-        raise ValueError(f"figsize must be (width, height) in inches, both > 0, got {figsize!r}")
-    fig = LockedFigure(figsize=tuple(size * s.scale), dpi=100)
+    fig = LockedFigure(figsize=tuple(inches(figsize) * style(projector).scale), dpi=100)
     if is_ipympl() and not offscreen:
         try:
             from ipympl.backend_nbagg import Canvas, FigureManager
@@ -184,6 +190,27 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
             pass
     FigureCanvasAgg(fig)
     return fig
+
+
+#: The widest a notebook's own plot grows in projector mode, in inches at 100 dpi: JupyterLab's
+#: notebook at 1280 × 720 with its side bar collapsed.
+WIDEST = 11.5
+
+
+def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):
+    """pyplot's ``subplots`` for a notebook's own plot: constrained layout, and in projector
+    mode larger by the style's scale (but at most :data:`WIDEST` inches wide), so that its
+    text has room. Style each axes with :func:`style_axes` once it has its titles and legend.
+
+    Returns
+    -------
+    fig : Figure
+    axes : Axes or array of Axes
+    """
+    import matplotlib.pyplot as plt
+    w, h = inches(figsize)
+    grow = min(style().scale, max(1.0, WIDEST / w))
+    return plt.subplots(nrows, ncols, figsize=(w * grow, h * grow), layout="constrained", **kwargs)
 
 
 def freeze_layout(fig):
@@ -329,7 +356,7 @@ def legend(fig, handles, loc, projector=None, **kwargs):
 
 
 def style_axes(ax, projector=None):
-    """Ticks, spines, labels and title of `ax` in the style's sizes; returns ax.
+    """Ticks, spines, labels, title and legend of `ax` in the style's sizes; returns ax.
 
     A few fixed-count ticks and a title at a fixed height: most of a redraw's cost is tick
     labels and the title's overlap search, so both are kept small.
@@ -349,6 +376,9 @@ def style_axes(ax, projector=None):
         spine.set_linewidth(0.25 * s.line)
     ax.xaxis.label.set_fontsize(s.font)
     ax.yaxis.label.set_fontsize(s.font)
+    if ax.get_legend() is not None:
+        for text in ax.get_legend().get_texts():
+            text.set_fontsize(0.85 * s.font)
     return ax
 
 
