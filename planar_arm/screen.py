@@ -36,7 +36,7 @@ ROOM_JS = """
     const box = column.getBoundingClientRect(), top = root.getBoundingClientRect().top;
     const screen = panel ? panel.clientHeight : window.innerHeight;
     const above = (box.top - top) + (panel ? 0 : Math.min(48, top + window.scrollY));
-    const w = Math.floor(column.clientWidth - 4);
+    const w = Math.floor(column.clientWidth - 8);    // ipympl's canvas and its box: 2 px margins each side
     const h = Math.floor(screen - above - 16 - (box.height - figure.height));
     if (w > 0 && h > 0 && `${w} ${h}` !== sent) {
       sent = room.value = `${w} ${h}`;

@@ -94,12 +94,20 @@ MAX_CAP = 5000
 #: with: End on "iteration k" stopped at the first run's length): through the readout, which clamps.
 #: Play's icon buttons are named as they take the focus or the pointer.
 KEYS_JS = """
-  root.addEventListener('focusin', (e) => e.target.setAttribute('data-lm-suppress-shortcuts', 'true'));
-  const named = (e) => {                          // Play's three icon buttons get a name (and a tooltip)
-    const b = e.target.closest?.('.widget-play button');
-    if (b && !b.title) b.title = ['play / pause', 'stop', 'repeat'][[...b.parentElement.children].indexOf(b)];
+  // A key on a control stays with it: JupyterLab (listening on the document) would take a, b, m,
+  // d d or an arrow as a command on the notebook's cells. With Ctrl, Alt or ⌘ (Ctrl+B, Ctrl+S)
+  // a key is for Lab, and Escape gives the notebook the focus back.
+  root.addEventListener('keydown', (e) => {
+    if (!(e.ctrlKey || e.altKey || e.metaKey || e.key === 'Escape')) e.stopPropagation();
+  });
+  const mark = () => {   // for screen readers: Play's icon buttons named, status lines read out
+    root.querySelectorAll('.widget-play button').forEach((b, i) => {
+      b.title = b.ariaLabel = ['play / pause', 'stop', 'repeat'][i % 3];
+    });
+    root.querySelectorAll('.planar-arm-status').forEach((s) => s.setAttribute('role', 'status'));
   };
-  ['focusin', 'pointerover'].forEach((kind) => root.addEventListener(kind, named));
+  mark();
+  new MutationObserver(mark).observe(root, {childList: true, subtree: true});   // parts rendered later
   if (window.planarArmKeys) return;
   window.planarArmKeys = true;
   document.addEventListener('keydown', (e) => {
@@ -128,6 +136,7 @@ PROJECTOR_CSS = """<style>
 .planar-arm-projector .widget-checkbox, .planar-arm-projector .widget-checkbox label {
   height: auto !important; white-space: normal !important; }
 .planar-arm-projector .widget-play ~ .widget-slider { width: auto !important; flex: 1 1 0; min-width: 0; }
+.planar-arm-projector :focus-visible { outline: 3px solid #0072B2 !important; outline-offset: 1px; }
 </style>"""
 
 
@@ -292,6 +301,7 @@ class StatusLine(widgets.HTML):
     def __init__(self, style):
         super().__init__()
         self.font = style.widget_font         # (an HTML widget's own `style` is its CSS)
+        self.add_class("planar-arm-status")   # a screen reader reads it out (KEYS_JS)
 
     #: Each kind's colour and icon.
     KINDS = {"ok": ("#1e8449", "✓"), "warn": ("#b9770e", "⚠"), "error": ("#c0392b", "✗"),

@@ -800,8 +800,8 @@ def test_every_explorer_keeps_jupyterlab_shortcuts_out_and_lets_tab_leave_the_fi
     w = make()
     script = html.unescape(w.children[-1].value)
     assert w.children[-1].layout.display == "none" and "onload=" in script
-    assert "data-lm-suppress-shortcuts" in script and "jupyter-matplotlib-canvas-div" in script
-    assert "focusin" in script and "planar-arm" in w._dom_classes     # what the script looks for
+    assert "stopPropagation" in script and "jupyter-matplotlib-canvas-div" in script
+    assert "planar-arm" in w._dom_classes                              # what the script looks for
 
 
 def sent_states(w, monkeypatch):

@@ -387,7 +387,8 @@ ACTIVE_CELL_JS = """() => {
 
 def test_keys_on_an_explorers_controls_stay_with_them(nb):
     """Lab's command-mode shortcuts must not fire from a focused control: ArrowDown on a dropdown
-    moved to another cell, and 'd d' deleted the explorer's cell."""
+    moved to another cell, and 'd d' deleted the explorer's cell. Shortcuts with Ctrl still reach
+    Lab: Ctrl+B (which the README gives for a small screen) did nothing from a control."""
     selects = nb.page.locator(".planar-arm select")
     if selects.count() == 0:
         pytest.skip("no explorer with a dropdown in this notebook")
@@ -396,13 +397,19 @@ def test_keys_on_an_explorers_controls_stay_with_them(nb):
     nb.page.keyboard.press("Escape")                    # command mode, as after Run All
     select.focus()                                      # which makes the explorer's cell the active one
     nb.page.wait_for_timeout(300)
-    assert select.evaluate("(s) => s.hasAttribute('data-lm-suppress-shortcuts')")
     before = nb.page.evaluate(ACTIVE_CELL_JS)
     for key in ("ArrowDown", "ArrowUp", "b", "d", "d"):
         nb.page.keyboard.press(key)
     nb.page.wait_for_timeout(500)
     assert nb.page.evaluate(ACTIVE_CELL_JS) == before, "a key on a focused dropdown reached JupyterLab"
     assert select.evaluate("(s) => s === document.activeElement"), "the dropdown lost the focus"
+    collapsed = "() => window.jupyterapp.shell.leftCollapsed"
+    side_bar = nb.page.evaluate(collapsed)
+    nb.page.keyboard.press("Control+b")
+    nb.page.wait_for_timeout(500)
+    assert nb.page.evaluate(collapsed) != side_bar, "Ctrl+B on a focused dropdown did not reach JupyterLab"
+    nb.page.keyboard.press("Control+b")                 # the side bar as it was
+    nb.page.wait_for_timeout(500)
 
 
 def press_tab_on(nb, canvas):
@@ -435,16 +442,24 @@ def test_tab_leaves_the_notebooks_own_figures_too(nb):
 
 
 def test_plays_buttons_have_names(nb):
-    """Play's three buttons are icons only: each gets a name (its title) as it takes the focus."""
+    """Play's three buttons are icons only: each has a name for a screen reader (aria-label; a
+    title alone lost to the icon's glyph) and a tooltip, before any of them had the focus."""
     buttons = nb.page.locator(".planar-arm .widget-play button")
     if buttons.count() == 0:
         pytest.skip("no Play button in this notebook")
-    names = []
-    for i in range(3):
-        buttons.nth(i).scroll_into_view_if_needed()
-        buttons.nth(i).focus()
-        names.append(buttons.nth(i).get_attribute("title"))
-    assert names == ["play / pause", "stop", "repeat"], names
+    names = [(buttons.nth(i).get_attribute("aria-label"), buttons.nth(i).get_attribute("title"))
+             for i in range(3)]
+    assert names == [(n, n) for n in ("play / pause", "stop", "repeat")], names
+
+
+def test_status_lines_are_read_out(nb):
+    """What a change did (converged, out of reach, a refused option) is a live region, read out
+    by a screen reader: a blind student heard nothing after moving a slider."""
+    explorers = nb.page.locator(".planar-arm")
+    if explorers.count() == 0:
+        pytest.skip("no explorer in this notebook")
+    roles = explorers.first.locator(".planar-arm-status").evaluate_all("(s) => s.map((e) => e.role)")
+    assert roles and set(roles) == {"status"}, roles
 
 
 def test_a_longer_run_is_shown_at_its_last_iterate(nb):

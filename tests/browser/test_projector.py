@@ -102,11 +102,13 @@ MEASURE_JS = """
   const top = root.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')[1];
   const handle = top && top.getContext('2d').getImageData(top.width - 4, top.height - 4, 1, 1).data[3] > 0;
   const area = root.closest('.jp-OutputArea-output') || document.documentElement;
+  const column = root.querySelector('.planar-arm-figure');   // scrolls on its own (4 px did, under Play)
   const ex = box(root);
   ex.shown = bottom - ex.top;  // down to the lowest part that must be seen
   return {vp, explorer: ex, figure: fig ? box(fig) : null, outside, missing,
           canvasPixels: canvas ? [canvas.width, canvas.height] : null,
           hOverflow: Math.max(0, area.scrollWidth - area.clientWidth,
+                              column ? column.scrollWidth - column.clientWidth : 0,
                               document.documentElement.scrollWidth - window.innerWidth),
           minFont, minWhat, dpr: window.devicePixelRatio, room: room && room.value,
           figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle};
