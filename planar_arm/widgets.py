@@ -96,9 +96,10 @@ MAX_CAP = 5000
 KEYS_JS = """
   // A key on a control stays with it: JupyterLab (listening on the document) would take a, b, m,
   // d d or an arrow as a command on the notebook's cells. With Ctrl, Alt or ⌘ (Ctrl+B, Ctrl+S)
-  // a key is for Lab, and Escape gives the notebook the focus back.
+  // a key is for Lab; Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
   root.addEventListener('keydown', (e) => {
-    if (!(e.ctrlKey || e.altKey || e.metaKey || e.key === 'Escape')) e.stopPropagation();
+    if (e.key === 'Escape') root.closest('.jp-Notebook')?.focus();
+    else if (!(e.ctrlKey || e.altKey || e.metaKey)) e.stopPropagation();
   });
   const mark = () => {   // for screen readers: Play's icon buttons named, status lines read out
     root.querySelectorAll('.widget-play button').forEach((b, i) => {

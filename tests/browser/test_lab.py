@@ -388,7 +388,8 @@ ACTIVE_CELL_JS = """() => {
 def test_keys_on_an_explorers_controls_stay_with_them(nb):
     """Lab's command-mode shortcuts must not fire from a focused control: ArrowDown on a dropdown
     moved to another cell, and 'd d' deleted the explorer's cell. Shortcuts with Ctrl still reach
-    Lab: Ctrl+B (which the README gives for a small screen) did nothing from a control."""
+    Lab: Ctrl+B (which the README gives for a small screen) did nothing from a control. Escape
+    gives the focus back to the notebook."""
     selects = nb.page.locator(".planar-arm select")
     if selects.count() == 0:
         pytest.skip("no explorer with a dropdown in this notebook")
@@ -410,6 +411,10 @@ def test_keys_on_an_explorers_controls_stay_with_them(nb):
     assert nb.page.evaluate(collapsed) != side_bar, "Ctrl+B on a focused dropdown did not reach JupyterLab"
     nb.page.keyboard.press("Control+b")                 # the side bar as it was
     nb.page.wait_for_timeout(500)
+    select.focus()
+    nb.page.keyboard.press("Escape")                    # the way out of an explorer, by keyboard
+    nb.page.wait_for_timeout(300)
+    assert nb.page.evaluate("() => !document.activeElement.closest('.planar-arm')"), "Escape kept the focus"
 
 
 def press_tab_on(nb, canvas):
