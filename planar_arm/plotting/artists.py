@@ -166,7 +166,7 @@ class ArmArtist:
         return self
 
     def _update_frames(self, P, X, Y):
-        f = 1.3 * self._size
+        f = 2.5 * self._size        # 0.15 of the reach: long enough to see beside the links
         self.frame_x.set_segments(np.stack([P, P + f * X], axis=1))
         self.frame_y.set_segments(np.stack([P, P + f * Y], axis=1))
         # Frames at one origin share one label: "F2 = F3" where they coincide, "F0, F1" where
