@@ -135,7 +135,7 @@ class FamilyPlot:
                                         mec=colour, mew=0.5 * s.line)[0] for ax in self.axes])
             self.ends.append([ax.plot([], [], marker="*", ms=1.5 * s.marker, mew=0.2 * s.line, **kw)[0]
                               for ax in self.axes])
-            # A ring, so that the landing point's star shows through it at the last iterate.
+            # A ring, so that the end's star shows through it at the last iterate.
             self.markers.append([ax.plot([], [], ls="none", marker="o", ms=1.25 * s.marker, mfc="none",
                                          mec=colour, mew=0.4 * s.line, zorder=5)[0] for ax in self.axes])
         self.title = fig.suptitle(family_title(target, s.compact), x=0.01, ha="left", fontsize=1.15 * s.font)
@@ -169,7 +169,7 @@ class FamilyPlot:
             Line2D([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white", mec="0.3",
                    mew=0.5 * s.line, label="start"),
             Line2D([], [], ls="none", marker="*", ms=1.5 * s.marker, color="0.3",
-                   label="end" if s.compact else "landing point")] + limits
+                   label="end" if s.compact else "where it ended")] + limits
 
     def check(self, results, t):
         """`results` as a list, each solving t, as many as drawn; raises ValueError otherwise."""
@@ -305,7 +305,7 @@ def nit_top(maps):
 
 
 def basin_title(m):
-    return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, l2 = {m.l2:.3g}"
+    return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, start l2 = {m.l2:.3g}"
 
 
 def stars_label(maps):
