@@ -94,13 +94,8 @@ MAX_CAP = 5000
 #: with: End on "iteration k" stopped at the first run's length): through the readout, which clamps.
 #: Play's icon buttons are named as they take the focus or the pointer.
 KEYS_JS = """
-  // A key on a control stays with it: JupyterLab (listening on the document) would take a, b, m,
-  // d d or an arrow as a command on the notebook's cells. With Ctrl, Alt or ⌘ (Ctrl+B, Ctrl+S)
-  // a key is for Lab; Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
-  root.addEventListener('keydown', (e) => {
-    if (e.key === 'Escape') root.closest('.jp-Notebook')?.focus();
-    else if (!(e.ctrlKey || e.altKey || e.metaKey)) e.stopPropagation();
-  });
+  // Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
+  root.addEventListener('keydown', (e) => e.key === 'Escape' && root.closest('.jp-Notebook')?.focus());
   const mark = () => {   // for screen readers: Play's icon buttons named, status lines read out
     root.querySelectorAll('.widget-play button').forEach((b, i) => {
       b.title = b.ariaLabel = ['play / pause', 'stop', 'repeat'][i % 3];
@@ -111,6 +106,16 @@ KEYS_JS = """
   new MutationObserver(mark).observe(root, {childList: true, subtree: true});   // parts rendered later
   if (window.planarArmKeys) return;
   window.planarArmKeys = true;
+  // A key on a control stays with it: JupyterLab would take a, b, m, d d or an arrow as a command
+  // on the notebook's cells. A key with Ctrl, Alt or ⌘ (Ctrl+B, Ctrl+S), or Escape, is for Lab.
+  // Lab skips an element marked so; the mark is set here, on the window, before Lab's listener
+  // on the document sees the key (JupyterLab listens as the key bubbles up, JupyterLite on its way down).
+  window.addEventListener('keydown', (e) => {
+    const control = e.target.closest?.('.planar-arm') && e.target;
+    if (!control) return;
+    const forLab = e.ctrlKey || e.altKey || e.metaKey || e.key === 'Escape';
+    control.toggleAttribute('data-lm-suppress-shortcuts', !forLab);
+  }, true);
   document.addEventListener('keydown', (e) => {
     const t = e.target;
     if (e.key === 'Tab' && t.closest?.('.jupyter-matplotlib-canvas-div')) return e.stopPropagation();

@@ -800,7 +800,7 @@ def test_every_explorer_keeps_jupyterlab_shortcuts_out_and_lets_tab_leave_the_fi
     w = make()
     script = html.unescape(w.children[-1].value)
     assert w.children[-1].layout.display == "none" and "onload=" in script
-    assert "stopPropagation" in script and "jupyter-matplotlib-canvas-div" in script
+    assert "data-lm-suppress-shortcuts" in script and "jupyter-matplotlib-canvas-div" in script
     assert "planar-arm" in w._dom_classes                              # what the script looks for
 
 
