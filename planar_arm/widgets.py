@@ -89,10 +89,10 @@ MAX_CAP = 5000
 #: the explorer's cell), and Tab leaves every ipympl figure on the page, the notebook's own figures
 #: too (ipympl's canvas keeps every key for matplotlib, so Tab could not get past a figure).
 #: Lumino matches a shortcut's selector from the focused element up and stops at an element marked
-#: data-lm-suppress-shortcuts, so the mark goes on each control as it takes the focus. Home and End
-#: on a slider go to the ends of its range now (noUiSlider's keys keep the range the slider was made
-#: with: End on "iteration k" stopped at the first run's length): through the readout, which clamps.
-#: Play's icon buttons are named as they take the focus or the pointer.
+#: data-lm-suppress-shortcuts, so the mark goes on a control for each key without Ctrl, Alt or ⌘.
+#: Home and End on a slider go to the ends of its range now (noUiSlider's keys keep the range the
+#: slider was made with: End on "iteration k" stopped at the first run's length): through the
+#: readout, which clamps. Play's icon buttons get names, and status lines the role "status".
 KEYS_JS = """
   // Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
   root.addEventListener('keydown', (e) => e.key === 'Escape' && root.closest('.jp-Notebook')?.focus());
