@@ -11,6 +11,7 @@ from planar_arm.transforms import rot, trans
 from conftest import random_q
 
 ARM = PS05_ARM
+Q0 = deg(90, 0, 8)
 
 
 def test_sheet_start_points_straight_up():
@@ -164,3 +165,49 @@ def test_infinite_limits_mean_none():
 def test_at_limit_only_for_finite_limits():
     assert ARM.at_limit(np.array([0.0, 0.0, 5.0])).tolist() == [False, False, True]
     assert ARM.at_limit(np.array([1e9, -1e9, 7.0])).tolist() == [False, False, False]
+
+
+# ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
+
+
+# arm.py:251 — the walk's initial heading (c, s) = (1, 0) is used by an arm that starts with a link
+# or a prismatic joint (mutant: s = 1); arm.py:82 — a prismatic joint may start at 0
+def test_an_arm_that_starts_with_a_prismatic_joint_matches_the_transform_product():
+    gantry = Arm(prismatic("d", (0, 5)), revolute("a"), link(3))
+    rng = np.random.default_rng(1)
+    q = np.column_stack([rng.uniform(0, 5, 20), rng.uniform(-np.pi, np.pi, 20)])
+    F = gantry.frames(q)
+    assert_allclose(gantry.position(q), F[:, -1, :2, 2], atol=1e-12)
+    assert_allclose(gantry.points(q), F[:, :, :2, 2], atol=1e-12)
+    assert_allclose(gantry.position([2.0, 0.3]), [2 + 3 * np.cos(0.3), 3 * np.sin(0.3)], atol=1e-12)
+    assert_allclose(gantry.jacobian(q), central_differences(lambda v: gantry.position(v, check_limits=False), q),
+                    atol=1e-7)
+
+
+# arm.py:312 — points of ONE q has shape (m + 1, 2) (mutant: q.shape[:1] gives (n, m + 1, 2))
+def test_points_of_one_configuration_are_the_frame_origins():
+    p = ARM.points(Q0)
+    assert p.shape == (5, 2)
+    assert_allclose(p, ARM.frames(Q0)[:, :2, 2], atol=1e-12)
+    assert_allclose(p[-1], [0, 18], atol=1e-12)
+
+
+# arm.py:66, 90 — building an arm: the limits' checks (82's `or` and `not` are killed already)
+@pytest.mark.parametrize("make", [
+    lambda: revolute("a", limits=(1.0, 1.0)),        # lower == upper   (mutant <=: accepted)
+    lambda: link(0.0),                               # zero length      (mutant <: accepted)
+])
+def test_degenerate_limits_and_lengths_are_refused(make):
+    with pytest.raises(ValueError):
+        make()
+
+
+def test_a_prismatic_joint_may_start_at_zero():
+    assert prismatic("d", (0.0, 5.0)).limits == (0.0, 5.0)       # arm.py:82 (mutant lo <= 0: refused)
+
+
+# arm.py:309 — points refuses a q outside the limits by default, as position does
+def test_points_checks_the_limits_unless_told_not_to():
+    with pytest.raises(ValueError, match="l2 = 12 is outside its limits"):
+        ARM.points([0.0, 0.0, 12.0])
+    assert_allclose(ARM.points([0.0, 0.0, 12.0], check_limits=False)[-1], [22, 0])

@@ -56,3 +56,21 @@ def test_closed_form_jacobian_at_the_start():
 def test_bad_targets(f, bad):
     with pytest.raises(ValueError, match="target"):
         f(bad)
+
+
+# ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
+
+
+# closed_form.py:118 — the family's default sampling is 201 lengths over l2's limits, as documented
+def test_position_family_default_samples_201_lengths():
+    fam = closed_form.position_family([5.0, 10.0])
+    assert fam.l2.shape == (201,) and fam.l2[0] == 5 and fam.l2[-1] == 10 and fam.q.shape == (2, 201, 3)
+
+
+# closed_form.py:175 — a pose whose l2 sits ON a limit has its solution (mutant hi − 1e-12: the root
+# l2 = 10, computed as 10 + a few ulp, is dropped and pose_solutions says "no solution")
+@pytest.mark.parametrize("q", [deg(30, 60, 10), deg(-20, 45, 10), deg(10, -70, 10), deg(30, 60, 5), deg(100, -30, 5)])
+def test_pose_solutions_include_configurations_on_l2s_limits(q):
+    sols = closed_form.pose_solutions(PS05_ARM.pose(q))
+    assert len(sols) >= 1
+    assert np.min(np.abs(sols - q).max(axis=1)) < 1e-9

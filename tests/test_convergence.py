@@ -249,3 +249,38 @@ def test_basin_map_at_reads_the_nearest_grid_start():
     r = ik.newton(ARM, T, Q0)                                   # the sheet's start is a grid point
     assert m.at(90, 0) == convergence.LABELS[int(ik.wrap_angle(r.q[1]) < 0)]
 
+
+
+# ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
+
+
+# convergence.py:190 — the branch is the SIGN of the wrapped α2 (mutant `< 1`: α2 in [0, 57°) is branch 1;
+# mutant `<= 0`: the stretched arm, α2 = 0 (or −0.0), is branch 1, against the documented branch 0)
+def test_branch_is_the_sign_of_alpha2_even_for_small_and_zero_angles():
+    fam = closed_form.position_family([17.0, 0.0], l2=[8.0])          # α2 = ±38.6°
+    assert_allclose(np.degrees(np.abs(fam.q[:, 0, 1])), 38.6248, atol=1e-3)
+    assert convergence.branch_of(fam.q[:, 0], [17.0, 0.0]).tolist() == [0, 1]
+    fam = closed_form.position_family([20.0, 0.0], l2=[10.0])         # stretched: both rows α2 = 0
+    assert convergence.branch_of(fam.q[:, 0], [20.0, 0.0]).tolist() == [0, 0]
+
+
+# convergence.py:443 — a sweep's run that diverged is "unstable", one out of reach "stuck" (mutant: None)
+def test_sweep_kinds_of_diverged_and_stuck_runs():
+    s = convergence.step_sweep(ARM, T, sheet.q0(), alphas=[0.01, 3.0], limits="ignore")
+    assert s.status.tolist() == ["converged", "diverged"] and s.kind.tolist() == ["converged", "unstable"]
+    s = convergence.step_sweep(ARM, [0.0, 25.0], sheet.q0(), alphas=[0.01])
+    assert s.status.tolist() == ["out_of_reach"] and s.kind.tolist() == ["stuck"]
+
+
+# convergence.py:539 — a sweep's failed run is on no branch, −1 (mutant: branch 1)
+def test_sweep_branch_is_minus_one_where_the_run_failed():
+    s = convergence.step_sweep(ARM, T, sheet.q0(), alphas=[0.01, 3.0], limits="ignore")
+    assert s.branch[1] == -1 and s.branch[0] == convergence.branch_of(s.results[0].q, T)
+
+
+# convergence.py:490 — alphas must be a 1-D array, and the message says so (mutant `and`: a 2-D or
+# scalar alphas reaches solve or np.sort and fails there with another message)
+@pytest.mark.parametrize("alphas", [[[0.01, 0.02]], 0.01])
+def test_sweep_refuses_alphas_that_are_not_one_dimensional(alphas):
+    with pytest.raises(ValueError, match="alphas must be a non-empty 1-D array"):
+        convergence.step_sweep(ARM, T, sheet.q0(), alphas=alphas)

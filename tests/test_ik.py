@@ -4,8 +4,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from planar_arm import PS05_ARM, deg, ik, sheet
-from planar_arm.arm import Arm, link, revolute
+from planar_arm import PS05_ARM, deg, ik, pinv, sheet
+from planar_arm.arm import Arm, link, prismatic, revolute
 from planar_arm.numdiff import central_differences
 
 from conftest import random_q
@@ -319,3 +319,92 @@ def test_an_out_of_reach_message_keeps_how_the_run_ended():
     stretched = ik.newton(PS05_ARM, [25, 5], q0)
     assert stretched.status == "out_of_reach" and stretched.nit < 50
     assert stretched.message.endswith(f"after {stretched.nit} iterations, with l2 = 10 on its limit")
+
+
+# ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
+
+
+# ik.py:519 — _why_stopped's reach test read t[1] (mutant: hypot(t[0], t[0]))
+def test_a_target_out_of_reach_along_y_is_out_of_reach():
+    r = ik.newton(ARM, [0.0, 25.0], Q0)
+    assert r.status == "out_of_reach" and "out of reach" in r.message
+    assert_allclose(ARM.position(r.q), [0, 20], atol=1e-6)
+    b = ik.solve_batch(ARM, [0.0, 25.0], [Q0, deg(0, 30, 6)])
+    assert b.status.tolist() == ["out_of_reach", "out_of_reach"]
+
+
+# ik.py:521 — with limits="clip" a run that stalls on a joint limit is status "limit" (mutant: "stalled")
+def test_a_run_pinned_on_l2s_lower_limit_reports_limit():
+    # from straight up with l2 = 5, (0, 3) needs l2 < 5: Newton's step points out of the limit at once
+    r = ik.newton(ARM, [0.0, 3.0], deg(90, 0, 5))
+    assert r.status == "limit" and r.nit == 0 and "l2 = 5" in r.message
+    b = ik.solve_batch(ARM, [0.0, 3.0], [deg(90, 0, 5)])
+    assert b.status.tolist() == ["limit"]
+    assert ik.newton(ARM, [0.0, 3.0], deg(90, 0, 5), limits="ignore").status == "converged"
+
+
+# ik.py:317-318 — solve's defaults: gradient descent's α is the sheet's 0.01, the cap 500
+def test_solve_defaults_are_the_sheets():
+    r = ik.solve(ARM, T, Q0, method="gradient", max_iter=1)
+    assert r.alpha == 0.01
+    assert_allclose(r.qs[1], Q0 + 0.01 * ik.gradient_step(ARM.jacobian(Q0), T - ARM.position(Q0)))
+    assert ik.solve(ARM, T, Q0, method="newton").alpha == 1.0
+    r = ik.solve(ARM, [5.0, 10.0], Q0, method="gradient", alpha=1e-4)
+    assert r.status == "max_iter" and r.nit == 500
+
+
+# ik.py:635 — a batch start that already solves a pose target at a singular J is converged, as solve says
+def test_a_batch_start_on_a_singular_solution_is_converged():
+    q = deg(0, 90, 8)                                   # det of the pose Jacobian = 10 cos α2 = 0
+    target = ARM.pose(q)
+    assert ik.newton(ARM, target, q).status == "converged"
+    b = ik.solve_batch(ARM, target, [q, q])
+    assert b.status.tolist() == ["converged", "converged"] and b.nit.tolist() == [0, 0]
+
+
+# ik.py:685 — the fast path's rank test is pinv.pseudo_inverse's: NaN at the same near-singular J
+def test_fast_newton_steps_are_nan_exactly_where_newton_step_is():
+    d = np.array([5e-11, 1e-9])                        # σ_min/σ_max of J: below / above RANK_TOL
+    J = np.stack([np.array([[10.0, 0, 0], [0, 10.0 * x, 0]]) for x in d])
+    e = np.ones((len(d), 2))
+    with np.errstate(all="ignore"):
+        fast, slow = ik._newton_steps(J, e, "right"), ik.newton_step(J, e, "right")
+    assert np.isnan(slow[0]).all() and np.isfinite(slow[1]).all()
+    assert_allclose(fast, slow)                        # (NaN where NaN)
+
+
+# ik.py:142 — the gradient, like E, is defined outside the limits (the sheet's plain Newton goes there)
+def test_gradient_outside_the_limits_matches_central_differences_of_E():
+    q = deg(40, -30, 1.18)
+    g = ik.gradient(ARM, T, q)
+    assert_allclose(g, central_differences(lambda v: ik.error_function(ARM, T, v), q), atol=1e-6)
+
+
+# ik.py:65 — newton_step's default λ is 0.1, as solve's
+def test_newton_steps_default_damping_is_a_tenth():
+    J, e = ARM.jacobian(Q0), T - ARM.position(Q0)
+    assert_allclose(ik.newton_step(J, e, "damped"), pinv.damped(J, 0.1) @ e)
+
+
+# ik.py:436 — only revolute joints with NO limits are wrapped to (−π, π]; a one-sided limit is kept
+def test_a_revolute_joint_with_a_one_sided_limit_is_not_wrapped():
+    arm = Arm(revolute("a", (0.0, np.inf)), link(1.0))
+    r = ik.newton(arm, [np.cos(4.0), np.sin(4.0)], [3.0])
+    assert r.success and abs(r.q[0] - 4.0) < 1e-6
+
+
+# arm.py:213 — a batch with one bad start names the joint, as a single q does (mutant: reshape(1, n) fails)
+def test_a_batch_outside_the_limits_names_the_joint():
+    with pytest.raises(ValueError, match=r"l2 = 12 is outside its limits \[5, 10\]"):
+        ARM.check([[0.0, 0.0, 8.0], [0.0, 0.0, 12.0]])
+    with pytest.raises(ValueError, match=r"l2 = 12 is outside its limits"):
+        ik.solve_batch(ARM, T, [[0.0, 0.0, 8.0], [0.0, 0.0, 12.0]])
+
+
+# arm.py:84 — a prismatic joint without a label is labelled by its name (mutant `label and name`: None,
+# and then the IK table's header fails with TypeError)
+def test_an_unlabelled_prismatic_joint_is_labelled_by_its_name():
+    arm = Arm(revolute("a"), link(2.0), prismatic("d", (1.0, 3.0)))
+    assert [j.label for j in arm.joints] == ["a", "d"]
+    assert "T(d in [1, 3])" in repr(arm)
+    assert "d" in ik.newton(arm, [2.0, 2.0], [0.3, 2.0]).table().splitlines()[0]

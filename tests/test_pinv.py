@@ -11,6 +11,7 @@ from planar_arm import PS05_ARM, deg, pinv
 
 from conftest import random_q
 
+ARM, Q0 = PS05_ARM, deg(90, 0, 8)
 J0 = np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]])
 
 
@@ -167,3 +168,59 @@ def test_pseudo_inverse_is_each_route_and_nan_where_it_does_not_exist(rng):
     assert_allclose(Si[2:] @ S[2:], np.broadcast_to(np.eye(3), (8, 3, 3)), atol=1e-9)
     with pytest.raises(ValueError, match="method 'inv' needs a square matrix, A is 2×3"):
         pinv.pseudo_inverse(A, "inv")                                     # numpy's LinAlgError before
+
+
+# ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
+
+
+# pinv.py:44 — the rank test is relative to σ_max (mutant: RANK_TOL / σ_max), so it does not depend on units
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+def test_rank_test_is_scale_invariant(scale):
+    A = scale * np.array([[1.0, 0.0, 0.0], [0.0, 1e-11, 0.0]])      # σ_min/σ_max = 1e-11 < RANK_TOL
+    for f in (pinv.right, pinv.inverse):
+        with pytest.raises(ValueError):
+            f(A if f is pinv.right else A[:, :2])
+    with pytest.raises(ValueError):
+        pinv.left(A.T)
+    ok = scale * np.array([[1.0, 0.0, 0.0], [0.0, 1e-9, 0.0]])      # 1e-9 > RANK_TOL: accepted
+    assert_allclose(ok @ pinv.right(ok), np.eye(2), atol=1e-6)
+
+
+# pinv.py:75, 113, 246 — left/right/inverse refuse a STACK with any rank-deficient matrix (mutant np.all:
+# only if all are; then numpy's LinAlgError or inf entries come back instead of the ValueError naming the fix)
+def test_a_stack_with_one_dependent_matrix_is_refused():
+    good, bad = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]), np.array([[1.0, 2.0], [2.0, 4.0], [3.0, 6.0]])
+    with pytest.raises(ValueError, match="linearly independent columns"):
+        pinv.left(np.stack([good, bad]))
+    with pytest.raises(ValueError, match="linearly independent rows"):
+        pinv.right(np.stack([good.T, bad.T]))
+    with pytest.raises(ValueError, match="singular"):
+        pinv.inverse(np.stack([np.eye(2), [[1.0, 2.0], [2.0, 4.0]]]))
+
+
+# pinv.py:191 — damped's default λ is 0.1: singular values σ inverted as σ/(σ² + 0.01)
+def test_damped_default_lambda_is_a_tenth():
+    assert_allclose(pinv.damped([[2.0, 0.0]]), [[2.0 / 4.01], [0.0]])
+
+
+# pinv.py:293, 294, 303 — pseudo_inverse on stacks of any shape: the determinant tests' exponent is the
+# matrix size m (n), not a stack axis (mutants shape[-0] / shape[1]: an all-NaN J⁺ for 10 stacked sheet
+# Jacobians; for a (2, 12) grid of pose Jacobians NaN everywhere, or a broadcast error where one is singular)
+def test_pseudo_inverse_of_stacks_equals_each_matrix_alone():
+    J = ARM.jacobian(Q0)
+    assert_allclose(pinv.pseudo_inverse(np.stack([J] * 10), "right"), np.stack([pinv.right(J)] * 10))
+    rng = np.random.default_rng(3)
+    q = np.stack([rng.uniform(-3, 3, (2, 12)), rng.uniform(-1.2, 1.2, (2, 12)), rng.uniform(5, 10, (2, 12))], -1)
+    q[0, 0] = deg(0, 90, 8)                            # singular: det = 10 cos 90° = 0
+    Jp = ARM.jacobian(q, pose=True)
+    inv = pinv.pseudo_inverse(Jp, "inv")
+    assert np.isnan(inv[0, 0]).all()
+    assert_allclose(inv[0, 1:], np.linalg.inv(Jp[0, 1:]))
+    assert_allclose(inv[1], np.linalg.inv(Jp[1]))
+
+
+# pinv.py:110 — the right pseudo-inverse applies to a square non-singular A (m <= n), and is A⁻¹ there
+# (mutant `>=`: the 3×3 pose Jacobian is refused as "not wide")
+def test_right_pseudo_inverse_of_a_square_matrix_is_its_inverse():
+    J = ARM.jacobian(deg(30, 60, 8), pose=True)
+    assert_allclose(pinv.right(J), np.linalg.inv(J), atol=1e-12)
