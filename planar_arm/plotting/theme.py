@@ -192,9 +192,9 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
     return fig
 
 
-#: The widest a notebook's own plot grows in projector mode, in inches at 100 dpi: JupyterLab's
-#: notebook at 1280 × 720 with its side bar collapsed.
-WIDEST = 11.5
+#: The widest a notebook's own plot grows in projector mode, in inches at 100 dpi: a cell's output
+#: in JupyterLab at 1280 × 720 with its side bar collapsed is 1100 px wide, and ipympl adds 8.
+WIDEST = 10.8
 
 
 def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):

@@ -376,3 +376,31 @@ def test_presenter_page_opens_on_the_explorer(voila, explorer_notebooks, new_con
     assert top < 100, f"the explorer starts {top:.0f} px down the presenter's page"
     check([row])
     assert abs(heading) < 40, f"after the click the notes' heading is at {heading:.0f} px"
+
+
+OWN_PLOT = ("%matplotlib widget\nfrom planar_arm import plotting\nplotting.set_projector(True)\n"
+            "fig, axes = plotting.subplots(1, 2, figsize=(9, 3.8))")
+OWN_PLOT_JS = """() => {
+  const out = document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-OutputArea-output:has(canvas)');
+  return out && [out.scrollWidth - out.clientWidth, out.querySelector('canvas').getBoundingClientRect().width];
+}"""
+
+
+def test_lab_projector_a_notebooks_own_plot_fits_its_output(explorer_notebooks, lab_projector):
+    """A notebook's own plot grows in projector mode (plotting.subplots), but no wider than a
+    cell's output at 1280×720 with the side bar collapsed: at 1150 px it scrolled sideways."""
+    page, console = lab_projector
+    nb = {"nbformat": 4, "nbformat_minor": 5, "metadata": {"kernelspec": {
+          "name": "python3", "display_name": "Python 3", "language": "python"}},
+          "cells": [{"cell_type": "code", "id": "plot", "metadata": {}, "execution_count": None,
+                     "outputs": [], "source": OWN_PLOT}]}
+    (explorer_notebooks / "own_plot.ipynb").write_text(json.dumps(nb), encoding="utf-8")
+    page.set_viewport_size({"width": VIEWPORTS[0][0], "height": VIEWPORTS[0][1]})
+    page.evaluate(RUN_JS, "own_plot.ipynb")
+    try:
+        page.wait_for_function(OWN_PLOT_JS, timeout=120_000)
+        page.wait_for_timeout(2000)                     # ipympl's first picture, at its size
+        overflow, width = page.evaluate(OWN_PLOT_JS)
+    finally:
+        page.evaluate(CLOSE_JS)
+    assert width > 1000 and overflow == 0, f"the plot is {width} px wide, {overflow} px wider than its output"
