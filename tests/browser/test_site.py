@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -148,7 +149,8 @@ def test_index_links_every_page(site, site_page, artifacts):
     titles = [links.nth(i).evaluate(TEX_SOURCE_JS) for i in range(links.count())]
     expected = site["manifest"]["notebooks"]
     assert hrefs == [e["page"] for e in expected]
-    assert titles == [e["title"] for e in expected]
+    # the titles' Markdown rendered: "reach a point *and* point" shows its emphasis, not asterisks
+    assert titles == [re.sub(r"\*+([^*]+)\*+", r"\1", e["title"]) for e in expected]
     for e in expected:  # the first paragraph is shown under the title
         if e["summary"]:
             item = page.locator("ol.notebooks li", has=page.locator(f"a[href='{e['page']}']"))
