@@ -410,3 +410,19 @@ def test_a_notebooks_own_plot_grows_with_projector_mode_and_styles_its_legend(pr
     finally:
         plotting.set_projector(False)
         plt.close("all")
+
+
+@pytest.mark.parametrize("projector", [False, True])
+def test_the_iteration_axis_keeps_its_numbers_inside_when_the_cap_grows(projector):
+    """The layout is made for the first run (k up to 200); a run of 2000 iterations put '2000'
+    at the right edge, cut off in projector mode."""
+    short = ik.newton(ARM, T, Q0, alpha=0.1)
+    long = ik.newton(ARM, T, Q0, alpha=1e-4, max_iter=2000)
+    fig = plotting.IKFigure(ARM, ("",), projector=projector).set_results([short])
+    plotting.finish(fig.figure)
+    fig.set_results([long]).show(long.nit)
+    renderer = fig.figure.canvas.get_renderer()
+    fig.figure.draw(renderer)
+    right = max(t.get_window_extent(renderer).x1 for t in fig.error_curve.ax.get_xticklabels()
+                if t.get_visible() and t.get_text())
+    assert right <= fig.figure.bbox.x1, f"a tick number ends at {right:.0f} px of {fig.figure.bbox.x1:.0f}"

@@ -370,6 +370,10 @@ class ErrorCurve:
         if not xmax / 4 <= n <= xmax:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
+            # No tick at the right end: its number (2000, once the cap is raised) would stick out
+            # of the figure, whose layout was made for shorter ones and is not redone.
+            ticks = ticker.MaxNLocator(6, steps=[1, 2, 5, 10], integer=True).tick_values(0, xmax)
+            self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[ticks < xmax]))
         low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top
         self.ax.set_xlim(-0.03 * xmax, 1.04 * xmax)      # room for the dot at n = xmax
