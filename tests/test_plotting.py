@@ -400,7 +400,7 @@ def test_a_notebooks_own_plot_grows_with_projector_mode_and_styles_its_legend(pr
         right.legend()
         plotting.theme.style_axes(right)
         s = plotting.style()
-        assert_allclose(fig.get_size_inches(), (10.8, 3.8 * 10.8 / 9) if projector else (9, 3.8))
+        assert_allclose(fig.get_size_inches(), (10.6, 3.8 * 10.6 / 9) if projector else (9, 3.8))
         assert right.get_legend().get_texts()[0].get_fontsize() == 0.85 * s.font
         assert fig.get_layout_engine() is not None
         narrow, _ = plotting.subplots(figsize=(6, 3.5))         # room to grow by the whole scale

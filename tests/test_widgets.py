@@ -351,7 +351,7 @@ def test_race_steps_both_runs_with_one_play():
     assert_allclose(w.arm_artists[1].end_point, ARM.position(gradient.qs[30]), atol=1e-9)
     w.sliders["k"].value = 100
     assert_allclose(w.arm_artists[1].end_point, ARM.position(gradient.qs[42]), atol=1e-9)
-    assert w.ik_figure.labels[1].get_text() == "k = 42 (its end)"
+    assert w.ik_figure.labels[1].get_text() == "k = 42 (end)"
     w.sliders["alpha_newton"].value = 1.0
     assert w.results[0].nit <= 12 and w.play.max == 42
 

@@ -41,6 +41,9 @@ def arm_axes(ax, arm, title=None, projector=None):
     if title:
         ax.set_title(title)
     style_axes(ax, projector)
+    if s.compact:   # big numbers in a small panel (the race's three at 1280 × 720) ran together
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_locator(ticker.MaxNLocator(3, steps=[1, 2, 5, 10]))
 
 
 def segments(pairs):
@@ -565,7 +568,7 @@ class IKFigure:
                 j = int(np.clip(k, 0, r.nit))
                 it.update(j)
                 artist.update(r.qs[j])
-                label.set_text(f"k = {j}" + (" (its end)" if j < k else ""))
+                label.set_text(f"k = {j}" + (" (end)" if j < k else ""))
         self.error_curve.update(k)
         return self
 

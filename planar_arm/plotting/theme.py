@@ -193,8 +193,9 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
 
 
 #: The widest a notebook's own plot grows in projector mode, in inches at 100 dpi: a cell's output
-#: in JupyterLab at 1280 × 720 with its side bar collapsed is 1100 px wide, and ipympl adds 8.
-WIDEST = 10.8
+#: in JupyterLab at 1280 × 720 with its side bar collapsed is 1085 px wide beside a desktop
+#: browser's scroll bar (1100 where scroll bars overlay), and ipympl adds 8.
+WIDEST = 10.6
 
 
 def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):

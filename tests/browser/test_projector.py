@@ -388,7 +388,9 @@ OWN_PLOT_JS = """() => {
 
 def test_lab_projector_a_notebooks_own_plot_fits_its_output(explorer_notebooks, lab_projector):
     """A notebook's own plot grows in projector mode (plotting.subplots), but no wider than a
-    cell's output at 1280×720 with the side bar collapsed: at 1150 px it scrolled sideways."""
+    cell's output at 1280×720 with the side bar collapsed: at 1150 px it scrolled sideways. (Here
+    the scroll bars overlay; a desktop's 15 px one narrows the output to 1085 px, which WIDEST
+    leaves room for.)"""
     page, console = lab_projector
     nb = {"nbformat": 4, "nbformat_minor": 5, "metadata": {"kernelspec": {
           "name": "python3", "display_name": "Python 3", "language": "python"}},
