@@ -279,23 +279,23 @@ class Controls:
 
 
 #: A run of non-space characters that holds a digit: a number, with what sticks to it ("1e-06)"),
-#: and an "= " before it.
-NUMBER = re.compile(r"(?:= )?\S*\d\S*")
+#: and the "name = " before it.
+NUMBER = re.compile(r"(?:\S+ = |= )?\S*\d\S*")
 
 
 def unbreakable_numbers(text):
     """`text` as HTML, each run of non-space characters holding a digit kept on one line, with
-    the "= " before it.
+    the "name = " before it.
 
     A narrow page (a projector's) may otherwise wrap inside a number, as "1e-" / "06", or
-    between "‖e‖ =" and its value.
+    between "‖e‖" and "= 1.587".
 
     Examples
     --------
     >>> unbreakable_numbers("tol 1e-06 & more")
     'tol <span style="white-space:nowrap">1e-06</span> &amp; more'
     >>> unbreakable_numbers("‖e‖ = 0.5")
-    '‖e‖ <span style="white-space:nowrap">= 0.5</span>'
+    '<span style="white-space:nowrap">‖e‖ = 0.5</span>'
     """
     return NUMBER.sub(lambda m: f'<span style="white-space:nowrap">{m[0]}</span>',
                       html.escape(text, quote=False))

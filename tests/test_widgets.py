@@ -381,12 +381,12 @@ def test_status_line_numbers_do_not_break_across_lines():
     w = widgets.race(target=(-10.5, 10))
     assert w.results[1].message.endswith("is still above tol 1e-06")
     assert 'tol <span style="white-space:nowrap">1e-06</span></div>' in w.status.value
-    for number in re.findall(r"(?:= )?\S*\d\S*", status_text(w)):   # every number sits in a span of its own
+    for number in widgets.NUMBER.findall(status_text(w)):      # every number sits in a span of its own
         assert f'<span style="white-space:nowrap">{number}</span>' in w.status.value
-    assert '<span style="white-space:nowrap">= 5.61</span>' in w.status.value   # with its "= "
+    assert '<span style="white-space:nowrap">‖e‖ = 5.61</span>' in w.status.value   # with its "‖e‖ = "
     line = widgets.StatusLine(plotting.PLAIN)
     line.say("5 < 6 & ‖e‖ = 2.4e-07 <b>", "error")                  # escaped, then the numbers held
-    assert line.value.count("<span") == 3 and '<span style="white-space:nowrap">= 2.4e-07</span>' in line.value
+    assert line.value.count("<span") == 3 and '<span style="white-space:nowrap">‖e‖ = 2.4e-07</span>' in line.value
     assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == "✗ 5 < 6 & ‖e‖ = 2.4e-07 <b>"
 
 
