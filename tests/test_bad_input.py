@@ -76,6 +76,9 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
                 crashes.setdefault((p.name, type(err)), f"{p.name}={bad!r}: {type(err).__name__}: {err}")
     if name == "plotting.animation":    # what it accepted goes now, under this test's filter
         gc.collect()
+    if name == "plotting.subplots":     # pyplot keeps the figures it made (and matplotlib 3.8 warns
+        import matplotlib.pyplot as plt  # when a later backend switch closes them)
+        plt.close("all")
     assert not crashes, f"{name} crashed on:\n" + "\n".join(crashes.values())
 
 
