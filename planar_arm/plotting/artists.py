@@ -24,7 +24,8 @@ from .. import ik, pinv
 from .._validate import as_finite, count, positive, texts
 from ..arm import as_arm
 from .theme import (ARROWS, BLACK, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE,
-                    LINK, PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, run_colours, style, style_axes)
+                    LINK, PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, nice_ticks, run_colours, style,
+                    style_axes)
 
 __all__ = ["arm_axes", "segments", "ArmArtist", "WorkspaceArtist", "TargetArtist", "IterateArtist",
            "ErrorCurve", "VelocityArtist", "IKFigure", "run_title"]
@@ -43,7 +44,7 @@ def arm_axes(ax, arm, title=None, projector=None):
     style_axes(ax, projector)
     if s.compact:   # big numbers in a small panel (the race's three at 1280 × 720) ran together
         for axis in (ax.xaxis, ax.yaxis):
-            axis.set_major_locator(ticker.MaxNLocator(3, steps=[1, 2, 5, 10]))
+            axis.set_major_locator(nice_ticks(3))
 
 
 def segments(pairs):
@@ -375,7 +376,7 @@ class ErrorCurve:
             xmax = nice[np.argmax(nice >= n)]
             # No tick at the right end: its number (2000, once the cap is raised) would stick out
             # of the figure, whose layout was made for shorter ones and is not redone.
-            ticks = ticker.MaxNLocator(6, steps=[1, 2, 5, 10], integer=True).tick_values(0, xmax)
+            ticks = nice_ticks(integer=True).tick_values(0, xmax)
             self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[ticks < xmax]))
         low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top

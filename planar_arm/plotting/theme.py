@@ -23,11 +23,11 @@ from matplotlib import ticker
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._validate import as_finite, positive
+from .._validate import as_finite
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock", "inches",
            "new_figure", "WIDEST", "subplots", "freeze_layout", "StaticBackground", "relayout", "finish",
-           "legend", "style_axes", "tick_look", "style_colorbar", "run_colours"]
+           "legend", "style_axes", "nice_ticks", "tick_look", "style_colorbar", "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -367,9 +367,8 @@ def style_axes(ax, projector=None):
         if axis.get_scale() == "log":
             axis.set_major_locator(ticker.LogLocator(base=10, numticks=6))
             axis.set_major_formatter(ticker.LogFormatterSciNotation())
-        else:       # 1, 2 or 5 × 10^k apart; iterations (against a log error) are whole numbers
-            integer = ax.get_yscale() == "log"
-            axis.set_major_locator(ticker.MaxNLocator(6, steps=[1, 2, 5, 10], integer=integer))
+        else:       # iterations (against a log error) are whole numbers
+            axis.set_major_locator(nice_ticks(integer=ax.get_yscale() == "log"))
         axis.set_minor_locator(ticker.NullLocator())
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
     ax.tick_params(**tick_look(s))
@@ -381,6 +380,11 @@ def style_axes(ax, projector=None):
         for text in ax.get_legend().get_texts():
             text.set_fontsize(0.85 * s.font)
     return ax
+
+
+def nice_ticks(most=6, integer=False):
+    """A locator of at most `most` + 1 ticks, 1, 2 or 5 × 10^k apart (whole numbers if `integer`)."""
+    return ticker.MaxNLocator(most, steps=[1, 2, 5, 10], integer=integer)
 
 
 def tick_look(s):
