@@ -97,13 +97,14 @@ KEYS_JS = """
   // Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
   root.addEventListener('keydown', (e) => e.key === 'Escape' && root.closest('.jp-Notebook')?.focus());
   const mark = () => {   // for screen readers: Play's icon buttons named, status lines read out
-    root.querySelectorAll('.widget-play button').forEach((b, i) => {
-      b.title = b.ariaLabel = ['play / pause', 'stop', 'repeat'][i % 3];
+    root.querySelectorAll('.widget-play button:not([aria-label])').forEach((b) => {
+      b.title = b.ariaLabel = ['play / pause', 'stop', 'repeat'][[...b.parentElement.children].indexOf(b)];
     });
-    root.querySelectorAll('.planar-arm-status').forEach((s) => s.setAttribute('role', 'status'));
+    root.querySelectorAll('.planar-arm-status:not([role])').forEach((s) => s.setAttribute('role', 'status'));
   };
   mark();
   new MutationObserver(mark).observe(root, {childList: true, subtree: true});   // parts rendered later
+  // (it runs at every change of a readout, a frame of Play: only what is still unmarked is touched)
   if (window.planarArmKeys) return;
   window.planarArmKeys = true;
   // A key on a control stays with it: JupyterLab would take a, b, m, d d or an arrow as a command

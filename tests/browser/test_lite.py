@@ -30,7 +30,7 @@ from .test_lab import CELLS_JS, CLOSE_JS, OPEN_JS, RUN_ALL_JS, OpenNotebook, ope
 # Lab's checks, collected here too: they take this module's `nb`, a notebook in the lite site
 from .test_lab import (test_cells_run_without_errors, test_keys_on_an_explorers_controls_stay_with_them,  # noqa: F401
                        test_no_console_errors, test_plays_buttons_have_names, test_slider_drag_changes_figure,
-                       test_slider_takes_arrow_keys,
+                       test_slider_takes_arrow_keys, test_status_lines_are_read_out,
                        test_tab_leaves_the_figure, test_tab_leaves_the_notebooks_own_figures_too,
                        test_widgets_render)
 
