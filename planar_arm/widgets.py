@@ -168,8 +168,7 @@ def number(v):
     >>> number(-0.0001), number(2.5), number(-18)
     ('0', '2.5', '−18')
     """
-    text = fixed(v).rstrip("0").rstrip(".")
-    return "0" if text in ("−0", "") else text
+    return fixed(v).rstrip("0").rstrip(".")
 
 
 def matrix_html(M, title="", head=None, rows=None):
@@ -407,8 +406,8 @@ class FigureView:
         if self.mode == "ipympl":
             self.figure.canvas.draw_idle()
             self.settle()
-            return
-        self.draw()
+        else:
+            self.draw()
 
     def settle(self):
         """Ask for the picture once more when the events stop (ipympl only).
@@ -430,11 +429,9 @@ class FigureView:
         self.figure.canvas.draw()
         if self.mode == "image":
             from PIL import Image
-            canvas = self.figure.canvas
-            w, h = canvas.get_width_height(physical=True)
             buf = io.BytesIO()
-            Image.frombuffer("RGBA", (w, h), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
-                buf, format="png", compress_level=1)
+            rgba = np.asarray(self.figure.canvas.buffer_rgba())     # (height, width, 4), no copy
+            Image.fromarray(rgba).save(buf, format="png", compress_level=1)
             self.widget.value = buf.getvalue()
 
 
@@ -463,7 +460,8 @@ class Explorer(widgets.VBox):
         Their player (its row goes under the figure in projector mode).
     """
 
-    runs = results = player = None
+    runs = results = player = figure = view = background = None
+    busy = False                # (:meth:`quiet`)
 
     @property
     def result(self):
@@ -477,8 +475,6 @@ class Explorer(widgets.VBox):
         self.controls = Controls(self.style)
         self.sliders = self.controls.sliders
         self.status = StatusLine(self.style)
-        self.figure = self.view = self.background = None
-        self.busy = False
         self.add_class("planar-arm")
 
     def watch(self, controls, handler):
@@ -587,14 +583,9 @@ class RunTable(widgets.HTML):
         self.arm, self.font = arm, style.widget_font
 
     def show(self, results, k):
-        self.value = self.html(results, k)
-
-    def html(self, results, k):
-        """The table of `results` at iteration k (each run clipped to its length)."""
-        f = self.font
+        """Show the table of `results` at iteration k (each run clipped to its length)."""
         rows = [[j.label + (" (°)" if j.kind == "revolute" else "")] for j in self.arm.joints]
-        head = []
-        foot = []
+        head, foot = [], []
         for r in results:
             row = ik.history_rows(r, [min(k, r.nit)])[0]
             j = row.k
@@ -605,7 +596,7 @@ class RunTable(widgets.HTML):
             x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
             foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
                         f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
-        cell = "padding:1px 9px;text-align:right"
+        cell, f = "padding:1px 9px;text-align:right", self.font
         out = [f"<div style='font-size:{f}'><table style='border-collapse:collapse'><tr><th></th>"]
         out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]
         for row in rows:
@@ -613,7 +604,7 @@ class RunTable(widgets.HTML):
             out += [f"<td style='{cell}'>{v}</td>" for v in row[1:]] + ["</tr>"]
         rule = "q<sub>k+1</sub> = q<sub>k</sub> + α Δq<sub>k</sub>"
         out.append("</table>" + "<br>".join(foot) + f"<div style='color:#666'>{rule}</div></div>")
-        return "".join(out)
+        self.value = "".join(out)
 
 
 class Player:
