@@ -461,7 +461,7 @@ class Explorer(widgets.VBox):
     """
 
     runs = results = player = figure = view = background = None
-    busy = False                # (:meth:`quiet`)
+    busy = False                # True while :meth:`quiet` sets controls from code
 
     @property
     def result(self):
