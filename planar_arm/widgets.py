@@ -497,14 +497,12 @@ class Explorer(widgets.VBox):
         The handler holds the figure's lock: ipympl may draw the figure from another thread
         (ipykernel's subshell), and a picture taken halfway through an update would mix two."""
         if self.busy:
-            return False
+            return
         try:
             with plotting.drawing_lock(self.figure):
                 fn(*args)
-            return True
         except Exception as err:  # the widget's edge: a message, never a traceback
             self.say(f"{err} — the drawing still shows the last valid state", "error")
-            return False
 
     def say(self, text, kind="info"):
         self.status.say(text, kind)
