@@ -500,9 +500,9 @@ def pinv_right(q):
 
 def error_function(q, t=sheet.TARGET):
     """E(q) from the symbolic derivation, shape (...)."""
-    return numeric(E(tuple(as_vector(t, "t", 2).tolist())))(q)
+    return numeric(E(as_vector(t, "t", 2)))(q)
 
 
 def gradient(q, t=sheet.TARGET):
     """∇E(q) from the symbolic derivation, shape (..., 3)."""
-    return numeric(grad_E(tuple(as_vector(t, "t", 2).tolist())))(q)
+    return numeric(grad_E(as_vector(t, "t", 2)))(q)
