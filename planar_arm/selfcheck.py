@@ -172,7 +172,7 @@ class Problem:
     test: object = None
 
     def __post_init__(self):
-        self.expected = _clean(self.expected, _size(self.expected))
+        self.expected = _clean(self.expected, self.scale)
         self.names = np.array(self.names, dtype=object)
         self.formulas = None if self.formulas is None else np.array(self.formulas, dtype=object)
         self.angle = np.zeros(self.expected.shape, bool) if self.angle is None else self.angle
@@ -180,7 +180,8 @@ class Problem:
     @property
     def scale(self):
         """The size of `expected`, at least 1: what "small" is measured against."""
-        return _size(self.expected)
+        x = np.asarray(self.expected, float)
+        return max(1.0, float(np.max(np.abs(x)))) if x.size else 1.0
 
     @property
     def shown(self):
@@ -219,11 +220,6 @@ def _fmt_array(a, fmt=_fmt):
 def _q_text(q_deg):
     a1, a2, l2 = (float(v) for v in q_deg)
     return f"({a1:g}°, {a2:g}°, {l2:g})"
-
-
-def _size(x):
-    x = np.asarray(x, float)
-    return max(1.0, float(np.max(np.abs(x)))) if x.size else 1.0
 
 
 def _clean(x, scale):
