@@ -708,7 +708,7 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
 def _sheet_start():
     """The sheet's start q0 (radians, and degrees as printed), J(q0) and e = t − K(q0) for its target t."""
     q0 = sheet.q0()
-    return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(np.array(sheet.TARGET), ARM.position(q0))
+    return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(sheet.TARGET, ARM.position(q0))
 
 
 def _step_problem(what, dq, alpha, sheet_alpha, mistakes):

@@ -126,9 +126,8 @@ def computed():
     dict of str to ndarray
     """
     q = q0()
-    t = np.array(TARGET)
     J = ARM.jacobian(q)
-    e = ik.error(t, ARM.position(q))
+    e = ik.error(TARGET, ARM.position(q))
     s = pinv.svd(J)
     dq = ik.newton_step(J, e)
     g = ik.gradient_step(J, e)
