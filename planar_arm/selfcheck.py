@@ -203,18 +203,19 @@ def _fmt(x):
     return f"{float(x) + 0.0:.6g}"
 
 
-def _exact(decimals):
+def _exact(x, decimals):
     """How a right value is written: at most `decimals` decimals (three more than a problem asks
     for, enough to round from without rounding twice), trailing zeros dropped, no −0."""
-    return lambda x: np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
+    return np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
 
 
-def _fmt_array(a, fmt=_fmt):
-    """A number or a nested array as text, ``[[a, b], [c, d]]``, each number written by `fmt`."""
+def _fmt_array(a, decimals=None):
+    """A number or a nested array as text, ``[[a, b], [c, d]]``, each number written by
+    :func:`_fmt`, or by :func:`_exact` with `decimals` decimals."""
     a = np.asarray(a, float)
     if a.ndim == 0:
-        return fmt(a)
-    return "[" + ", ".join(_fmt_array(r, fmt) for r in a) + "]"
+        return _fmt(a) if decimals is None else _exact(a, decimals)
+    return "[" + ", ".join(_fmt_array(r, decimals) for r in a) + "]"
 
 
 def _q_text(q_deg):
@@ -366,7 +367,7 @@ def _right(a, p):
     tol, _ = _tolerance(a, p.expected, p.min_decimals)
     for value, note in [(p.expected, p.note)] + p.accepted:
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
-            shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), _exact(p.shown))
+            shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
     return None
@@ -385,7 +386,7 @@ def _wrong(a, p):
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
-                f"(the right value is {_fmt_array(p.expected, _exact(p.shown))})."], ["precision"]
+                f"(the right value is {_fmt_array(p.expected, p.shown)})."], ["precision"]
     reasons, slips = [], []
     if p.huge_note and np.max(np.abs(a)) > 1e6 * p.scale:
         slips = ["singular"]
@@ -415,7 +416,7 @@ def _entry_lines(a, wrong, p, live, hints):
     where = list(zip(*np.nonzero(wrong)))
     for i in where[:6]:
         near = _near(p.expected[i], a[i], p.angle[i])    # on the answer's turn, if that is close to it
-        right = _exact(p.shown)(near if abs(near - a[i]) <= 10 else p.expected[i])
+        right = _exact(near if abs(near - a[i]) <= 10 else p.expected[i], p.shown)
         if p.formulas is not None and p.formulas[i]:
             right += f" = {p.formulas[i]}"
         said = _entry_hints(a[i], i, p, live)[:2] if hints else []
@@ -733,7 +734,7 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
         accepted.append((ARM.to_degrees(clipped), f"clipped into the limits l2 ∈ {L2_LIMITS_TEXT}, as the "
-                         f"package's solver does (unclipped: {_fmt_array(exp, _exact(decimals + 3))})"))
+                         f"package's solver does (unclipped: {_fmt_array(exp, decimals + 3)})"))
         note = (f"unclipped, l2 = {_fmt(exp[2])} leaves {L2_LIMITS_TEXT}, and the package's solver clips it "
                 "to the limit")
     return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
