@@ -149,13 +149,8 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
     # Frames are written with savefig, which the cached StaticBackground does not serve:
     # lay the figure out once and draw every frame whole.
     freeze_layout(ikf.figure)
-
-    def draw(k):
-        ikf.show(k)
-        return []
-
-    anim = FuncAnimation(ikf.figure, draw, frames=frames, interval=positive(interval, "interval"),
-                         blit=False, repeat=True, cache_frame_data=False)
+    anim = FuncAnimation(ikf.figure, ikf.show, frames=frames, blit=False, repeat=True,
+                         interval=positive(interval, "interval"), cache_frame_data=False)
     anim.ik_figure = ikf
     return anim
 
