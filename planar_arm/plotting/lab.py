@@ -63,12 +63,11 @@ def seam_path(x, y_deg):
     >>> y
     array([ 170.,  180.,   nan, -180., -170.])
     """
-    xs, ys, prev = [], [], None
+    points, prev = [], None
     for xi, yi in zip(np.asarray(x, float), np.asarray(y_deg, float)):
         if not (np.isfinite(xi) and np.isfinite(yi)):
             if prev is not None:
-                xs.append(np.nan)
-                ys.append(np.nan)
+                points.append((np.nan, np.nan))
             prev = None
             continue
         yw = 180.0 - (180.0 - yi) % 360.0
@@ -78,12 +77,11 @@ def seam_path(x, y_deg):
             if not -180.0 < py + d <= 180.0:
                 edge = 180.0 if d > 0 else -180.0
                 xc = px + (edge - py) / d * (xi - px)
-                xs += [xc, np.nan, xc]
-                ys += [edge, np.nan, edge - 360.0 * np.sign(d)]
-        xs.append(xi)
-        ys.append(yw)
+                points += [(xc, edge), (np.nan, np.nan), (xc, edge - 360.0 * np.sign(d))]
         prev = (xi, yw)
-    return np.array(xs), np.array(ys)
+        points.append(prev)
+    xs, ys = np.reshape(points, (-1, 2)).T
+    return xs, ys
 
 
 # ---- the solution family ---------------------------------------------------------------
@@ -128,13 +126,12 @@ class FamilyPlot:
         self.branches = [self.draw_axes(ax, name, s) for ax, name in zip(self.axes, ("α2", "α1"))]
         self.paths, self.starts, self.ends, self.markers = [], [], [], []
         for j, colour in enumerate(run_colours(results)):
-            kw = dict(ls="none", mec="white", color=colour)
             self.paths.append([ax.plot([], [], color=colour, ls=("-", "--", "-.", ":")[j % 4], marker="o",
                                        ms=0.33 * s.marker, lw=0.4 * s.line)[0] for ax in self.axes])
             self.starts.append([ax.plot([], [], ls="none", marker="s", ms=0.9 * s.marker, mfc="white",
                                         mec=colour, mew=0.5 * s.line)[0] for ax in self.axes])
-            self.ends.append([ax.plot([], [], marker="*", ms=1.5 * s.marker, mew=0.2 * s.line, **kw)[0]
-                              for ax in self.axes])
+            self.ends.append([ax.plot([], [], ls="none", marker="*", ms=1.5 * s.marker, mec="white",
+                                      color=colour, mew=0.2 * s.line)[0] for ax in self.axes])
             # A ring, so that the end's star shows through it at the last iterate.
             self.markers.append([ax.plot([], [], ls="none", marker="o", ms=1.25 * s.marker, mfc="none",
                                          mec=colour, mew=0.4 * s.line, zorder=5)[0] for ax in self.axes])
@@ -295,17 +292,8 @@ def basin_colours(by, maps):
     return ListedColormap(LABEL_COLOURS), BoundaryNorm(np.arange(-0.5, len(LABELS)), len(LABEL_COLOURS))
 
 
-def solutions_at(m):
-    fam = family_degrees(m.target, [m.l2])
-    return fam.a1[:, 0], fam.a2[:, 0]
-
-
 def nit_top(maps):
     return max(max(int(m.result.nit.max()) for m in maps), 10)
-
-
-def basin_title(m):
-    return f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, start l2 = {m.l2:.3g}"
 
 
 def stars_label(maps):
@@ -350,11 +338,11 @@ class BasinPlot:
         for ax, m in zip(self.axes, maps):
             self.images.append(ax.imshow(basin_values(m, by), origin="lower", extent=extent, cmap=cmap,
                                          norm=norm, interpolation="nearest", aspect="auto"))
-            self.solutions.append(ax.plot(*solutions_at(m), ls="none", marker="*", ms=1.65 * s.marker,
-                                          color="white", mec="black", mew=0.4 * s.line)[0])
+            self.solutions.append(ax.plot([], [], ls="none", marker="*", ms=1.65 * s.marker,
+                                          color="white", mec="black", mew=0.4 * s.line,
+                                          label=stars_label(maps))[0])
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
                    yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:])
-            ax.title.set_text(basin_title(m))
             if not s.compact:   # square, as the ranges are equal (compact: as the room allows)
                 ax.set_box_aspect(1)
         self.axes[0].set_ylabel("start α2 (degrees)")
@@ -366,12 +354,11 @@ class BasinPlot:
         where = "," if s.compact else ": where each start (α1, α2) ends,"
         t = maps[0].target
         title(fig, f"Basins of attraction{where} target ({t[0]:g}, {t[1]:g})", projector)
+        self.update(maps)
 
     def legend_handles(self, maps, every_label, projector):
         """The legend's entries; with the iteration view, also its colour bar."""
-        s = style(projector)
-        star = Line2D([], [], ls="none", marker="*", ms=1.65 * s.marker, color="white", mec="black",
-                      mew=0.4 * s.line, label=stars_label(maps))
+        star = self.solutions[0]
         if self.by == "nit":
             style_colorbar(self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02),
                            "iterations to converge", projector)
@@ -386,14 +373,19 @@ class BasinPlot:
                           for i in shown] + [star]
 
     def update(self, maps):
-        """Show new maps (same count and grid size as at creation) in place; returns self."""
+        """Show new maps (same count and grid size as at creation) in place; returns self.
+
+        Each panel shows its map, the exact solutions at its l2 (stars) and its run in the title.
+        """
         maps = many(maps, BasinMap, "maps")
         if len(maps) != len(self.images):
             raise ValueError(f"maps must hold {len(self.images)} maps (as at creation), got {len(maps)}")
         for ax, im, sol, m in zip(self.axes, self.images, self.solutions, maps):
             im.set_data(basin_values(m, self.by))
-            sol.set_data(*solutions_at(m))
-            ax.title.set_text(basin_title(m))
+            fam = family_degrees(m.target, [m.l2])
+            sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
+            ax.title.set_text(f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, "
+                              f"start l2 = {m.l2:.3g}")
         self.legend.get_texts()[-1].set_text(stars_label(maps))     # the stars are its last entry
         if self.by == "nit":                 # the colour scale follows the new maps (and its colour bar)
             for im in self.images:
