@@ -257,7 +257,6 @@ class StaticBackground(martist.Artist):
         if not (isinstance(extra, (list, tuple)) and all(isinstance(a, martist.Artist) for a in extra)):
             raise ValueError("extra must be a list or tuple of matplotlib artists (the figure's "
                              "unchanging ones, such as a workspace disc)")
-        extra = list(extra)
         self.parts = []
         for ax in self.panels + [None]:  # each axes' parts in its own draw order, then the rest
             parts = [a for a in extra if a.axes is ax]
@@ -370,12 +369,11 @@ def style_axes(ax, projector=None):
         else:       # iterations (against a log error) are whole numbers
             axis.set_major_locator(nice_ticks(integer=ax.get_yscale() == "log"))
         axis.set_minor_locator(ticker.NullLocator())
+        axis.label.set_fontsize(s.font)
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
     ax.tick_params(**tick_look(s))
     for spine in ax.spines.values():
         spine.set_linewidth(0.25 * s.line)
-    ax.xaxis.label.set_fontsize(s.font)
-    ax.yaxis.label.set_fontsize(s.font)
     if ax.get_legend() is not None:
         for text in ax.get_legend().get_texts():
             text.set_fontsize(0.85 * s.font)
