@@ -49,9 +49,7 @@ def arm_axes(ax, arm, title=None, projector=None):
 
 def segments(pairs):
     """[(p, q), ...] -> (x, y) for one Line2D, segments separated by NaN."""
-    if not pairs:
-        return [], []
-    pts = np.concatenate([np.vstack([p, q, [np.nan, np.nan]]) for p, q in pairs])
+    pts = np.reshape([(p, q, (np.nan, np.nan)) for p, q in pairs], (-1, 2))
     return pts[:, 0], pts[:, 1]
 
 
@@ -111,10 +109,9 @@ class ArmArtist:
         self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=zorder + 0.8)
         ax.add_collection(self.frame_x, autolim=False)
         ax.add_collection(self.frame_y, autolim=False)
-        n_frames = len(arm.elements) + 1
         self.frame_labels = [ax.text(0, 0, "", fontsize=0.8 * s.font, color="#444444",
                                      ha="center", va="center", zorder=zorder + 0.9, clip_on=True)
-                             for _ in range(n_frames)]
+                             for _ in range(len(arm.elements) + 1)]
         self.show_frames = bool(frames)
         self.update(arm.clip(np.zeros(arm.n)) if q is None else q)
 
@@ -157,8 +154,7 @@ class ArmArtist:
         for line, pairs in ((self.links, links), (self.sleeves, sleeves), (self.rods, rods),
                             (self.travel, travel)):
             line.set_data(*segments(pairs))
-        joints = np.array(joints).reshape(-1, 2)
-        self.joints.set_data(joints[:, 0], joints[:, 1])
+        self.joints.set_data(*np.reshape(joints, (-1, 2)).T)
         self.base.set_data([P[0, 0]], [P[0, 1]])
         e, x, y, g = P[-1], X[-1], Y[-1], self._size
         jaw = np.array([e + g * (x + 0.5 * y), e + 0.5 * g * y, e - 0.5 * g * y, e + g * (x - 0.5 * y)])
