@@ -167,14 +167,14 @@ class Arm:
         shown = None if q is None else iter(self.to_degrees(q))
         labels = []
         for e in self.elements:
+            factor = "R" if e.kind == "revolute" else "T"
             if e.kind == "link":
                 labels.append(f"T({number(e.length)})")
             elif shown is None:
                 limits = "" if e.kind == "revolute" else f" in [{number(e.limits[0])}, {number(e.limits[1])}]"
-                labels.append(("R" if e.kind == "revolute" else "T") + f"({e.label}{limits})")
+                labels.append(f"{factor}({e.label}{limits})")
             else:
                 unit = "°" if e.kind == "revolute" else ""
-                factor = "R" if e.kind == "revolute" else "T"
                 labels.append(f"{factor}({e.label} = {number(next(shown))}{unit})")
         return labels
 
@@ -207,11 +207,10 @@ class Arm:
         q = as_vectors(q, "q", self.n)
         if check_limits:
             slack = 1e-9 * (1 + np.abs(self.limits))
-            low = q < self.limits[:, 0] - slack[:, 0]
-            high = q > self.limits[:, 1] + slack[:, 1]
-            if np.any(low | high):
-                i = int(np.nonzero(np.any((low | high).reshape(-1, self.n), axis=0))[0][0])
-                bad = q[..., i][(low | high)[..., i]].flat[0]
+            outside = (q < self.limits[:, 0] - slack[:, 0]) | (q > self.limits[:, 1] + slack[:, 1])
+            if np.any(outside):
+                i = int(np.nonzero(np.any(outside.reshape(-1, self.n), axis=0))[0][0])
+                bad = q[..., i][outside[..., i]].flat[0]
                 lo, hi = self.limits[i]
                 raise ValueError(f"{self.joints[i].name} = {bad:.10g} is outside its limits [{lo:g}, {hi:g}]")
         return q
@@ -234,11 +233,6 @@ class Arm:
         return np.subtract(q >= self._upper_inside, q <= self._lower_inside, dtype=np.int8)
 
     # ---- the chain ---------------------------------------------------------------------
-    def _values(self, q):
-        """Each element's value: its joint's q entry, or its fixed length. Shape (..., m)."""
-        index = np.array(self._q_index)
-        return np.where(index >= 0, q[..., np.maximum(index, 0)], [e.length for e in self.elements])
-
     def _walk(self, q):
         r"""Walk along the chain at a checked q (..., n), one element after the other.
 
@@ -274,7 +268,8 @@ class Arm:
             ``A[..., i, :, :]`` is element i's homogeneous matrix.
         """
         q = self.check(q, check_limits)
-        v = self._values(q)
+        index = np.array(self._q_index)         # each element's value: its joint's q, or its length
+        v = np.where(index >= 0, q[..., np.maximum(index, 0)], [e.length for e in self.elements])
         turns = np.array([e.kind == "revolute" for e in self.elements])
         return np.where(turns[:, None, None], transforms.rot(v), transforms.trans(v))
 
