@@ -179,8 +179,7 @@ def nearest_branch(q, target):
     d = np.degrees(wrap_angle(fam.q[..., :2] - flat[None, :, :2]))
     dist = np.sqrt(np.sum(d * d, axis=-1))                              # (2, k), NaN if unreachable
     dist = np.where(np.isnan(dist), np.inf, dist)
-    b = np.argmin(dist, axis=0)
-    dmin = dist[b, np.arange(flat.shape[0])]
+    b, dmin = np.argmin(dist, axis=0), np.min(dist, axis=0)
     ok = np.isfinite(dmin)
     shape = q.shape[:-1]
     return Nearest(np.where(ok, b, -1).reshape(shape), np.where(ok, dmin, np.nan).reshape(shape))
@@ -529,13 +528,14 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     choice(method, "method", ik.METHODS)
     q0 = arm.check(as_vector(q0, "q0", arm.n), check_limits=limits == "clip")
     s0 = _sigma_max(arm, q0)
-    alphas = _step_sizes(alphas, method, _bound(method, s0))
+    b0 = _bound(method, s0)
+    alphas = _step_sizes(alphas, method, b0)
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]
     kind = np.array([_kind(r) for r in runs])
     ok = kind == "converged"
     q_solution = runs[int(np.argmax(ok))].q if ok.any() else np.full(3, np.nan)
     s1 = _sigma_max(arm, q_solution) if ok.any() else np.nan
-    b0, b1 = _bound(method, s0), _bound(method, s1)
+    b1 = _bound(method, s1)
     branch = np.array([int(_branch_sign(r.q)) if r.success else -1 for r in runs])
     return StepSweep(method, alphas, np.array([r.nit for r in runs]), np.array([r.status for r in runs]),
                      kind, branch, runs, q0, q_solution, s0, s1, b0, b1,
@@ -615,8 +615,7 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     pairs = np.unique(a[keep]).size            # a slope needs two different ‖e_k‖
     if pairs < 2:
         raise ValueError(f"errors has {pairs} pair(s) (‖e_k‖, ‖e_k+1‖) with different ‖e_k‖ in the window "
-                         f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], "
-                         "need at least 2: "
+                         f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], need at least 2: "
                          "solve with a smaller tol, or widen the window")
     x, y = np.log(a[keep]), np.log(b[keep])
     order = np.polyfit(x, y, 1)[0]
