@@ -151,10 +151,8 @@ def _show_jacobian(d):
 def _pinv(args):
     if args.damping is not None and args.method != "damped":
         raise ValueError(f"--damping applies only to --method damped, got --method {args.method}")
-    d = _jacobian(args)
-    J = d["J"]
-    s = pinv.svd(J)
-    d.update(method=args.method)
+    d = {**_jacobian(args), "method": args.method}
+    J, s = d["J"], pinv.svd(d["J"])
     if args.method == "svd":
         d.update(J_pinv=s.pinv, U=s.U, S=s.S, W=s.W, Vt=s.Vt)
     elif args.method == "damped":
@@ -162,8 +160,7 @@ def _pinv(args):
         d.update(J_pinv=pinv.damped(J, lam), damping=lam)
     else:
         d.update(J_pinv=getattr(pinv, args.method)(J))
-    d.update(singular_values=s.S)
-    return d
+    return {**d, "singular_values": s.S}
 
 
 def _show_pinv(d):
