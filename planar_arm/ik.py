@@ -600,8 +600,7 @@ def solve_batch(arm, target, q0s, method="newton", alpha=None, tol=1e-6, max_ite
                                      inverse, damping, limits, history)
     status = _why_stopped(arm, t, np.array(STATUSES)[end["status"]], end["q"], limits).reshape(shape)
     counts = {s: int(np.sum(status == s)) for s in STATUSES if np.any(status == s)}
-    h = _history_arrays(records, len(end["q"])) if history else dict.fromkeys(_HISTORY)
-    h = {key: (None if v is None else v.reshape(shape + v.shape[1:])) for key, v in h.items()}
+    h = _history_arrays(records, shape) if history else dict.fromkeys(_HISTORY)
     return IKResult(q=end["q"].reshape(shape + (arm.n,)), success=status == "converged", status=status,
                     message=", ".join(f"{v} {k}" for k, v in counts.items()), nit=end["nit"].reshape(shape),
                     error=end["error"].reshape(shape), method=method, inverse=inverse, alpha=alpha, tol=tol,
@@ -689,18 +688,17 @@ def _newton_steps(J, e, inverse, damping=0.1):
 _HISTORY = ("qs", "positions", "errors", "dqs")
 
 
-def _history_arrays(records, B):
-    """The fast path's records as whole arrays (B, K + 1, ...): runs that stopped repeat their
-    last q, K(q) and ‖e‖, and have NaN steps."""
+def _history_arrays(records, shape):
+    """The fast path's records as whole arrays (..., K + 1, ...), the starts' `shape` first: runs
+    that stopped repeat their last q, K(q) and ‖e‖, and have NaN steps."""
     arrays = {}
     for j, key in enumerate(_HISTORY, start=1):
-        first = records[0][j]
-        a = np.empty((len(records),) + first.shape)
+        a = np.empty((len(records),) + records[0][j].shape)          # (K + 1, B, ...)
         for k, record in enumerate(records):
             if k:
                 a[k] = np.nan if key == "dqs" else a[k - 1]
             a[k][record[0]] = record[j]
-        arrays[key] = np.moveaxis(a, 0, 1)
+        arrays[key] = np.moveaxis(a, 0, 1).reshape(shape + a.shape[:1] + a.shape[2:])
     return arrays
 
 
