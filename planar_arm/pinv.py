@@ -141,10 +141,9 @@ class SVD(NamedTuple):
     @property
     def W(self):
         """The m×n matrix with S on its diagonal, as the sheet writes it."""
-        m, n = self.U.shape[-1], self.Vt.shape[-1]
-        W = np.zeros(self.S.shape[:-1] + (m, n))
-        k = self.S.shape[-1]
-        W[..., np.arange(k), np.arange(k)] = self.S
+        W = np.zeros(self.S.shape[:-1] + (self.U.shape[-1], self.Vt.shape[-1]))       # m×n
+        k = np.arange(self.S.shape[-1])
+        W[..., k, k] = self.S
         return W
 
 
@@ -184,7 +183,7 @@ def _svd(A, cutoff=RANK_TOL):
     keep = S > np.maximum(cutoff * S[..., :1], _TINY)
     S_inv = np.divide(1.0, S, out=np.zeros_like(S), where=keep)
     k = S.shape[-1]
-    pinv = np.swapaxes(Vt[..., :k, :], -1, -2) @ (S_inv[..., :, None] * np.swapaxes(U[..., :, :k], -1, -2))
+    pinv = Vt[..., :k, :].mT @ (S_inv[..., :, None] * U[..., :, :k].mT)
     return SVD(pinv, U, S, Vt, keep.sum(axis=-1))
 
 

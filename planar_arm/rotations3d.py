@@ -102,10 +102,7 @@ def to_quaternion(R):
         2: [R[0, 2] - R[2, 0], R[0, 1] + R[1, 0], R[1, 2] + R[2, 1]],
         3: [R[1, 0] - R[0, 1], R[0, 2] + R[2, 0], R[1, 2] + R[2, 1]],
     }[k]
-    others = [i for i in range(4) if i != k]
-    quat = np.empty(4)
-    quat[k] = big
-    quat[others] = np.array(pairs) / (4 * big)
+    quat = np.insert(np.array(pairs) / (4 * big), k, big)      # the pivot at its place k
     return quat if quat[0] >= 0 else -quat
 
 
