@@ -288,11 +288,10 @@ def history_rows(result, rows=None):
     if not isinstance(result, IKResult) or result.qs is None or np.ndim(result.q) != 1:
         raise ValueError("result must be a single-start run with its history (from solve, newton or "
                          f"gradient_descent) for a table, got {type(result).__name__}")
-    arm = result.arm
     x = result.positions.copy()
     if result.pose:
         x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
-    q, dq = (np.where(arm.revolute_mask, np.degrees(v), v) for v in (result.qs, result.dqs))
+    q, dq = (np.where(result.arm.revolute_mask, np.degrees(v), v) for v in (result.qs, result.dqs))
     rows = range(result.nit + 1) if rows is None else [count(k, "rows entry") for k in np.ravel(rows)]
     if rows and max(rows) > result.nit:
         raise ValueError(f"rows must lie in 0 … {result.nit} (the run's iterates), got {max(rows)}")
