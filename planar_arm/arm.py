@@ -412,9 +412,8 @@ class Arm:
             x[2] = heading
         J = self._jacobian_entries(after, len(x), q.shape[:-1]) if jacobian else None
         if q.ndim > 1:                                       # the stack's axes first
-            stack = tuple(range(1, q.ndim))
-            x = x.transpose(stack + (0,))
-            J = None if J is None else J.transpose(tuple(a + 1 for a in stack) + (0, 1))
+            x = np.moveaxis(x, 0, -1)
+            J = None if J is None else np.moveaxis(J, (0, 1), (-2, -1))
         return (x, J) if jacobian else x
 
     def _jacobian_entries(self, after, m, shape):
