@@ -514,9 +514,8 @@ def _distance(arm, target, q):
 def _why_stopped(arm, t, status, q, limits):
     """The status, renamed where a better reason is known for a run that ended without
     converging: the target out of reach, or a joint stuck on its limit. Statuses (...), q (..., n)."""
-    ended = (status == "stalled") | (status == "max_iter")
     if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
-        return np.where(ended, "out_of_reach", status)
+        return np.where((status == "stalled") | (status == "max_iter"), "out_of_reach", status)
     if limits == "clip":
         return np.where((status == "stalled") & np.any(arm.at_limit(q), axis=-1), "limit", status)
     return np.asarray(status)
