@@ -101,11 +101,11 @@ def _labels(unit=False):
     return [j.label + (" [°]" if unit and j.kind == "revolute" else "") for j in ARM.joints]
 
 
-def _grid(rows, indent="  ", left=()):
-    """Rows of cells, columns right-aligned (those numbered in `left` left-aligned)."""
+def _grid(rows, indent="  ", left=False):
+    """Rows of cells in columns, right-aligned (left-aligned with `left`)."""
     widths = [max(len(r[i]) for r in rows if len(r) > i) for i in range(max(map(len, rows)))]
-    return "\n".join(indent + "  ".join(c.ljust(w) if i in left else c.rjust(w)
-                                        for i, (c, w) in enumerate(zip(r, widths))).rstrip() for r in rows)
+    return "\n".join(indent + "  ".join(c.ljust(w) if left else c.rjust(w)
+                                        for c, w in zip(r, widths)).rstrip() for r in rows)
 
 
 def _matrix(M, rows=None, cols=None):
@@ -234,7 +234,7 @@ def _show_sheet(d):
         rows.append(["✓" if r["agrees"] else "✗", r["name"], _inline(r["printed"], decimals),
                      _inline(r["computed"], decimals + 1), note])
     return "\n".join(["PS05: the sheet's printed numbers beside the computed ones (angles in degrees; "
-                      "✓ agrees at the sheet's precision)", _grid(rows, indent=" ", left=range(5)), "",
+                      "✓ agrees at the sheet's precision)", _grid(rows, indent=" ", left=True), "",
                       "Slips in the printed numbers (the computed value is the right one):", *notes, "",
                       "Slips in the formulas:",
                       *(textwrap.fill(f"- {k}: {v}", 100, initial_indent=" ", subsequent_indent="   ")
