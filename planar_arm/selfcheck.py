@@ -609,12 +609,12 @@ def _right_inverse_test(J, a):
 
 
 def _printed_pinvs():
-    """The worked solution's two printed J⁺(q0) as mistakes: the right formula's slipped division, and
+    """The worked solution's two printed J⁺(q0) as mistakes: the right formula's early rounding, and
     the SVD route's digits, from V rounded to three decimals."""
     printed, by_svd = sheet.PRINTED["J_pinv_right"], sheet.PRINTED["J_pinv_svd"]
     return [
         Mistake("sheet", printed.value, "these are the worked solution's printed digits, where its hand "
-                f"division slipped: {printed.slip}.", "the worked solution's slipped digit"),
+                f"arithmetic slipped: {printed.slip}.", "the worked solution's slipped digit"),
         Mistake("sheet_svd", by_svd.value, "these are the worked solution's SVD-route digits: it rounded V "
                 "to three decimals before multiplying, which moves the fifth decimal; at full precision "
                 "the entries are −18/388 = −0.046392 and −8/388 = −0.020619.",

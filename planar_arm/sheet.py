@@ -71,8 +71,9 @@ _ENTRIES = [
     _p("JJt_q0", "J Jᵀ at the start, the Gram matrix the right pseudo-inverse inverts",
        [[388, 0], [0, 1]], 0),
     _p("J_pinv_right", "J⁺(q0) by the right formula Jᵀ(JJᵀ)⁻¹", [[-0.04644, 0], [-0.02064, 0], [0, 1]], 5,
-       "−18/388 = −0.046392 and −8/388 = −0.020619; the sheet's −0.04644 and −0.02064 are "
-       "division slips (the SVD route on the same page gets −0.04640 and −0.02061, off only in the "
+       "−18/388 = −0.046392 and −8/388 = −0.020619; the sheet's −0.04644 and −0.02064 are 18 and 8 "
+       "times 1/388 rounded to 0.00258 first (it is 0.0025773), a rounding too early to keep five "
+       "decimals (the SVD route on the same page gets −0.04640 and −0.02061, off only in the "
        "fifth decimal, from V rounded to three)"),
     _p("S_q0", "the singular values σ1, σ2 of J(q0) (the diagonal of W)", [19.698, 1], 3),
     _p("U_q0", "U of the SVD of J(q0)", [[1, 0], [0, 1]], 0),
@@ -88,7 +89,8 @@ _ENTRIES = [
        "J⁺ e = (−18·5/388, −8·5/388, 1·(−8)) = (−0.231959, −0.103093, −8): the first two "
        "carry the J⁺ slip, and the third lost its sign (l2 must shrink, e_y = −8)"),
     _p("newton_dq0_deg", "Newton's Δq at q0 with the angles in degrees", [-13.30, -5.91, 8], 2,
-       "from the slipped Δq; the correct angles are −13.290° and −5.907°, and l2 changes by −8"),
+       "from the slipped Δq: −13.30° should be −13.29° (−0.231959 rad), and l2 changes by −8, not "
+       "+8; −5.91° rounds right (−5.907°)"),
     _p("newton_q1", "Newton's q(1) = q0 + 0.1 Δq (degrees, degrees, length)", [88.670, 359.319, 8.8], 3,
        "0° − 0.591° is −0.591° ≡ 359.409°, not 359.319° (an arithmetic slip), and l2 "
        "becomes 8 − 0.8 = 7.2, not 8.8 (the sign slip of Δq); its 88.670° carries the J⁺ slip (88.671°)"),
@@ -107,14 +109,17 @@ FORMULA_SLIPS = {
     "gradient_transpose": "The sheet ends the chain rule with ∇E = −J(q)ᵀ·(t − K(q))ᵀ. With e = t − K(q) a "
                           "column vector the gradient is −J(q)ᵀ e: the second transpose would make it a "
                           "3×2 times 1×2 product, which is not defined.",
-    "norm_as_outer_product": "The sheet writes |x|² = x xᵀ. For a column vector that is the 2×2 outer "
-                             "product; the squared norm is xᵀx (the sheet's x is a row vector there, then "
-                             "a column in D(xᵀx) = 2xᵀ).",
+    "norm_as_outer_product": "The sheet writes |x|² = x xᵀ, and so defines E(q) = ½[t − K(q)][t − K(q)]ᵀ. "
+                             "For a column vector that is the 2×2 outer product; the squared norm is xᵀx, "
+                             "and E(q) = ½ eᵀe (the sheet's x is a row vector there, then a column in "
+                             "D(xᵀx) = 2xᵀ).",
     "pinv_bracket": "In the concrete right pseudo-inverse the sheet writes Jᵀ · J · (Jᵀ)⁻¹; the bracket "
                     "belongs around the product: Jᵀ (J Jᵀ)⁻¹. Its next line (388 and 1) computes the "
                     "right thing.",
     "m_greater_n": "'m > n ⇒ linearly independent columns' is a condition, not a consequence: a tall "
-                   "matrix can have dependent columns. The left formula needs rank n, the right one rank m.",
+                   "matrix can have dependent columns, as a wide one can have dependent rows (its "
+                   "'m < n ⇒ linearly independent rows'). The left formula needs rank n, the right one "
+                   "rank m.",
 }
 
 

@@ -54,6 +54,17 @@ def test_givens():
     assert_allclose(sheet.q0(), [np.pi / 2, 0, 8])
 
 
+def test_the_explanations_of_the_slips_hold():
+    printed = sheet.PRINTED
+    # J⁺ by the right formula: 18 and 8 times 1/388 rounded to 0.00258, not a slipped division.
+    assert np.round(1 / 388, 5) == 0.00258 and "0.00258" in printed["J_pinv_right"].slip
+    assert_allclose(-np.array([18, 8]) * 0.00258, printed["J_pinv_right"].value[:2, 0], atol=1e-12)
+    # Δq in degrees: −13.30 is wrong at two decimals, −5.91 rounds right, and l2's sign is flipped.
+    right = np.round(CORRECT["newton_dq0_deg"], 2)
+    assert list(printed["newton_dq0_deg"].value == right) == [False, True, False]
+    assert "−5.91° rounds right" in printed["newton_dq0_deg"].slip
+
+
 def test_every_slip_is_explained():
     for name in sheet.slips():
         assert len(sheet.PRINTED[name].slip) > 40
