@@ -178,8 +178,9 @@ def compare(names=None):
     Returns
     -------
     list of dict
-        ``name, what, printed, computed, agrees, slip`` per entry. ``agrees`` judges at
-        the sheet's printed precision; ``slip`` is the explanation where the sheet is wrong.
+        ``name, what, printed, computed, agrees, slip`` per entry. ``agrees`` allows 1.5
+        units of the last digit the sheet prints (it rounds along the way); ``slip`` is the
+        explanation where the sheet is wrong.
     """
     values = computed()
     rows = []
