@@ -234,7 +234,8 @@ def _show_sheet(d):
         rows.append(["✓" if r["agrees"] else "✗", r["name"], _inline(r["printed"], decimals),
                      _inline(r["computed"], decimals + 1), note])
     return "\n".join(["PS05: the sheet's printed numbers beside the computed ones (angles in degrees; "
-                      "✓ agrees within 1.5 units of the sheet's last digit)", _grid(rows, indent=" ", left=True), "",
+                      "✓ agrees within 1.5 units of the sheet's last digit)",
+                      _grid(rows, indent=" ", left=True), "",
                       "Slips in the printed numbers (the computed value is the right one):", *notes, "",
                       "Slips in the formulas:",
                       *(textwrap.fill(f"- {k}: {v}", 100, initial_indent=" ", subsequent_indent="   ")
