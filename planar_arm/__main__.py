@@ -152,7 +152,8 @@ def _pinv(args):
     if args.damping is not None and args.method != "damped":
         raise ValueError(f"--damping applies only to --method damped, got --method {args.method}")
     d = {**_jacobian(args), "method": args.method}
-    J, s = d["J"], pinv.svd(d["J"])
+    J = d["J"]
+    s = pinv.svd(J)
     if args.method == "svd":
         d.update(J_pinv=s.pinv, U=s.U, S=s.S, W=s.W, Vt=s.Vt)
     elif args.method == "damped":

@@ -594,8 +594,8 @@ class RunTable(widgets.HTML):
             x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
             foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
                         f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
-        cell, f = "padding:1px 9px;text-align:right", self.font
-        out = [f"<div style='font-size:{f}'><table style='border-collapse:collapse'><tr><th></th>"]
+        cell = "padding:1px 9px;text-align:right"
+        out = [f"<div style='font-size:{self.font}'><table style='border-collapse:collapse'><tr><th></th>"]
         out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]
         for row in rows:
             out += ["<tr>", f"<th style='{cell}'>{row[0]}</th>"]
