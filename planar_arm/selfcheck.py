@@ -172,16 +172,17 @@ class Problem:
     test: object = None
 
     def __post_init__(self):
+        self.expected = np.asarray(self.expected, float)
+        self.angle = np.zeros(self.expected.shape, bool) if self.angle is None else self.angle
         self.expected = _clean(self.expected, self.scale)
         self.names = np.array(self.names, dtype=object)
         self.formulas = None if self.formulas is None else np.array(self.formulas, dtype=object)
-        self.angle = np.zeros(self.expected.shape, bool) if self.angle is None else self.angle
 
     @property
     def scale(self):
-        """The size of `expected`, at least 1: what "small" is measured against."""
-        x = np.asarray(self.expected, float)
-        return max(1.0, float(np.max(np.abs(x)))) if x.size else 1.0
+        """The size of `expected` (its angles' at most a turn), at least 1: what "small" is measured against."""
+        x = _size(self.expected, self.angle)
+        return max(1.0, float(np.max(x))) if x.size else 1.0
 
     @property
     def shown(self):
@@ -251,12 +252,18 @@ def _near(exp, a, angle):
     return np.where(angle, exp + 360.0 * np.round((a - exp) / 360.0), exp)
 
 
-def _tolerance(answer, expected, min_decimals):
+def _size(x, angle):
+    """Each entry's size, which relative tolerances scale with; an angle's is at most a turn (360°),
+    as angles are compared modulo 360 (q(1) = −25693.101° is 226.899° and is judged as one)."""
+    return np.where(angle, np.minimum(np.abs(x), 360.0), np.abs(x))
+
+
+def _tolerance(answer, expected, min_decimals, angle):
     """Per entry: half a unit of the last decimal written (at least `min_decimals`) with a small relative
     floor; and the decimals written."""
     written = _written(answer)
     decimals = np.minimum(np.maximum(written, min_decimals), 12)
-    return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * np.abs(expected)) * (1 + 1e-9) + 1e-12, written
+    return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * _size(expected, angle)) * (1 + 1e-9) + 1e-12, written
 
 
 def _close(a, b, angle, scale):
@@ -265,7 +272,7 @@ def _close(a, b, angle, scale):
     slip."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     written = np.clip(_written(a), 1, 12)
-    tol = np.maximum(0.75 * 10.0 ** -written, np.maximum(1e-4 * np.abs(b), 1e-6 * scale)) + 1e-9
+    tol = np.maximum(0.75 * 10.0 ** -written, np.maximum(1e-4 * _size(b, angle), 1e-6 * scale)) + 1e-9
     return np.abs(_difference(a, b, angle)) <= tol
 
 
@@ -364,7 +371,7 @@ def _wrong_shape(a, p):
 def _right(a, p):
     """The sentence for an answer that matches the right value (or an accepted one) at the precision
     written; None if it matches none."""
-    tol, _ = _tolerance(a, p.expected, p.min_decimals)
+    tol, _ = _tolerance(a, p.expected, p.min_decimals, p.angle)
     for value, note in [(p.expected, p.note)] + p.accepted:
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
             shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), p.shown)
@@ -380,7 +387,7 @@ def _wrong(a, p):
     up to two mistakes that explain the whole answer better than the right value does (or
     rounded intermediates when none does), then each wrong entry and the problem's test.
     """
-    tol, written = _tolerance(a, p.expected, p.min_decimals)
+    tol, written = _tolerance(a, p.expected, p.min_decimals, p.angle)
     diff = np.abs(_difference(a, p.expected, p.angle))
     wrong = diff > tol
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
@@ -399,7 +406,7 @@ def _wrong(a, p):
         if len(slips) < 2 and m.key not in slips:      # at most two readings of the same numbers
             reasons.append("or: " + m.hint if slips else m.hint)
             slips.append(m.key)
-    if not matches and np.all(diff <= 1e-3 * np.maximum(np.abs(p.expected), 1e-2 * p.scale) + 1e-9):
+    if not matches and np.all(diff <= 1e-3 * np.maximum(_size(p.expected, p.angle), 1e-2 * p.scale) + 1e-9):
         slips.append("rounding")
         reasons.append("nearly right: every entry agrees to about 3 significant digits, but not at the "
                        "precision you wrote. Did you round an intermediate result (such as π/2 ≈ 1.5708 "

@@ -436,6 +436,10 @@ def _lambdified(expr):
     if free:
         raise ValueError(f"numeric() needs an expression in α1, α2, l2 only; "
                          f"it also has {sorted(map(str, free))}")
+    unreal = [name for name, atom in [("zoo (complex infinity, as from 1/0)", sp.zoo), ("I", sp.I)]
+              if expr.has(atom)]
+    if unreal:
+        raise ValueError(f"numeric() needs a real, finite expression; it has {' and '.join(unreal)}")
     if isinstance(expr, sp.MatrixBase):
         shape, entries = (expr.shape if expr.shape[1] != 1 else (expr.shape[0],)), list(expr)
     else:

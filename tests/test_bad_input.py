@@ -11,6 +11,7 @@ import inspect
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from planar_arm import (PS05_ARM, arm, closed_form, convergence, ik, numdiff, pinv, plotting,
                         rotations3d, selfcheck, sheet, symbolic, transforms)
@@ -94,6 +95,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: symbolic.rot(None), "a must be a number or a sympy expression"),
     (lambda: symbolic.J_minor((1, 1)), r"columns must be one of \(0, 1\), \(0, 2\)"),
     (lambda: symbolic.position({}), "q must be a number"),
+    (lambda: symbolic.numeric(1 / sp.Integer(0)), r"real, finite expression; it has zoo \(complex"),
+    (lambda: symbolic.numeric(sp.Matrix([sp.I * symbolic.A1])), "finite expression; it has I"),
     (lambda: ik.history_rows(RUN, [999]), f"rows must lie in 0 … {RUN.nit}"),
     (lambda: ik.gradient_step(None, [5.0, -8.0]), "J must be a number or an array of numbers, got None"),
     (lambda: ik.newton_step([1.0, 2.0], [5.0, -8.0]), r"A must have shape \(\.\.\., m, n\)"),

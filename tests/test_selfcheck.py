@@ -68,6 +68,23 @@ def test_gradient_step_accepts_other_alphas():
     assert check_gradient_step(gradient_q1()).ok
 
 
+@pytest.mark.parametrize("check, q1, alpha", [(check_gradient_step, gradient_q1, 5.0),
+                                               (check_newton_step, newton_q1, 1e6)])
+def test_a_large_step_is_judged_as_finely_as_a_small_one(check, q1, alpha):
+    # q(1)'s angles run to thousands of degrees; a tolerance relative to that size once let
+    # 0.3° off (and, at α = 1e6, any answer at all) pass.  Angles count modulo 360, so their
+    # relative tolerance is measured against a turn at most.
+    right = np.round(q1(alpha), 3)
+    assert abs(right[0]) > 5000
+    assert check(right, alpha=alpha).ok
+    assert not check(right + [0.3, 0, 0], alpha=alpha).ok
+    assert not check(right + [0, 0.01, 0], alpha=alpha).ok
+    assert not check([0, 0, 8], alpha=alpha).ok
+    turned = right.copy()
+    turned[:2] = (turned[:2] + 180) % 360 - 180
+    assert check(turned, alpha=alpha).ok
+
+
 def test_a_step_that_leaves_the_limits_may_be_given_clipped_or_not():
     raw = newton_q1(1.0)                                        # l2 = 8 − 8 = 0, outside [5, 10]
     assert raw[2] == pytest.approx(0.0)
