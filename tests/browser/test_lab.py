@@ -501,8 +501,11 @@ def test_a_longer_run_is_shown_at_its_last_iterate(nb):
     assert step is not None and cap is not None, "the explorer has no step-size or cap slider"
     for attempt in range(3):
         old_max = float(k.get_attribute("aria-valuemax"))
-        longer = (press(step, "ArrowLeft", old_max, 5000)           # a smaller α: more iterations
-                  or press(cap, "ArrowRight", old_max, 15_000))     # a run on its cap: one more
+        ways = [(step, "ArrowLeft", old_max, 5000),                 # a smaller α: more iterations
+                (cap, "ArrowRight", old_max, 15_000)]               # a run on its cap: one more
+        if old_max >= float(cap.get_attribute("aria-valuenow")):   # on its cap now: α cannot lengthen it
+            ways.reverse()
+        longer = any(press(*way) for way in ways)
         assert longer, "neither a smaller step nor a higher cap made the run longer"
         nb.page.wait_for_timeout(800)
         now, top = (float(k.get_attribute(a)) for a in ("aria-valuenow", "aria-valuemax"))
