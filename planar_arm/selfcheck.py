@@ -180,7 +180,7 @@ class Problem:
 
     @property
     def scale(self):
-        """The size of `expected` (its angles' at most a turn), at least 1: what "small" is measured against."""
+        """The size of `expected` (see :func:`_size`), at least 1: what "small" is measured against."""
         x = _size(self.expected, self.angle)
         return max(1.0, float(np.max(x))) if x.size else 1.0
 

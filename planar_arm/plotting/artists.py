@@ -335,7 +335,7 @@ class ErrorCurve:
         ax.grid(True, which="major", color=GRID, linewidth=0.2 * s.line)
         self.tol_line = ax.axhline(1e-6, color="#888888", ls=":", lw=0.4 * s.line)
         self.tol_label = ax.text(0.045, 1e-6, "tol", transform=ax.get_yaxis_transform(), ha="left",
-                                 va="bottom", fontsize=0.85 * s.font, color="#666666")   # right of k = 0
+                                 va="bottom", fontsize=s.small, color="#666666")   # right of k = 0
         self.cursor = ax.axvline(0, color="#888888", lw=0.3 * s.line)
         self.lines, self.markers = [], []
         for label, color in zip(labels, colors):

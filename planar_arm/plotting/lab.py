@@ -567,6 +567,6 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
     title(fig, r"Convergence order: the slope of $\log\Vert e_{k+1}\Vert$ against $\log\Vert e_k\Vert$",
           projector)
     ax_legend.legend(handles=ax.get_legend_handles_labels()[0], loc="center left", frameon=False,
-                     fontsize=0.85 * s.font)
+                     fontsize=s.small)
     fig.draw_without_rendering()    # constrained layout fits a fixed box aspect only on its second pass
     return fig, ax, lines

@@ -37,7 +37,7 @@ class Style:
     Attributes
     ----------
     font : float
-        Font size in points (ticks are 0.85 of it, titles 1.05).
+        Font size in points of labels (ticks, legends and notes are 0.85 of it: `small`; titles 1.05).
     line : float
         Line width of the arm's links in points; other lines are fractions of it.
     marker : float
@@ -59,6 +59,11 @@ class Style:
     widget_font: str
     widget_width: str
     compact: bool = False
+
+    @property
+    def small(self):
+        """The font size of tick labels, legends and notes on a plot: 0.85 of `font`."""
+        return 0.85 * self.font
 
 
 #: Sizes for a laptop screen.
@@ -352,7 +357,7 @@ def legend(fig, handles, loc, projector=None, **kwargs):
     `loc` is one of matplotlib's "outside" places without the word, e.g. ``"lower center"``.
     """
     return fig.legend(handles=handles, loc=f"outside {loc}", frameon=False,
-                      fontsize=0.85 * style(projector).font, **kwargs)
+                      fontsize=style(projector).small, **kwargs)
 
 
 def style_axes(ax, projector=None):
@@ -376,7 +381,7 @@ def style_axes(ax, projector=None):
         spine.set_linewidth(0.25 * s.line)
     if ax.get_legend() is not None:
         for text in ax.get_legend().get_texts():
-            text.set_fontsize(0.85 * s.font)
+            text.set_fontsize(s.small)
     return ax
 
 
@@ -387,7 +392,7 @@ def nice_ticks(most=6, integer=False):
 
 def tick_look(s):
     """The tick keywords (``Axes.tick_params``) of the :class:`Style` `s`: label size, width, length."""
-    return dict(labelsize=0.85 * s.font, width=0.3 * s.line, length=0.9 * s.marker / 2)
+    return dict(labelsize=s.small, width=0.3 * s.line, length=0.9 * s.marker / 2)
 
 
 def style_colorbar(bar, label, projector=None):
