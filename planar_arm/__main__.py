@@ -236,6 +236,8 @@ def _show_sheet(d):
                      _inline(r["computed"], decimals + 1), note])
     return "\n".join(["PS05: the sheet's printed numbers beside the computed ones (angles in degrees; "
                       "✓ agrees within 1.5 units of the sheet's last digit)",
+                      "(U and Vᵀ are compared up to the signs of their singular-vector pairs, "
+                      "which an SVD leaves open)",
                       _grid(rows, indent=" ", left=True), "",
                       "Slips in the printed numbers (the computed value is the right one):", *notes, "",
                       "Slips in the formulas:",
