@@ -31,7 +31,7 @@ True
 """
 
 import html
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 
 import numpy as np
@@ -294,7 +294,7 @@ def _judge(answer, p):
     right = _right(a, p)
     if right:
         return p.verdict(True, [right], [], a)
-    return p.verdict(False, *_wrong(a, p), a)
+    return p.verdict(False, *_wrong(a, _nearest(a, p)), a)
 
 
 def _read(answer, shape):
@@ -329,6 +329,8 @@ def _as_written(answer):
     if isinstance(answer, np.ndarray) and answer.dtype.kind == "f" and answer.dtype.itemsize < 8:
         return np.array([float(str(v)) for v in answer.ravel()]).reshape(answer.shape)
     if hasattr(answer, "tolist") and not isinstance(answer, (np.ndarray, np.generic)):   # sympy Matrix
+        answer = answer.tolist()
+    if isinstance(answer, np.ndarray) and answer.dtype == object:      # np.array(sympy Matrix), say
         answer = answer.tolist()
     if isinstance(answer, (list, tuple)):
         return [_as_written(v) for v in answer]
@@ -378,6 +380,14 @@ def _right(a, p):
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
     return None
+
+
+def _nearest(a, p):
+    """`p` with the right value nearest to the answer (the smallest sum of differences) as its expected
+    value: a clipped q(1) is then told which of its entries are off from the clipped value."""
+    best = min([p.expected] + [value for value, _ in p.accepted],
+               key=lambda value: np.sum(np.abs(_difference(a, value, p.angle))))
+    return p if best is p.expected else replace(p, expected=best)
 
 
 def _wrong(a, p):
@@ -772,7 +782,8 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
                 "a radian step added to degrees"),
         Mistake("step_sign", ARM.to_degrees(q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)),
                 "the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = 1·e_y = −8, so l2 shrinks to "
-                "8 − 0.8 = 7.2 (the target lies below the tip).", "Δl2 has the wrong sign"),
+                f"{_fmt(q0[2])} − {_fmt(-alpha * dq[2])} = {_fmt(q0[2] + alpha * dq[2])} (the target lies "
+                "below the tip).", "Δl2 has the wrong sign"),
         Mistake("error_sign", ARM.to_degrees(q0 - alpha * dq), "the step goes the wrong way: the error is "
                 "e = t − K(q), target minus where the tip is; K(q) − t steps away from the target.",
                 "wrong sign of e"),
@@ -807,10 +818,10 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     alpha = positive(alpha, "alpha")
     q0, q0_deg, J, e = _sheet_start()
     g = J.T @ e                                   # −∇E
+    step = f"{alpha * g[0]:g} rad = {np.degrees(alpha * g[0]):.2f}°".replace("-", "−")     # Δα1
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * g, "the step in radians was added to angles in "
-                "degrees: convert Δα with ·180/π first (−0.9 rad = −51.57°).",
-                "a radian step added to degrees"),
+                f"degrees: convert Δα with ·180/π first ({step}).", "a radian step added to degrees"),
         Mistake("uphill", ARM.to_degrees(q0 - alpha * g), "that step goes uphill, along +∇E: descent "
                 "subtracts the gradient, q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", "uphill (sign of ∇E)"),
         Mistake("no_alpha", ARM.to_degrees(q0 + g),

@@ -416,3 +416,33 @@ def test_more_slips_recognised():
 def test_a_number_too_large_for_a_float_is_reported_not_raised():
     r = check_position([10**400, 18])
     assert not r.ok and r.slips == ("unreadable",) and "too large for a float" in r.message
+
+
+# ---- found by property testing against the formulas ---------------------------------------------
+def test_a_numpy_array_of_sympy_numbers_counts_with_the_digits_it_shows():
+    """np.array(sp.N(M, 3)) holds the same sympy Floats as the Matrix and shows −0.0464 too; it was
+    read at full precision (−0.0463943…) and judged 'nearly right'."""
+    assert check_pinv(np.array(sp.N(sp.Matrix(P0), 3))).ok
+    assert check_pinv(np.array(sp.N(sp.Matrix(P0), 3)).ravel().reshape(3, 2)).ok
+
+
+def test_a_clipped_q1_is_told_which_entry_is_off_from_it():
+    # l2 = 5 is the accepted clipped value: the message named it as off from the unclipped 0
+    r = check_newton_step([77.01, 354.093, 5], alpha=1.0)
+    assert_names(r, "α1 (°): you have 77.01, the right value is 76.70974")
+    assert "l2:" not in r.message
+    r = check_newton_step([76.71, 354.093, 5.3], alpha=1.0)
+    assert_names(r, "l2: you have 5.3, the right value is 5.")
+
+
+def test_a_slip_is_explained_with_the_numbers_of_the_alpha_asked_for():
+    # the hints quoted the sheet's α = 0.1 (Newton) and α = 0.01 (gradient descent) whatever α was asked
+    wrong_l2 = newton_q1(0.3)
+    wrong_l2[2] = 8 + 0.3 * 8
+    r = check_newton_step(wrong_l2, alpha=0.3)
+    assert r.slips == ("step_sign",)
+    assert_names(r, "so l2 shrinks to 8 − 2.4 = 5.6")
+    g = -ik.gradient(PS05_ARM, sheet.TARGET, sheet.q0())
+    r = check_gradient_step(np.array(sheet.Q0_DEG) + 0.05 * g, alpha=0.05)
+    assert r.slips == ("radians_into_degrees",)
+    assert_names(r, "(−4.5 rad = −257.83°)")
