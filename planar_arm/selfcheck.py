@@ -373,8 +373,8 @@ def _wrong_shape(a, p):
 def _right(a, p):
     """The sentence for an answer that matches the right value (or an accepted one) at the precision
     written; None if it matches none."""
-    tol, _ = _tolerance(a, p.expected, p.min_decimals, p.angle)
     for value, note in [(p.expected, p.note)] + p.accepted:
+        tol, _ = _tolerance(a, value, p.min_decimals, p.angle)
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
             shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"

@@ -446,3 +446,12 @@ def test_a_slip_is_explained_with_the_numbers_of_the_alpha_asked_for():
     r = check_gradient_step(np.array(sheet.Q0_DEG) + 0.05 * g, alpha=0.05)
     assert r.slips == ("radians_into_degrees",)
     assert_names(r, "(−4.5 rad = −257.83°)")
+
+
+def test_a_clipped_l2_is_judged_at_the_precision_written():
+    # the relative floor was taken from the unclipped l2 = −72, so 5.0014 passed for the clipped 5
+    right = np.round(newton_q1(10.0), 4)
+    right[2] = 5
+    assert check_newton_step(right, alpha=10.0).ok
+    right[2] = 5.0014
+    assert_names(check_newton_step(right, alpha=10.0), "l2: you have 5.0014, the right value is 5.")
