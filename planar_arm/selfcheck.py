@@ -729,6 +729,15 @@ def _sheet_start():
     return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(sheet.TARGET, ARM.position(q0))
 
 
+def _step_size(alpha):
+    """α for a first step checked by hand: a number in (0, 10]. (Beyond that q(1)'s angles run round
+    many turns, and at α = 1e12 not even their degrees modulo 360 survive in floating point.)"""
+    alpha = positive(alpha, "alpha")
+    if alpha > 10:
+        raise ValueError(f"alpha must be at most 10 for a step checked by hand, got {alpha:g}")
+    return alpha
+
+
 def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     """The problem 'the first iterate q(1) = q0 + α·Δq from the sheet's start', in degrees (angles
     modulo 360); a step that leaves the limits may also be given clipped, as the package's solver does.
@@ -772,7 +781,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     >>> check_newton_step([88.671, 359.409, 8.8]).slips
     ('step_sign',)
     """
-    alpha = positive(alpha, "alpha")
+    alpha = _step_size(alpha)
     q0, q0_deg, J, e = _sheet_start()
     dq = pinv.right(J) @ e
     printed = sheet.PRINTED["newton_q1"]
@@ -815,7 +824,7 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     >>> check_gradient_step([89.1, -0.4, 7.92]).slips
     ('radians_into_degrees',)
     """
-    alpha = positive(alpha, "alpha")
+    alpha = _step_size(alpha)
     q0, q0_deg, J, e = _sheet_start()
     g = J.T @ e                                   # −∇E
     step = f"{alpha * g[0]:g} rad = {np.degrees(alpha * g[0]):.2f}°".replace("-", "−")     # Δα1
