@@ -67,7 +67,10 @@ def _plain(x):
         return [_plain(v) for v in x]
     if x is None or isinstance(x, (str, bool, np.bool_, int, np.integer)):
         return x.item() if isinstance(x, np.generic) else x
-    a = np.round(np.asarray(x, float), 12) + 0.0
+    a = np.asarray(x, float)
+    with np.errstate(over="ignore"):        # rounding a number over about 1e296 overflows; it needs none
+        rounded = np.round(a, 12)
+    a = np.where(np.isfinite(rounded), rounded, a) + 0.0
     return np.where(np.isfinite(a), a, None).tolist()
 
 

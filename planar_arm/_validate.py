@@ -24,6 +24,8 @@ def as_float(x, name):
         return a.astype(float, copy=False)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a number or an array of numbers, got {x!r}") from None
+    except OverflowError:                     # a Python int too large for a float, as 10**400
+        raise ValueError(f"{name} must be a number within float's range (±1.8e308), got {x!r}") from None
 
 
 def as_finite(x, name):

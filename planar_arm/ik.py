@@ -388,6 +388,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
                     alpha=alpha, tol=tol, target=t, limits=limits, arm=arm, damping=damping)
 
 
+@np.errstate(over="ignore", invalid="ignore")     # a run that diverges overflows: labelled, not warned about
 def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
     """The loop of :func:`solve` from a checked start q: its status, and the history as lists
     (iterates q_k, K(q_k), ‖e_k‖, steps Δq_k)."""
@@ -424,6 +425,8 @@ def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
         q = q + alpha * dq
         if clip:
             q = arm.clip(q)
+        if not np.isfinite(q).all():    # the step overflowed (a huge α or target): kept out of the history
+            return "diverged", history
         if (np.abs(q - q_k) / (1 + np.abs(q_k))).max() < STALL:
             return "stalled", history
         q[free_angles] = wrap_angle(q[free_angles])

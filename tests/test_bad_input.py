@@ -123,6 +123,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
     (lambda: arm.revolute(["a"]), r"name must be a non-empty str, got \['a'\]"),
     (lambda: transforms.deg("a", 0, 8), "angles_and_lengths must be a number"),
+    (lambda: ik.solve(PS05_ARM, [10**400, 0], sheet.q0()), r"target must be a number within float's range"),
+    (lambda: PS05_ARM.position([0, 0, 10**400]), r"q must be a number within float's range"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):
@@ -134,3 +136,13 @@ def test_huge_values_are_numbers_too():
     with np.errstate(all="ignore"):
         assert np.array_equal(pinv.damped(PS05_ARM.jacobian(sheet.q0()), damping=1e300), np.zeros((3, 2)))
         assert np.isnan(closed_form.position_family(sheet.TARGET, l1=1e300).q).all()
+
+
+@pytest.mark.parametrize("method, target, alpha", [("newton", sheet.TARGET, 1e308),
+                                                   ("gradient", sheet.TARGET, 1e308),
+                                                   ("gradient", [1e308, 1e308], None)])
+def test_a_step_that_overflows_ends_the_run_as_diverged(method, target, alpha):
+    """Not converging is a result: q + α Δq overflowing to inf is a divergence, and the history
+    keeps only finite iterates (a NaN one made every caller that checks q refuse the run)."""
+    r = ik.solve(PS05_ARM, target, sheet.q0(), method, alpha)
+    assert r.status == "diverged" and np.isfinite(r.qs).all() and np.isfinite(r.q).all()

@@ -170,6 +170,19 @@ def test_ik_divergence_is_reported_in_valid_json(capsys):
     assert code == 1 and d["status"] == "diverged" and d["trace"][-1]["dq"] is None
 
 
+@pytest.mark.parametrize("method", ["newton", "gradient"])
+def test_ik_a_step_that_overflows_is_a_divergence(capsys, method):
+    """α = 1e308 makes q inf: the run diverged (exit 1), not bad input (it was exit 2, "q must be finite")."""
+    code, d = run_json(capsys, "ik", "--method", method, "--alpha", 1e308)
+    assert code == 1 and d["status"] == "diverged"
+
+
+def test_json_keeps_a_huge_finite_number(capsys):
+    """12 decimals of 1e300 overflow; the number itself is finite and stays one (it was null)."""
+    code, d = run_json(capsys, "fk", 1e300, 0, 8)
+    assert code == 0 and d["q"] == [1e300, 0, 8] and d["theta"] == 1e300
+
+
 # ---- tables ------------------------------------------------------------------------------------
 def test_fk_table(capsys):
     code, out, _ = run(capsys, "fk", 90, 0, 8)
