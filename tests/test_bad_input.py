@@ -125,6 +125,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: transforms.deg("a", 0, 8), "angles_and_lengths must be a number"),
     (lambda: ik.solve(PS05_ARM, [10**400, 0], sheet.q0()), r"target must be a number within float's range"),
     (lambda: PS05_ARM.position([0, 0, 10**400]), r"q must be a number within float's range"),
+    (lambda: plotting.subplots(nrows=True), "nrows must be an integer in 1 … 50, got True"),
+    (lambda: plotting.subplots(1, 2.0), "ncols must be an integer in 1 … 50, got 2.0"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):

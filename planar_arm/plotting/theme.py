@@ -23,11 +23,11 @@ from matplotlib import ticker
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._validate import as_finite
+from .._validate import as_finite, count
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "LockedFigure", "drawing_lock", "inches",
-           "new_figure", "WIDEST", "subplots", "freeze_layout", "StaticBackground", "relayout", "finish",
-           "legend", "style_axes", "nice_ticks", "tick_look", "style_colorbar", "run_colours"]
+           "new_figure", "WIDEST", "subplots", "MOST_AXES", "freeze_layout", "StaticBackground", "relayout",
+           "finish", "legend", "style_axes", "nice_ticks", "tick_look", "style_colorbar", "run_colours"]
 
 
 @dataclass(frozen=True)
@@ -203,6 +203,10 @@ def new_figure(figsize=(6, 6), projector=None, offscreen=False):
 WIDEST = 10.6
 
 
+#: The most rows (or columns) of axes :func:`subplots` makes.
+MOST_AXES = 50
+
+
 def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):
     """pyplot's ``subplots`` for a notebook's own plot: constrained layout, and in projector
     mode larger by the style's scale (but at most :data:`WIDEST` inches wide), so that its
@@ -214,6 +218,7 @@ def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):
     axes : Axes or array of Axes
     """
     import matplotlib.pyplot as plt
+    nrows, ncols = count(nrows, "nrows", 1, MOST_AXES), count(ncols, "ncols", 1, MOST_AXES)
     w, h = inches(figsize)
     grow = min(style().scale, max(1.0, WIDEST / w))
     return plt.subplots(nrows, ncols, figsize=(w * grow, h * grow), layout="constrained", **kwargs)
