@@ -22,6 +22,7 @@ import ipywidgets as widgets
 from matplotlib.text import Text
 
 from . import plotting
+from ._validate import scalar
 
 __all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text", "page_script"]
 
@@ -73,6 +74,9 @@ def fit_to_room(view, smallest=0.45):
         Hidden; put them into the explorer's layout. The Text's ``placeholder`` says the
         figure's smallest text on screen, in CSS pixels (:func:`smallest_text`), for tests.
     """
+    smallest = scalar(smallest, "smallest")
+    if not 0 < smallest <= 1:
+        raise ValueError(f"smallest must be a fraction in (0, 1] of the figure's width, got {smallest:g}")
     w, h = view.figure.get_size_inches()
     aspect, narrowest = w / h, smallest * w * view.figure.dpi
     room = widgets.Text(layout=widgets.Layout(display="none"))

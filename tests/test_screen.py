@@ -162,3 +162,10 @@ def test_every_projector_figure_text_is_at_least_18_px_in_the_rooms_of_a_project
             assert float(room_of(w).placeholder) == pytest.approx(text, abs=0.05)
         if name == "basin_explorer":
             w.colour_by.value = "branch"
+
+
+@pytest.mark.parametrize("smallest", [None, "abc", 0.0, 2.0, 10**400])
+def test_the_smallest_fraction_is_checked(smallest):
+    view = widgets.fk_explorer().view
+    with pytest.raises(ValueError, match="smallest must be (a fraction in|a number)"):
+        screen.fit_to_room(view, smallest)

@@ -559,7 +559,7 @@ class IKFigure:
 
     def show(self, k):
         """Show every run at iteration k (clipped to each run's length); returns self."""
-        self.k = int(k)
+        self.k = k = count(k, "k")
         for r, it, artist, label in zip(self.results, self.iterates, self.arm_artists, self.labels):
             if r is not None:
                 j = int(np.clip(k, 0, r.nit))

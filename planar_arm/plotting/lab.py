@@ -14,7 +14,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from .. import closed_form, ik
-from .._validate import choice, positive
+from .._validate import choice, count, positive
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
                            convergence_order, family_degrees, runs_with_history)
 from ..transforms import wrap_angle
@@ -225,7 +225,7 @@ class FamilyPlot:
 
     def show(self, k):
         """Mark iterate k on every path (clipped to each run's length); returns self."""
-        self.k = int(k)
+        self.k = count(k, "k")
         for r, markers in zip(self.results, self.markers):
             j = int(np.clip(self.k, 0, r.nit))
             qd = np.degrees(wrap_angle(r.qs[j, :2]))
