@@ -230,6 +230,8 @@ class IKResult:
            1 |    88.671    -0.591     7.200 |     0.473    17.193 |  8.499157
         """
         width = count(decimals, "decimals") + 6
+        if decimals > 20:       # more would round every value to NaN (10**decimals overflows past 308)
+            raise ValueError(f"decimals must be at most 20 (a float holds about 17 digits), got {decimals}")
 
         def cells(values):
             return " ".join(f"{v:{width}.{decimals}f}" for v in np.round(values, decimals) + 0.0)
