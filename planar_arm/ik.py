@@ -30,7 +30,8 @@ from .transforms import wrap_angle
 
 __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch", "newton_step",
            "gradient_step", "respect_limits", "error", "error_function", "gradient", "history_rows",
-           "HistoryRow", "wrap_angle", "METHODS", "METHOD_NAMES", "INVERSES", "LIMITS", "STATUSES"]
+           "HistoryRow", "wrap_angle", "METHODS", "METHOD_NAMES", "INVERSES", "LIMITS", "STATUSES",
+           "MAX_ITER"]
 
 METHODS = ("newton", "gradient")
 #: How each method is named in tables, titles and status lines.
@@ -42,6 +43,9 @@ STATUSES = ("converged", "diverged", "max_iter", "out_of_reach", "limit", "stall
 
 #: ‖e‖ above (1 + ‖e0‖) times this, or a joint value above it, counts as divergence.
 DIVERGED = 1e6
+#: The most steps a run takes: its history holds every iterate (10**8 steps would take
+#: an hour and fill the memory).
+MAX_ITER = 100_000
 #: A step that moves no joint by more than this (relative to 1 + |q_j|) means the run stalled.
 STALL = 1e-12
 
@@ -318,6 +322,8 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
     max_iter = 500 if max_iter is None else max_iter
     alpha, tol, max_iter = positive(alpha, "alpha"), positive(tol, "tol"), count(max_iter, "max_iter")
+    if max_iter > MAX_ITER:
+        raise ValueError(f"max_iter must be at most {MAX_ITER} (a run keeps every iterate), got {max_iter}")
     if method == "gradient":
         return t, alpha, tol, max_iter, None, None
     m = t.size
@@ -355,7 +361,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     tol : float, default 1e-6
         Converged when ‖t − K(q)‖ < tol.
     max_iter : int, optional
-        At most this many steps (default 500; a history of at most max_iter + 1 entries).
+        At most this many steps, at most :data:`MAX_ITER` (default 500; a history of max_iter + 1 entries).
     inverse : {"right", "svd", "damped", "inv"}, optional
         Newton's inverse (see :func:`respect_limits`); default "inv", "right", "svd" for J square, wide, tall.
     damping : float, default 0.1

@@ -258,6 +258,7 @@ def test_sheet_json(capsys):
     ("ik --tol 0", "tol must be a single number > 0"),
     ("ik --max-iter -1", "max_iter must be an integer >= 0"),
     ("ik --max-iter 2.5", "--max-iter"),
+    ("ik --max-iter 100000000", "max_iter must be at most 100000"),
     ("ik --start 90 0 12", "l2 = 12 is outside its limits [5, 10]"),
     ("ik --start nan 0 8", "start must be finite"),
     ("ik --target nan 10", "target must be finite"),
