@@ -651,6 +651,7 @@ def _iterate_many(arm, t, q, method, alpha, tol, max_iter, inverse, damping, lim
         q_next = q + alpha * dq
         if clip:
             q_next = arm.clip(q_next)
+        code[(code < 0) & ~np.isfinite(q_next).all(axis=-1)] = _CODE["diverged"]      # the step overflowed
         code[(code < 0) & (np.abs(q_next - q) / (1 + size) < STALL).all(axis=-1)] = _CODE["stalled"]
         _wrap_free_angles(q_next, free_angles)
         if history:

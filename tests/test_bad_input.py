@@ -152,3 +152,11 @@ def test_a_step_that_overflows_ends_the_run_as_diverged(method, target, alpha):
     keeps only finite iterates (a NaN one made every caller that checks q refuse the run)."""
     r = ik.solve(PS05_ARM, target, sheet.q0(), method, alpha)
     assert r.status == "diverged" and np.isfinite(r.qs).all() and np.isfinite(r.q).all()
+
+
+@pytest.mark.parametrize("method, inverse", [("newton", "right"), ("newton", "svd"), ("gradient", None)])
+def test_a_batch_step_that_overflows_is_a_divergence_too(method, inverse):
+    """solve_batch's runs as solve's: the gradient's and the SVD's steps checked the NaN J of
+    the overflowed q ("J must be finite"), and the right inverse's runs ended with a NaN q."""
+    r = ik.solve_batch(PS05_ARM, sheet.TARGET, [sheet.q0()] * 2, method, 1e308, inverse=inverse)
+    assert (r.status == "diverged").all() and np.isfinite(r.q).all()
