@@ -34,6 +34,8 @@ def central_differences(f, x, h=1e-6):
     x, h = as_finite(x, "x"), positive(h, "h")
     if x.ndim == 0 or x.shape[-1] == 0:
         raise ValueError(f"x must have shape (..., n) with n >= 1, got {x.shape} (a number x: pass [x])")
+    if np.any(x + h == x - h):      # then f(x + h u_i) - f(x - h u_i) is 0 and so is the "derivative"
+        raise ValueError(f"h = {h:g} is too small for x = {x}: x ± h round to the same number")
     steps = h * np.eye(x.shape[-1])
     cols = [(np.asarray(f(x + u)) - np.asarray(f(x - u))) / (2 * h) for u in steps]
     return np.stack(cols, axis=-1)

@@ -129,6 +129,7 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: PS05_ARM.position([0, 0, 10**400]), r"q must be a number within float's range"),
     (lambda: plotting.subplots(nrows=True), "nrows must be an integer in 1 … 50, got True"),
     (lambda: plotting.subplots(1, 2.0), "ncols must be an integer in 1 … 50, got 2.0"),
+    (lambda: numdiff.central_differences(np.sin, [1.0], 1e-17), r"h = 1e-17 is too small for x = \[1.\]"),
     (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([RUN]).show(np.inf), "k must be an integer >= 0"),
     (lambda: plotting.plot_family(sheet.TARGET, [RUN]).show(None), "k must be an integer >= 0, got None"),
 ])
