@@ -255,7 +255,7 @@ class Controls:
         """One slider per joint of `arm`, degrees for angles; `q_deg` is checked against the limits."""
         q_deg = as_vector(q_deg, what, arm.n)
         try:
-            q = arm.check(arm.from_degrees(q_deg))
+            q = arm.clip(arm.check(arm.from_degrees(q_deg)))     # (check allows round-off past a limit)
         except ValueError as err:
             raise ValueError(f"{what}: {err}") from None
         q[arm.revolute_mask] = wrap_angle(q[arm.revolute_mask])

@@ -80,6 +80,13 @@ def test_fk_explorer_l2_slider_is_held_in_its_limits_and_the_prismatic_travel_is
     assert_allclose(band[:2], [[0, 15], [0, 20]], atol=1e-12)  # l2 ∈ [5, 10] beyond the elbow (0, 10)
 
 
+@pytest.mark.parametrize("l2, on_slider", [(5 - 1e-12, 5), (10 + 1e-12, 10)])
+def test_a_start_on_a_limit_up_to_round_off_is_taken_as_the_arm_takes_it(l2, on_slider):
+    """arm.check accepts l2 a hair outside [5, 10]; the slider refused it ("l2 = 5 is outside [5, 10]")."""
+    assert widgets.fk_explorer(q0_deg=(0, 0, l2)).sliders["l2"].value == on_slider
+    assert widgets.ik_explorer(q0_deg=(0, 0, l2)).result.qs[0, 2] == on_slider
+
+
 def test_fk_explorer_frames_toggle_and_label_coinciding_frames_once():
     w = widgets.fk_explorer()
     labels = [t.get_text() for t in w.arm_artist.frame_labels]
