@@ -24,6 +24,7 @@ PASSED_TO_MATPLOTLIB = {"fig", "ax", "color", "colors", "alpha", "zorder"}
 #: Passed wherever a function takes them (unless that is the argument under test), to keep it quick.
 QUICK = {"alphas": [0.001, 0.01], "max_frames": 3, "max_iter": 50}
 RUN = ik.newton(PS05_ARM, sheet.TARGET, sheet.q0())
+BATCH = ik.solve_batch(PS05_ARM, sheet.TARGET, [sheet.q0()] * 2)
 J0 = PS05_ARM.jacobian(sheet.q0())
 MAP = convergence.basin_map(PS05_ARM, sheet.TARGET, n=6)
 SWEEP = convergence.step_sweep(PS05_ARM, sheet.TARGET, sheet.q0(), alphas=[0.001, 0.01])
@@ -132,6 +133,12 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: numdiff.central_differences(np.sin, [1.0], 1e-17), r"h = 1e-17 is too small for x = \[1.\]"),
     (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([RUN]).show(np.inf), "k must be an integer >= 0"),
     (lambda: plotting.plot_family(sheet.TARGET, [RUN]).show(None), "k must be an integer >= 0, got None"),
+    (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([BATCH]), "results must come from a single-start"),
+    (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results(None), "results must be an IKResult or a sequence"),
+    (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([RUN, RUN]), "results must hold at most 1 run"),
+    (lambda: plotting.ErrorCurve(plotting.new_figure().add_subplot()).set_result(RUN, 5), "i must be an integer in 0 … 0"),
+    (lambda: plotting.IterateArtist(plotting.new_figure().add_subplot(), PS05_ARM).set_result("abc"),
+     "result must be an IKResult, got str"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):

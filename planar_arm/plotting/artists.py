@@ -23,6 +23,7 @@ from matplotlib.patches import Circle
 from .. import ik, pinv
 from .._validate import as_finite, count, positive, texts
 from ..arm import as_arm
+from ..convergence import runs_with_history
 from .theme import (ARROWS, BLACK, BLUE, CURVES, CYLINDER, FRAME_X, FRAME_Y, GHOST, GRID, GRIPPER, JOINT_FACE,
                     LINK, PURPLE, ROD, TARGET, TRAVEL, legend, new_figure, nice_ticks, run_colours, style,
                     style_axes)
@@ -286,6 +287,7 @@ class IterateArtist:
 
     def set_result(self, result):
         """Take the history of `result` (an :class:`~planar_arm.ik.IKResult`); returns self."""
+        result = runs_with_history(result, "result", single=True)[0]
         self._points = self.arm.points(result.qs, check_limits=False)  # (n + 1, m + 1, 2)
         self._xy = result.positions[:, :2]
         self.path.set_data(self._xy[:, 0], self._xy[:, 1])
@@ -356,6 +358,8 @@ class ErrorCurve:
 
     def set_result(self, result, i=0):
         """Plot the errors of `result` as curve `i` and rescale; returns self."""
+        result = runs_with_history(result, "result", single=True)[0]
+        i = count(i, "i", 0, len(self.lines) - 1)
         e = np.asarray(result.errors, float)
         self._errors[i] = e
         self.lines[i].set_data(np.arange(len(e)), e)
@@ -547,6 +551,10 @@ class IKFigure:
         """Take `results` (one per panel), name each panel by its method and step size and
         colour each run by its method (:func:`run_colours`); returns self (:meth:`show` draws
         them at an iteration)."""
+        results = runs_with_history(results, "results")
+        if len(results) > len(self.results):
+            raise ValueError(f"results must hold at most {len(self.results)} run(s), one per panel, "
+                             f"got {len(results)}")
         for i, (r, ax, color) in enumerate(zip(results, self.axes, run_colours(results))):
             self.results[i] = r
             self.targets[i].update(r.target)
