@@ -139,6 +139,11 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.ErrorCurve(plotting.new_figure().add_subplot()).set_result(RUN, 5), "i must be an integer in 0 … 0"),
     (lambda: plotting.IterateArtist(plotting.new_figure().add_subplot(), PS05_ARM).set_result("abc"),
      "result must be an IKResult, got str"),
+    (lambda: plotting.IterateArtist(plotting.new_figure().add_subplot(), PS05_ARM).set_result(RUN).update("abc"),
+     "k must be an integer >= 0, got 'abc'"),
+    (lambda: plotting.ErrorCurve(plotting.new_figure().add_subplot()).set_result(RUN).update(None),
+     "k must be an integer >= 0, got None"),
+    (lambda: plotting.frame_indices(10**400), "nit must be an integer in 0 … 100000"),
 ])
 def test_the_message_names_the_argument(call, message):
     with pytest.raises(ValueError, match=message):

@@ -295,7 +295,7 @@ class IterateArtist:
 
     def update(self, k):
         """Show iterates 0…k (k clipped to the run's length); returns self."""
-        k = int(np.clip(k, 0, len(self._xy) - 1))
+        k = min(count(k, "k"), len(self._xy) - 1)
         self.trail.set_data(self._xy[: k + 1, 0], self._xy[: k + 1, 1])
         idx = np.unique(np.round(np.linspace(0, k - 1, min(k, self.ghosts))).astype(int)) if k else []
         self.ghost_lines.set_segments(list(self._points[idx]))
@@ -405,6 +405,7 @@ class ErrorCurve:
 
     def update(self, k):
         """Mark iteration k on every curve (each clipped to its run's length); returns self."""
+        k = count(k, "k")
         self.cursor.set_xdata([k, k])
         for e, marker in zip(self._errors, self.markers):
             if e is not None:

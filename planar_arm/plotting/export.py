@@ -107,7 +107,7 @@ def frame_indices(nit, max_frames=50, hold=0):
     >>> frame_indices(152, 5, hold=2)
     array([  0,  38,  76, 114, 152, 152, 152])
     """
-    nit, max_frames = count(nit, "nit"), count(max_frames, "max_frames", 2)
+    nit, max_frames = count(nit, "nit", 0, ik.MAX_ITER), count(max_frames, "max_frames", 2)
     frames = np.unique(np.round(np.linspace(0, nit, min(nit + 1, max_frames))).astype(int))
     return np.concatenate([frames, np.full(count(hold, "hold"), nit)])
 
