@@ -325,7 +325,7 @@ class StatusLine(widgets.HTML):
 
     def line(self, text, kind):
         """One line's HTML: `text` with the icon and the colour of `kind`."""
-        color, icon = self.KINDS[kind]
+        color, icon = self.KINDS[choice(kind, "kind", list(self.KINDS))]
         return f'<div style="color:{color}">{icon} {unbreakable_numbers(text)}</div>'
 
 
@@ -371,6 +371,10 @@ class FigureView:
         the difference from one it may have lost). No other thread draws the figure meanwhile
         (:class:`~planar_arm.plotting.theme.LockedFigure`).
         """
+        width, height = positive(width, "width"), positive(height, "height")
+        if not (1 <= round(width) <= screen.LARGEST[0] and 1 <= round(height) <= screen.LARGEST[1]):
+            raise ValueError(f"width × height must be at most {screen.LARGEST[0]} × {screen.LARGEST[1]} "
+                             f"pixels (screen.LARGEST), and at least 1 × 1, got {width:g} × {height:g}")
         fig, (w0, h0) = self.figure, self.inches
         with plotting.drawing_lock(fig):
             ratio = getattr(fig.canvas, "device_pixel_ratio", 1)  # ipympl on a HiDPI screen

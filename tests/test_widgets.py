@@ -861,3 +861,18 @@ def test_each_method_keeps_its_own_step_size_across_switches():
     assert w.sliders["alpha"].value == pytest.approx(1.0) and w.result.nit == 5
     w.method.value = "gradient"
     assert w.sliders["alpha"].value == pytest.approx(0.005, rel=1e-2) and w.result.alpha == w.sliders["alpha"].value
+
+
+@pytest.mark.parametrize("width, height, message", [
+    (0, 300, "width must be a single number > 0, got 0"), (400, None, "height must be a number"),
+    (np.nan, 300, "width must be finite"), (20000, 20000, r"width × height must be at most 3840 × 2160")])
+def test_a_figure_view_refuses_a_size_it_cannot_take(width, height, message):
+    """0 was matplotlib's 'dpi must be positive', None a TypeError, and 20000 × 20000 took 10 s
+    and 1.6 GB (the room on screen is clamped to screen.LARGEST; a size given here was not)."""
+    with pytest.raises(ValueError, match=message):
+        widgets.fk_explorer().view.resize(width, height)
+
+
+def test_a_status_line_refuses_an_unknown_kind():
+    with pytest.raises(ValueError, match="kind must be one of 'ok', 'warn', 'error', 'info', got 'bogus'"):
+        widgets.fk_explorer().status.say("text", "bogus")
