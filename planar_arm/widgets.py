@@ -219,7 +219,7 @@ class Controls:
     def slider(self, key, description, value, lo, hi, step, continuous, fmt=".1f", log=False):
         """A FloatSlider (or FloatLogSlider) on [lo, hi] under `key`; `value` must lie in it."""
         if not lo <= value <= hi:
-            raise ValueError(f"{key} = {value:g} is outside the slider's range [{lo:g}, {hi:g}]")
+            raise ValueError(f"{key} = {value:.15g} is outside the slider's range [{lo:g}, {hi:g}]")
         kw = dict(description=description, continuous_update=continuous, readout_format=fmt, **self.look())
         if log:
             s = widgets.FloatLogSlider(value=value, base=10, min=math.log10(lo), max=math.log10(hi),
@@ -690,7 +690,7 @@ class Runs:
         c, r = w.controls, 1.1 * w.arm.reach
         t = checked_target(target, w.pose_target)
         if np.max(np.abs(t[:2])) > r:
-            raise ValueError(f"target = ({t[0]:g}, {t[1]:g}) is outside the target sliders' range "
+            raise ValueError(f"target = ({t[0]:.15g}, {t[1]:.15g}) is outside the target sliders' range "
                              f"[−{r:g}, {r:g}] (1.1 × this arm's reach {w.arm.reach:g}): give one within it")
         w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
                             c.slider("y", "y", t[1], -r, r, 0.1, False)]

@@ -340,6 +340,7 @@ def test_ik_explorer_pose_and_the_singular_start():
     ({"method": "newtn"}, "method"), ({"alpha": 0}, "alpha"), ({"alpha": 5.0}, "alpha"),
     ({"max_iter": 0}, "max_iter"), ({"target": (1, 2, 3)}, "target"), ({"target": (40, 0)}, r"target = \(40, 0\) is outside the target sliders' range \[−22, 22\]"),
     ({"q0_deg": (90, 0, 4)}, "l2"), ({"inverse": "inv"}, "inverse"), ({"inverse": "lu"}, "inverse"),
+    ({"target": (22.0000001, 0)}, r"target = \(22.0000001, 0\) is outside"),     # not "(22, 0)" in [−22, 22]
 ])
 def test_ik_explorer_rejects_bad_arguments_naming_them(kwargs, name):
     with pytest.raises(ValueError, match=name):
@@ -747,6 +748,7 @@ def test_basin_explorer_keeps_the_last_map_when_an_event_fails(basin_w, monkeypa
     ({"alpha": 0}, "alpha"), ({"target": (1, 2, 3)}, "target"), ({"method": "gradient", "alpha": 1.0}, "alpha"),
     ({"l2": []}, "l2"), ({"n": 10**6}, "n must be at most 1000"), ({"arm": None}, "arm must be a planar_arm.Arm"),
     ({"max_iter": 10**6}, "max_iter must be an integer in 1 … 5000, got 1000000"),
+    ({"l2": 5 - 1e-12}, r"l2 = 4.999999999999 is outside the slider's range \[5, 10\]"),   # not "l2 = 5"
 ])
 def test_basin_explorer_rejects_bad_arguments_naming_them(kwargs, name):
     with pytest.raises(ValueError, match=name):
