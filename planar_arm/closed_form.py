@@ -169,8 +169,11 @@ def pose_solutions(target, l1=L1, limits=L2_LIMITS):
     u = np.array([np.cos(theta), np.sin(theta)])
     b = p @ u
     disc = b * b - (p @ p - l1 * l1)
-    if disc < 0:
+    # A double root (α2 = ±90°, where the pose Jacobian is singular) has disc = 0, which rounds to
+    # either side of 0: a few ulp of the terms below 0 still count as that root.
+    if disc < -1e-12 * (b * b + p @ p + l1 * l1):
         return np.empty((0, 3))
+    disc = max(disc, 0.0)
     roots = np.unique(np.array([b - np.sqrt(disc), b + np.sqrt(disc)]))
     roots = roots[(roots >= lo - 1e-12) & (roots <= hi + 1e-12)]
     elbow = p - roots[:, None] * u          # one row per root

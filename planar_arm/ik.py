@@ -683,7 +683,8 @@ def _newton_steps(J, e, inverse, damping=0.1):
     right inverse, :math:`J^T (JJ^T)^{-1} e` with the 2×2 inverse
     written out, :math:`\operatorname{adj}(G)/\det G`, entry by entry over the starts (numpy's
     small-matrix routines cost ~10× more); NaN where G = JJᵀ fails the rank test of
-    :func:`planar_arm.pinv.pseudo_inverse`."""
+    :func:`planar_arm.pinv.pseudo_inverse` (its determinant also from the 2×2 minors of J, as
+    pseudo_inverse also takes it from the singular values)."""
     if J.shape[-2] != 2 or inverse != "right":
         return newton_step(J, e, inverse, damping)       # (damped by the SVD, as pinv.damped explains)
     (a, b), e0, e1 = J.transpose(1, 2, 0), e[:, 0], e[:, 1]       # the rows of J, as n arrays over the starts
@@ -691,7 +692,10 @@ def _newton_steps(J, e, inverse, damping=0.1):
     det = g00 * g11 - g01 * g01
     u0, u1 = g11 * e0 - g01 * e1, g00 * e1 - g01 * e0                          # adj(G) e
     dq = (a * u0 + b * u1).T / det[:, None]
-    dq[~(np.abs(det) > pinv.RANK_TOL**2 * (g00 + g11) ** 2)] = np.nan
+    # det G also as Σ (a_i b_j − a_j b_i)² (Cauchy–Binet), which keeps a rank loss that G rounded hides
+    minors = sum((a[i] * b[j] - a[j] * b[i]) ** 2 for i in range(len(a)) for j in range(i + 1, len(a)))
+    smallest = pinv.RANK_TOL**2 * (g00 + g11) ** 2
+    dq[~((np.abs(det) > smallest) & (minors > smallest))] = np.nan
     return dq
 
 

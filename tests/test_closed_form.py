@@ -74,3 +74,16 @@ def test_pose_solutions_include_configurations_on_l2s_limits(q):
     sols = closed_form.pose_solutions(PS05_ARM.pose(q))
     assert len(sols) >= 1
     assert np.min(np.abs(sols - q).max(axis=1)) < 1e-9
+
+
+# A pose at α2 = ±90° (the singular pose Jacobian) is a double root of the quadratic: its discriminant
+# is 0, and rounded it came out a few 1e-15 below 0 for about 4 poses in 10, so pose_solutions said
+# "no solution" for the pose of a configuration within the limits.
+def test_pose_solutions_find_the_double_root_at_a_right_angle_elbow():
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        q = np.array([rng.uniform(-np.pi, np.pi), rng.choice([np.pi / 2, -np.pi / 2]), rng.uniform(5, 10)])
+        sols = closed_form.pose_solutions(PS05_ARM.pose(q))
+        assert 1 <= len(sols) <= 2
+        assert np.min(np.abs(sols - q).max(axis=1)) < 1e-6
+        assert_allclose(PS05_ARM.pose(sols), np.broadcast_to(PS05_ARM.pose(q), sols.shape), atol=1e-9)

@@ -408,3 +408,18 @@ def test_an_unlabelled_prismatic_joint_is_labelled_by_its_name():
     assert [j.label for j in arm.joints] == ["a", "d"]
     assert "T(d in [1, 3])" in repr(arm)
     assert "d" in ik.newton(arm, [2.0, 2.0], [0.3, 2.0]).table().splitlines()[0]
+
+
+# solve_batch's fast Newton step took det JJᵀ from JJᵀ rounded, which hides a rank loss (see
+# test_pinv): on the stretched arm with l2 frozen on its limit it took a wrong step where solve took
+# the SVD's, and the basin map labelled the start (120°, 0°) at l2 = 5 for t = (−12, 3) with the
+# other branch.
+def test_the_fast_newton_step_sees_the_rank_loss_of_a_frozen_stretched_arm():
+    q = deg(120, 0, 5)
+    J = PS05_ARM.jacobian(q) * [1.0, 1.0, 0.0]          # l2 frozen: columns 1 and 2 parallel (rank 1)
+    e = np.array([-12.0, 3.0]) - PS05_ARM.position(q)
+    assert np.isnan(ik._newton_steps(J[None], e[None], "right")).all()
+    r = ik.solve(PS05_ARM, [-12, 3], q, alpha=0.3, max_iter=150)
+    b = ik.solve_batch(PS05_ARM, [-12, 3], q[None], alpha=0.3, max_iter=150)
+    assert (b.status[0], b.nit[0]) == (r.status, r.nit)
+    assert_allclose(b.q[0], r.q, atol=1e-9)

@@ -224,3 +224,16 @@ def test_pseudo_inverse_of_stacks_equals_each_matrix_alone():
 def test_right_pseudo_inverse_of_a_square_matrix_is_its_inverse():
     J = ARM.jacobian(deg(30, 60, 8), pose=True)
     assert_allclose(pinv.right(J), np.linalg.inv(J), atol=1e-12)
+
+
+# det(AAᵀ) formed from AAᵀ in floating point is off by about 1e-16 (tr AAᵀ)^m, far above the test's
+# ε² (tr AAᵀ)^m = 1e-20 (...): for a rank-deficient A whose rows are dependent only up to rounding,
+# "right" gave a finite (wrong) matrix instead of NaN for about 6 in 10, and solve_batch's Newton step
+# missed the rank loss where solve's caught it (a frozen l2 on the stretched arm: a wrong basin label).
+def test_right_pseudo_inverse_is_nan_for_rank_deficient_matrices_up_to_rounding():
+    rng = np.random.default_rng(5)
+    for m, n in [(2, 2), (2, 3), (2, 5), (3, 3), (3, 4)]:
+        A = rng.normal(size=(50, m, m - 1)) @ rng.normal(size=(50, m - 1, n))
+        assert np.isnan(pinv.pseudo_inverse(A, "right")).all()
+    assert np.isnan(pinv.pseudo_inverse(ARM.jacobian(deg(30, 90, 7), pose=True), "right")).all()
+
