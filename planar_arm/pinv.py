@@ -291,13 +291,19 @@ def pseudo_inverse(A, method="right", damping=0.1):
     if method == "damped":
         return _damped(A, positive(damping, "damping"))
     if method == "right":
-        G = A @ A.mT
-        s2 = np.linalg.svd(A, compute_uv=False) ** 2                      # the min(m, n) values σ²
-        det = np.prod(s2, axis=-1) if A.shape[-2] <= A.shape[-1] else 0.0  # det AAᵀ (a tall A: rank < m)
-        rows_independent = det > RANK_TOL**2 * np.sum(s2, axis=-1) ** A.shape[-2]
-        smallest = RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1]
-        return A.mT @ _inverse_or_nan(G, smallest, rows_independent)
+        return _right_or_nan(A)
     return _inverse_or_nan(A, RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1])
+
+
+def _right_or_nan(A):
+    """:math:`A^T(AA^T)^{-1}` for a stack; NaN where det AAᵀ fails the test of :func:`pseudo_inverse`,
+    taken from AAᵀ and from the singular values of A (AAᵀ rounded hides a rank loss)."""
+    G = A @ A.mT
+    s2 = np.linalg.svd(A, compute_uv=False) ** 2                       # the min(m, n) values σ²
+    det = np.prod(s2, axis=-1) if A.shape[-2] <= A.shape[-1] else 0.0   # det AAᵀ (a tall A: rank < m)
+    rows_independent = det > RANK_TOL**2 * np.sum(s2, axis=-1) ** A.shape[-2]
+    smallest = RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1]
+    return A.mT @ _inverse_or_nan(G, smallest, rows_independent)
 
 
 def _inverse_or_nan(M, smallest, invertible=True):
