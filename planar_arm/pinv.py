@@ -254,9 +254,8 @@ def pseudo_inverse(A, method="right", damping=0.1):
     `damping` > 0 for ``"damped"`` (ValueError otherwise); nothing else raises: where the chosen
     inverse does not exist the result is NaN. It counts as not existing where
     :math:`\lvert\det AA^T\rvert \le \varepsilon^2 (\operatorname{tr} AA^T)^m` for ``"right"``
-    (dependent rows), the determinant both of :math:`AA^T` and, as :math:`\prod \sigma_i^2`, from
-    the singular values of A (:math:`AA^T` rounded has its determinant off by about 1e-16
-    :math:`(\operatorname{tr} AA^T)^m`, which would hide a rank loss), and where
+    (dependent rows; where rounding could have made up so small a determinant, it is taken from the
+    singular values of A, as :math:`\prod \sigma_i^2`), and where
     :math:`\lvert\det A\rvert \le \varepsilon \lVert A \rVert_F^{n}`
     for ``"inv"`` (a singular square A), ε = :data:`RANK_TOL`; ``"svd"`` and ``"damped"`` always
     exist. For m = 2 these determinant tests match the rank test of :func:`right` and
@@ -292,24 +291,28 @@ def pseudo_inverse(A, method="right", damping=0.1):
         return _damped(A, positive(damping, "damping"))
     if method == "right":
         return _right_or_nan(A)
-    return _inverse_or_nan(A, RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1])
+    smallest = RANK_TOL * np.linalg.norm(A, axis=(-2, -1)) ** A.shape[-1]
+    return _inverse_or_nan(A, np.abs(np.linalg.det(A)) > smallest)
 
 
 def _right_or_nan(A):
-    """:math:`A^T(AA^T)^{-1}` for a stack; NaN where det AAᵀ fails the test of :func:`pseudo_inverse`,
-    taken from AAᵀ and from the singular values of A (AAᵀ rounded hides a rank loss)."""
+    """:math:`A^T(AA^T)^{-1}` for a stack; NaN where det AAᵀ fails the test of :func:`pseudo_inverse`.
+
+    AAᵀ rounded has its determinant off by about 1e-16 (tr AAᵀ)ᵐ, which can hide a rank loss: where
+    det AAᵀ is below 1e-12 (tr AAᵀ)ᵐ, it is taken from the singular values of A instead (∏ σᵢ²).
+    """
     G = A @ A.mT
-    s2 = np.linalg.svd(A, compute_uv=False) ** 2                       # the min(m, n) values σ²
-    det = np.prod(s2, axis=-1) if A.shape[-2] <= A.shape[-1] else 0.0   # det AAᵀ (a tall A: rank < m)
-    rows_independent = det > RANK_TOL**2 * np.sum(s2, axis=-1) ** A.shape[-2]
-    smallest = RANK_TOL**2 * G.trace(axis1=-2, axis2=-1) ** G.shape[-1]
-    return A.mT @ _inverse_or_nan(G, smallest, rows_independent)
+    scale = G.trace(axis1=-2, axis2=-1) ** G.shape[-1]
+    det = np.linalg.det(G)
+    unsure = np.abs(det) <= 1e-12 * scale
+    if unsure.any():
+        s2 = np.linalg.svd(A, compute_uv=False) ** 2                        # the min(m, n) values σ²
+        det = np.where(unsure, np.prod(s2, axis=-1) if A.shape[-2] <= A.shape[-1] else 0.0, det)
+    return A.mT @ _inverse_or_nan(G, np.abs(det) > RANK_TOL**2 * scale)
 
 
-def _inverse_or_nan(M, smallest, invertible=True):
-    """M⁻¹ for a stack of square matrices; NaN where |det M| ≤ `smallest` (NaN or inf entries too) or
-    where `invertible` is False."""
-    invertible = (np.abs(np.linalg.det(M)) > smallest) & invertible
+def _inverse_or_nan(M, invertible):
+    """M⁻¹ for a stack of square matrices; NaN where `invertible`, a mask over the stack, is False."""
     if invertible.all():
         return np.linalg.inv(M)
     singular = ~invertible[..., None, None]
