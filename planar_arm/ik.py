@@ -746,10 +746,11 @@ def _message(arm, status, nit, err, tol, q, max_iter, t):
                 + ("the whole cap, " if nit == max_iter else "") + iterations_text(nit)
                 + (f", with {stuck} on its limit" if stuck else ""))
     if status == "limit":
-        return (f"stuck at a joint limit ({_at_limits(arm, q)}): the step points outside the limits; "
-                f"‖e‖ = {err:.3g} after {iterations_text(nit)}")
+        return (f"stuck at a joint limit ({_at_limits(arm, q)}): the error would fall only past it, so "
+                f"the step within the limits no longer moves the arm; ‖e‖ = {err:.3g} after "
+                f"{iterations_text(nit)}")
     if status == "singular":
         return (f"singular Jacobian after {iterations_text(nit)}: its inverse does not exist here — "
-                "use inverse='svd' or 'damped'")
+                "use the SVD or the damped pseudo-inverse (inverse='svd' or 'damped')")
     return (f"stalled after {iterations_text(nit)}: ‖e‖ = {err:.3g}, and the step no longer moves the joints "
             "(a critical point of E such as a local minimum, or a tol below what the step can resolve)")

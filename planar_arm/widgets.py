@@ -1230,9 +1230,10 @@ def solve_basins(w):
     text = [f"{ik.METHOD_NAMES[m.method]}, α = {m.alpha:.3g}, start l2 = {m.l2:.2f}: {w.n} × {w.n} "
             f"starts solved at once in {took} (cap {ik.iterations_text(cap)})", shares]
     if m.fraction("iteration cap") > 0.5:
+        larger = (", or a larger cap: a slow run converges under it, an unstable one does not"
+                  if cap < w.sliders["max_iter"].max else " (the cap is at its largest)")
         text.append(f"most starts ran the whole cap of {ik.iterations_text(cap)} without converging — that "
-                    "is what the time is spent on; try another α, or a larger cap: a slow run converges "
-                    "under it, an unstable one does not")
+                    f"is what the time is spent on; try another α{larger}")
     elif converged < 0.5:
         text.append("no start converges" if converged == 0 else "most starts do not converge")
     w.say(text, "warn" if converged < 0.5 else "ok")

@@ -722,6 +722,12 @@ def test_basin_explorer_cap_tells_slow_from_unstable(basin_w, method, alpha):
     w.sliders["max_iter"].value = 600                  # slow, not unstable: under a larger cap they converge
     assert w.map.fraction("iteration cap") < 0.05 and w.map.nit.max() > 100
     assert "(cap 600 iterations)" in status_text(w) and "most starts ran" not in status_text(w)
+    w.sliders["max_iter"].value = 2
+    assert "or a larger cap" in status_text(w)
+    w.sliders["max_iter"].value = w.sliders["max_iter"].max       # no larger cap to suggest
+    w.sliders["alpha"].value = 2.0 if method == "newton" else 0.02    # unstable: the cap cannot help
+    assert w.map.fraction("iteration cap") > 0.5
+    assert "or a larger cap" not in status_text(w) and "(the cap is at its largest)" in status_text(w)
     w.sliders["alpha"].value = 0.1 if method == "gradient" else 2.5     # unstable: no cap helps
     assert w.map.fraction("iteration cap") + w.map.fraction("diverged") > 0.5
 
