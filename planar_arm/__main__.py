@@ -262,19 +262,18 @@ def _parser():
                      f"({ARM!r}). Angles in degrees.",
                      epilog="Exit status: 0 done (ik: converged), 1 ik did not converge, 2 invalid input.")
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    common = _Parser(add_help=False)
-    common.add_argument("--json", action="store_true", help="print JSON instead of a table")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def command(name, build, show, help, joints=False, pose=False):
-        """A subcommand; `joints`: it takes q as one positional argument per joint; `pose`: --pose."""
-        p = commands.add_parser(name, parents=[common], help=help, description=help)
+        """A subcommand; `joints`: it takes q as one positional argument per joint, each appended
+        to ``args.q``; `pose`: --pose."""
+        p = commands.add_parser(name, help=help, description=help)
         p.set_defaults(build=build, show=show)
+        p.add_argument("--json", action="store_true", help="print JSON instead of a table")
         if joints:
             for j in ARM.joints:
-                p.add_argument(j.name, type=float, metavar=j.name.upper(),
+                p.add_argument("q", action="append", type=float, metavar=j.name.upper(),
                                help=f"{j.label} in {'degrees' if j.kind == 'revolute' else 'length units'}")
-            p.set_defaults(joint_names=[j.name for j in ARM.joints])
         if pose:
             p.add_argument("--pose", action="store_true", help="the 3×3 Jacobian of the pose (x, y, θ)")
         return p
@@ -345,8 +344,6 @@ def main(argv=None):
         args = _parser().parse_args(argv)
     except SystemExit as stop:      # --help, --version, usage errors
         return stop.code or 0
-    if "joint_names" in args:
-        args.q = [getattr(args, name) for name in args.joint_names]
     try:
         data = args.build(args)
     except np.linalg.LinAlgError:
@@ -354,10 +351,8 @@ def main(argv=None):
     except ValueError as problem:
         _emit("error: " + " ".join(str(problem).splitlines()), sys.stderr)
         return 2
-    if args.json:                   # the JSON holds everything but the IKResult behind the ik table
-        _emit(_dumps({k: v for k, v in data.items() if k != "result"}), sys.stdout)
-    else:
-        _emit(args.show(data), sys.stdout)
+    json_data = {k: v for k, v in data.items() if k != "result"}   # all but the IKResult behind ik's table
+    _emit(_dumps(json_data) if args.json else args.show(data), sys.stdout)
     return 0 if data.get("success", True) else 1
 
 
