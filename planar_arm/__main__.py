@@ -230,13 +230,11 @@ def _show_sheet(d):
     rows, notes = [["", "quantity", "the sheet prints", "computed", ""]], []
     for r in d["numbers"]:
         decimals = sheet.PRINTED[r["name"]].decimals
-        note = ""
         if r["slip"]:
             notes.append(textwrap.fill(f"[{len(notes) + 1}] {r['name']}, {r['what']}: {r['slip']}", 100,
                                        initial_indent=" ", subsequent_indent="     "))
-            note = f"slip [{len(notes)}]"
         rows.append(["✓" if r["agrees"] else "✗", r["name"], _inline(r["printed"], decimals),
-                     _inline(r["computed"], decimals + 1), note])
+                     _inline(r["computed"], decimals + 1), f"slip [{len(notes)}]" if r["slip"] else ""])
     return "\n".join(["PS05: the sheet's printed numbers beside the computed ones (angles in degrees; "
                       "✓ agrees within 1.5 units of the sheet's last digit)",
                       "(U and Vᵀ are compared up to the signs of their singular-vector pairs, "
