@@ -136,7 +136,6 @@ def computed():
     s = pinv.svd(J)
     dq = ik.newton_step(J, e)
     g = ik.gradient_step(J, e)
-    to_deg = ARM.to_degrees
     return {
         "K_q0": ARM.position(q),
         "J_q0": J,
@@ -149,12 +148,12 @@ def computed():
         "J_pinv_svd": s.pinv,
         "e_q0": e,
         "newton_dq0": dq,
-        "newton_dq0_deg": to_deg(dq),
-        "newton_q1": to_deg(q + ALPHA_NEWTON * dq) % [360, 360, np.inf],
+        "newton_dq0_deg": ARM.to_degrees(dq),
+        "newton_q1": ARM.to_degrees(q + ALPHA_NEWTON * dq) % [360, 360, np.inf],
         "gradient_Jt_q0": J.T,
         "gradient_alpha_step_q0": ALPHA_GRADIENT * g,
-        "gradient_alpha_step_q0_deg": to_deg(ALPHA_GRADIENT * g),
-        "gradient_q1": to_deg(q + ALPHA_GRADIENT * g) % [360, 360, np.inf],
+        "gradient_alpha_step_q0_deg": ARM.to_degrees(ALPHA_GRADIENT * g),
+        "gradient_q1": ARM.to_degrees(q + ALPHA_GRADIENT * g) % [360, 360, np.inf],
     }
 
 
