@@ -442,14 +442,11 @@ def _kind(r):
     return "unstable" if r.status == "diverged" else "stuck"
 
 
-def _sigma_max(arm, q):
-    """σ_max of the position Jacobian J(q)."""
-    return float(pinv.svd(arm.jacobian(q, check_limits=False)).S[0])
-
-
-def _bound(method, sigma_max):
-    """The local bound on α: 2 for Newton, 2/σ_max² for gradient descent."""
-    return 2.0 if method == "newton" else 2.0 / sigma_max**2
+def _local_bound(arm, method, q):
+    """σ_max of the position Jacobian J(q) (NaN where q is: no α converged), and the local bound
+    on α there: 2 for Newton, 2/σ_max² for gradient descent."""
+    sigma = float(pinv.svd(arm.jacobian(q, check_limits=False)).S[0]) if np.isfinite(q).all() else np.nan
+    return sigma, 2.0 if method == "newton" else 2.0 / sigma**2
 
 
 def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
@@ -527,15 +524,13 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     t = as_position(target)
     choice(method, "method", ik.METHODS)
     q0 = arm.check(as_vector(q0, "q0", arm.n), check_limits=limits == "clip")
-    s0 = _sigma_max(arm, q0)
-    b0 = _bound(method, s0)
+    s0, b0 = _local_bound(arm, method, q0)
     alphas = _step_sizes(alphas, method, b0)
     runs = [ik.solve(arm, t, q0, method, a, tol, max_iter, inverse, limits=limits) for a in alphas]
     kind = np.array([_kind(r) for r in runs])
     ok = kind == "converged"
     q_solution = runs[int(np.argmax(ok))].q if ok.any() else np.full(3, np.nan)
-    s1 = _sigma_max(arm, q_solution) if ok.any() else np.nan
-    b1 = _bound(method, s1)
+    s1, b1 = _local_bound(arm, method, q_solution)
     branch = np.array([int(_branch_sign(r.q)) if r.success else -1 for r in runs])
     return StepSweep(method, alphas, np.array([r.nit for r in runs]), np.array([r.status for r in runs]),
                      kind, branch, runs, q0, q_solution, s0, s1, b0, b1,
