@@ -137,9 +137,7 @@ class FamilyPlot:
                                          mec=colour, mew=0.4 * s.line, zorder=5)[0] for ax in self.axes])
         self.title = fig.suptitle(family_title(target, s.compact), x=0.01, ha="left", fontsize=1.15 * s.font)
         self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
-        self.update(target=target)
-        if results:
-            self.update(results)
+        self.update(results or None, target)
         tight = dict(handlelength=1.5, columnspacing=1.0) if s.compact else {}
         self.legend = legend(fig, self.legend_handles(s), "lower center", projector,
                              ncols=4 if fig.get_figwidth() >= 11 and not s.compact else 3, **tight)
@@ -384,12 +382,10 @@ class BasinPlot:
             im.set_data(basin_values(m, self.by))
             fam = family_degrees(m.target, [m.l2])
             sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
-            ax.title.set_text(f"{ik.METHOD_NAMES.get(m.method, m.method)}, α = {m.alpha:.3g}, "
-                              f"start l2 = {m.l2:.3g}")
+            ax.title.set_text(f"{run_title(m.result)}, start l2 = {m.l2:.3g}")
         self.legend.get_texts()[-1].set_text(stars_label(maps))     # the stars are its last entry
-        if self.by == "nit":                 # the colour scale follows the new maps (and its colour bar)
-            for im in self.images:
-                im.norm.vmax = nit_top(maps)
+        if self.by == "nit":     # the colour scale follows the new maps: one norm, the panels' and the bar's
+            self.images[0].norm.vmax = nit_top(maps)
         return self
 
 
