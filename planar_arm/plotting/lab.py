@@ -8,7 +8,6 @@ place (:class:`FamilyPlot`, :class:`BasinPlot`). Angles are degrees on every axi
 
 import matplotlib as mpl
 import numpy as np
-from matplotlib import ticker
 from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -345,10 +344,9 @@ class BasinPlot:
                 ax.set_box_aspect(1)
         self.axes[0].set_ylabel("start α2 (degrees)")
         handles = self.legend_handles(maps, every_label, projector)
-        if len(maps) == 1:      # a square panel leaves room at the side: the legend goes there
-            self.legend = legend(fig, handles, "left center", projector)
-        else:
-            self.legend = legend(fig, handles, "lower center", projector, ncols=min(len(handles), 4))
+        beside = len(maps) == 1      # a square panel leaves room at the side: the legend goes there
+        self.legend = legend(fig, handles, "left center" if beside else "lower center", projector,
+                             ncols=1 if beside else min(len(handles), 4))
         where = "," if s.compact else ": where each start (α1, α2) ends,"
         t = maps[0].target
         title(fig, f"Basins of attraction{where} target ({t[0]:g}, {t[1]:g})", projector)
@@ -557,9 +555,7 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
            xlabel=r"$\Vert e_k \Vert$ (length units)", ylabel=r"$\Vert e_{k+1} \Vert$ (length units)")
     ax.set_box_aspect(1)                  # equal decades on both axes: slopes look like slopes
     ax.grid(True, alpha=0.3)
-    style_axes(ax, projector)
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_locator(ticker.FixedLocator(decades))
+    style_axes(ax, projector).set(xticks=decades, yticks=decades)    # every third decade
     title(fig, r"Convergence order: the slope of $\log\Vert e_{k+1}\Vert$ against $\log\Vert e_k\Vert$",
           projector)
     ax_legend.legend(handles=ax.get_legend_handles_labels()[0], loc="center left", frameon=False,
