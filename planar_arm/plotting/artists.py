@@ -36,8 +36,7 @@ def arm_axes(ax, arm, title=None, projector=None):
     """Prepare `ax` for drawing `arm`: equal aspect, limits just beyond the reach, a light grid."""
     s = style(projector)
     r = 1.15 * as_arm(arm).reach
-    ax.set(xlim=(-r, r), ylim=(-r, r), xlabel="x", ylabel="y")
-    ax.set_aspect("equal", adjustable="box")
+    ax.set(xlim=(-r, r), ylim=(-r, r), aspect="equal", adjustable="box", xlabel="x", ylabel="y")
     ax.grid(True, color=GRID, linewidth=0.2 * s.line)
     ax.set_axisbelow(True)
     if title:

@@ -382,8 +382,7 @@ def style_axes(ax, projector=None):
         axis.label.set_fontsize(s.font)
     ax.set_title(ax.get_title(), y=1.01, fontsize=1.05 * s.font)    # a fixed y: no overlap search
     ax.tick_params(**tick_look(s))
-    for spine in ax.spines.values():
-        spine.set_linewidth(0.25 * s.line)
+    ax.spines[:].set_linewidth(0.25 * s.line)
     if ax.get_legend() is not None:
         for text in ax.get_legend().get_texts():
             text.set_fontsize(s.small)
