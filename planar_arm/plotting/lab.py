@@ -338,10 +338,10 @@ class BasinPlot:
             self.solutions.append(ax.plot([], [], ls="none", marker="*", ms=1.65 * s.marker,
                                           color="white", mec="black", mew=0.4 * s.line,
                                           label=stars_label(maps))[0])
+            # A square box, as the ranges are equal (compact: the shape the room allows).
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
-                   yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:])
-            if not s.compact:   # square, as the ranges are equal (compact: as the room allows)
-                ax.set_box_aspect(1)
+                   yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:],
+                   box_aspect=None if s.compact else 1)
         self.axes[0].set_ylabel("start α2 (degrees)")
         handles = self.legend_handles(maps, every_label, projector)
         beside = len(maps) == 1      # a square panel leaves room at the side: the legend goes there
@@ -442,9 +442,8 @@ def draw_sweep(ax, sweep, s):
         ax.axvline(sweep.bound_solution, color="black", ls="-.", lw=0.4 * s.line)
     else:
         ax.axvline(2.0, color="black", ls=(0, (1, 1)), lw=0.5 * s.line)
-    ax.set(xscale="log", yscale="log", xlim=(lo_edges[0], hi_edges[-1]), xlabel="step size α",
-           title=ik.METHOD_NAMES[sweep.method])
-    ax.set_ylim(top=cap * 1.6)
+    ax.set(xscale="log", yscale="log", xlim=(lo_edges[0], hi_edges[-1]), ylim=(None, cap * 1.6),
+           xlabel="step size α", title=ik.METHOD_NAMES[sweep.method])
     ax.grid(True, alpha=0.3)
     return set(sweep.kind) & set(KIND_SHADES)
 
@@ -551,9 +550,9 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
         e = np.maximum(r.errors, floor)
         lines.append(ax.plot(e[:-1], e[1:], marker="os^Dv"[j % 5], ms=0.5 * s.marker, lw=0.3 * s.line,
                              color=colour, label=order_label(r, lo, hi))[0])
-    ax.set(xscale="log", yscale="log", xlim=(floor, 1e2), ylim=(floor, 1e2),
+    # A square box: equal decades on both axes, so that slopes look like slopes.
+    ax.set(xscale="log", yscale="log", xlim=(floor, 1e2), ylim=(floor, 1e2), box_aspect=1,
            xlabel=r"$\Vert e_k \Vert$ (length units)", ylabel=r"$\Vert e_{k+1} \Vert$ (length units)")
-    ax.set_box_aspect(1)                  # equal decades on both axes: slopes look like slopes
     ax.grid(True, alpha=0.3)
     style_axes(ax, projector).set(xticks=decades, yticks=decades)    # every third decade
     title(fig, r"Convergence order: the slope of $\log\Vert e_{k+1}\Vert$ against $\log\Vert e_k\Vert$",
