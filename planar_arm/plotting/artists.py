@@ -558,11 +558,9 @@ class IKFigure:
         for i, (r, ax, color) in enumerate(zip(results, self.axes, run_colours(results))):
             self.results[i] = r
             self.targets[i].update(r.target)
-            self.iterates[i].set_result(r)
-            self.error_curve.set_result(r, i)
+            self.iterates[i].set_result(r).set_color(color)
+            self.error_curve.set_result(r, i).set_color(i, color)
             ax.title.set_text(run_title(r))
-            self.iterates[i].set_color(color)
-            self.error_curve.set_color(i, color)
         return self
 
     def show(self, k):
