@@ -45,9 +45,9 @@ def lab_figure(fig, projector=None):
     return fig
 
 
-def title(fig, text, projector=None):
-    """The figure's title in the style's size; returns the Text."""
-    return fig.suptitle(text, fontsize=1.15 * style(projector).font)
+def title(fig, text, projector=None, **kwargs):
+    """The figure's title in the style's size (`kwargs` to ``Figure.suptitle``); returns the Text."""
+    return fig.suptitle(text, fontsize=1.15 * style(projector).font, **kwargs)
 
 
 def seam_path(x, y_deg):
@@ -134,7 +134,7 @@ class FamilyPlot:
             # A ring, so that the end's star shows through it at the last iterate.
             self.markers.append([ax.plot([], [], ls="none", marker="o", ms=1.25 * s.marker, mfc="none",
                                          mec=colour, mew=0.4 * s.line, zorder=5)[0] for ax in self.axes])
-        self.title = fig.suptitle(family_title(target, s.compact), x=0.01, ha="left", fontsize=1.15 * s.font)
+        self.title = title(fig, family_title(target, s.compact), projector, x=0.01, ha="left")
         self.label = fig.text(0.99, 0.99, "", ha="right", va="top", fontsize=s.font)
         self.update(results or None, target)
         tight = dict(handlelength=1.5, columnspacing=1.0) if s.compact else {}
@@ -423,7 +423,7 @@ def plot_basins(maps, by="branch", fig=None, legend="present", projector=None):
 
 # ---- step-size sweep ---------------------------------------------------------------------
 def draw_sweep(ax, sweep, s):
-    """One sweep on `ax`: failures shaded, converged runs by branch, the bounds; the kinds shaded."""
+    """One sweep on `ax`: failures shaded, converged runs by branch, the bounds."""
     a = sweep.alphas
     edges = np.sqrt(a[:-1] * a[1:])                 # each α's cell: between geometric midpoints
     lo_edges, hi_edges = np.concatenate([[a[0] / 1.1], edges]), np.concatenate([edges, [a[-1] * 1.1]])
@@ -445,16 +445,16 @@ def draw_sweep(ax, sweep, s):
     ax.set(xscale="log", yscale="log", xlim=(lo_edges[0], hi_edges[-1]), ylim=(None, cap * 1.6),
            xlabel="step size α", title=ik.METHOD_NAMES[sweep.method])
     ax.grid(True, alpha=0.3)
-    return set(sweep.kind) & set(KIND_SHADES)
 
 
-def sweep_handles(sweeps, shaded, s):
+def sweep_handles(sweeps, s):
+    """The sweeps' legend: the branches, not converged, the kinds of failure that occur, the bounds drawn."""
     handles = [Line2D([], [], ls="none", marker="o", ms=0.67 * s.marker, color=BRANCH_COLOURS[b],
                       label=f"converged to {BRANCHES[b]}") for b in range(2)]
     handles.append(Line2D([], [], ls="none", marker="x", ms=0.75 * s.marker, mew=0.5 * s.line, color="0.2",
                           label="not converged"))
     handles += [Patch(color=KIND_SHADES[k][0], alpha=0.35, label=KIND_SHADES[k][1])
-                for k in KIND_SHADES if k in shaded]
+                for k in KIND_SHADES if any(k in sw.kind for sw in sweeps)]
     if any(sw.method == "gradient" for sw in sweeps):
         handles += [Line2D([], [], color="black", ls=ls, lw=0.4 * s.line,
                            label=f"bound 2/σ$_\\max^2$, {where}")
@@ -494,12 +494,11 @@ def plot_sweep(sweeps, fig=None, projector=None):
     sweeps, s = many(sweeps, StepSweep, "sweeps"), style(projector)
     fig = lab_figure(fig, projector)
     axes = list(np.atleast_1d(fig.subplots(1, len(sweeps), sharey=True)))
-    shaded = set()
     for ax, sweep in zip(axes, sweeps):
-        shaded |= draw_sweep(ax, sweep, s)
+        draw_sweep(ax, sweep, s)
         style_axes(ax, projector)
     axes[0].set_ylabel("iterations to converge")
-    legend(fig, sweep_handles(sweeps, shaded, s), "lower center", projector, ncols=4)
+    legend(fig, sweep_handles(sweeps, s), "lower center", projector, ncols=4)
     title(fig, "Iterations to converge against the step size α", projector)
     return fig, axes
 
