@@ -1,4 +1,6 @@
 """The figures of planar_arm.plotting: the convergence lab's figures, export, GIFs."""
+import re
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
@@ -426,3 +428,11 @@ def test_the_iteration_axis_keeps_its_numbers_inside_when_the_cap_grows(projecto
     right = max(t.get_window_extent(renderer).x1 for t in fig.error_curve.ax.get_xticklabels()
                 if t.get_visible() and t.get_text())
     assert right <= fig.figure.bbox.x1, f"a tick number ends at {right:.0f} px of {fig.figure.bbox.x1:.0f}"
+
+
+@pytest.mark.parametrize("given", ["abc", 5, None, (), [1, 2]])
+def test_wrong_maps_or_sweeps_are_quoted_as_given(given):
+    for plot, name in ((plotting.plot_basins, "maps"), (plotting.plot_sweep, "sweeps")):
+        with pytest.raises(ValueError, match=f"{name} must be a .* non-empty sequence of them, got "
+                                             + re.escape(repr(given))):
+            plot(given)

@@ -6,6 +6,8 @@ changes return their artists in a small object whose ``update`` / ``show`` chang
 place (:class:`FamilyPlot`, :class:`BasinPlot`). Angles are degrees on every axis.
 """
 
+import reprlib
+
 import matplotlib as mpl
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm
@@ -299,12 +301,11 @@ def stars_label(maps):
 
 def many(items, kind, name):
     """One `kind` or a non-empty sequence of them, as a list."""
-    if isinstance(items, kind):
-        items = [items]
-    items = list(items) if isinstance(items, (list, tuple)) else []
-    if not items or not all(isinstance(i, kind) for i in items):
-        raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, got {items!r}")
-    return items
+    listed = list(items) if isinstance(items, (list, tuple)) else [items]
+    if not listed or not all(isinstance(i, kind) for i in listed):
+        raise ValueError(f"{name} must be a {kind.__name__} or a non-empty sequence of them, "
+                         f"got {reprlib.repr(items)}")
+    return listed
 
 
 class BasinPlot:
