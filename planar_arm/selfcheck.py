@@ -199,24 +199,19 @@ class Problem:
 
 # ---- numbers: formatting, precision, closeness ----------------------------------------------
 
-def _fmt(x):
-    """`x` with 6 significant digits, -0 as 0 (NaN as nan)."""
-    return f"{float(x) + 0.0:.6g}"
+def _fmt(a, decimals=None):
+    """A number or a nested array as text, ``[[a, b], [c, d]]``, −0 written as 0.
 
-
-def _exact(x, decimals):
-    """How a right value is written: at most `decimals` decimals (three more than a problem asks
-    for, enough to round from without rounding twice), trailing zeros dropped, no −0."""
-    return np.format_float_positional(np.round(float(x), decimals) + 0.0, trim="-")
-
-
-def _fmt_array(a, decimals=None):
-    """A number or a nested array as text, ``[[a, b], [c, d]]``, each number written by
-    :func:`_fmt`, or by :func:`_exact` with `decimals` decimals."""
+    Each number has 6 significant digits (NaN is nan); or, given `decimals`, it is a right value,
+    written with at most that many decimals (three more than a problem asks for, enough to round
+    from without rounding twice), trailing zeros dropped.
+    """
     a = np.asarray(a, float)
-    if a.ndim == 0:
-        return _fmt(a) if decimals is None else _exact(a, decimals)
-    return "[" + ", ".join(_fmt_array(r, decimals) for r in a) + "]"
+    if a.ndim:
+        return "[" + ", ".join(_fmt(r, decimals) for r in a) + "]"
+    if decimals is None:
+        return f"{float(a) + 0.0:.6g}"
+    return np.format_float_positional(np.round(float(a), decimals) + 0.0, trim="-")
 
 
 def _q_text(q_deg):
@@ -230,15 +225,10 @@ def _clean(x, scale):
     return np.where(np.abs(x) < 1e-12 * scale, 0.0, x) + 0.0
 
 
-def _decimals(x):
-    """How many decimals a number was written with (its shortest repr)."""
-    s = np.format_float_positional(float(x), unique=True, trim="-")
-    return len(s.split(".")[1]) if "." in s else 0
-
-
 def _written(a):
-    """Per entry of a float array: how many decimals it was written with."""
-    return np.vectorize(_decimals, otypes=[int])(a)
+    """Per entry of a float array: how many decimals it was written with (its shortest repr)."""
+    texts = [np.format_float_positional(x, unique=True, trim="-") for x in np.ravel(a).astype(float)]
+    return np.array([len(t.partition(".")[2]) for t in texts], int).reshape(np.shape(a))
 
 
 def _difference(a, b, angle):
@@ -297,6 +287,12 @@ def _judge(answer, p):
     return p.verdict(False, *_wrong(a, _nearest(a, p)), a)
 
 
+#: Why numpy could not read an answer, by the words in its error: (words, the reason said).
+_UNREADABLE = [(("sequence", "inhomogeneous"), "its rows have different lengths"),
+               (("Symbol", "expression", "symbol"),
+                "it still contains symbols — substitute numbers first (e.g. with .subs({...}) and float)")]
+
+
 def _read(answer, shape):
     """The answer as a float array (a row or column read as the vector `shape` asks for), and None;
     or None and why it cannot be read."""
@@ -310,13 +306,8 @@ def _read(answer, shape):
     except OverflowError:
         return None, "could not read the answer as numbers: one is too large for a float (above 1.8e308)"
     except Exception as exc:          # whatever the answer is; RecursionError for a list inside itself
-        text = str(exc)
-        if "sequence" in text or "inhomogeneous" in text:
-            why = "its rows have different lengths"
-        elif "Symbol" in text or "expression" in text or "symbol" in text:
-            why = "it still contains symbols — substitute numbers first (e.g. with .subs({...}) and float)"
-        else:
-            why = f"it is a {type(answer).__name__} ({text})"
+        why = next((reason for words, reason in _UNREADABLE if any(w in str(exc) for w in words)),
+                   f"it is a {type(answer).__name__} ({exc})")
         return None, f"could not read the answer as numbers: {why}"
     if a.shape != shape and len(shape) == 1 and a.size == shape[0] and max(a.shape, default=0) == a.size:
         a = a.reshape(shape)
@@ -376,7 +367,7 @@ def _right(a, p):
     for value, note in [(p.expected, p.note)] + p.accepted:
         tol, _ = _tolerance(a, value, p.min_decimals, p.angle)
         if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
-            shown = _fmt_array(_clean(_near(value, a, p.angle), p.scale), p.shown)
+            shown = _fmt(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
     return None
@@ -403,7 +394,7 @@ def _wrong(a, p):
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
-                f"(the right value is {_fmt_array(p.expected, p.shown)})."], ["precision"]
+                f"(the right value is {_fmt(p.expected, p.shown)})."], ["precision"]
     reasons, slips = [], []
     if p.huge_note and np.max(np.abs(a)) > 1e6 * p.scale:
         slips = ["singular"]
@@ -433,7 +424,7 @@ def _entry_lines(a, wrong, p, live, hints):
     where = list(zip(*np.nonzero(wrong)))
     for i in where[:6]:
         near = _near(p.expected[i], a[i], p.angle[i])    # on the answer's turn, if that is close to it
-        right = _exact(near if abs(near - a[i]) <= 10 else p.expected[i], p.shown)
+        right = _fmt(near if abs(near - a[i]) <= 10 else p.expected[i], p.shown)
         if p.formulas is not None and p.formulas[i]:
             right += f" = {p.formulas[i]}"
         said = _entry_hints(a[i], i, p, live)[:2] if hints else []
@@ -621,7 +612,7 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
 
 def _right_inverse_test(J, a):
     """The test a student can run on an answer `a` for J⁺: J·a must be the 2×2 identity."""
-    return (f"a test you can run yourself: J·(your J⁺) = {_fmt_array(_clean(J @ a, 1.0).round(4))}; "
+    return (f"a test you can run yourself: J·(your J⁺) = {_fmt(_clean(J @ a, 1.0).round(4))}; "
             "for the right J⁺ it is the 2×2 identity (JJ⁺ = I, the right inverse's defining property).")
 
 
@@ -723,26 +714,25 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
         formulas=[f"−(column {j} of J)·(t − K)" for j in _JOINTS]))
 
 
-def _sheet_start():
-    """The sheet's start q0 (radians, and degrees as printed), J(q0) and e = t − K(q0) for its target t."""
-    q0 = sheet.q0()
-    return q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(sheet.TARGET, ARM.position(q0))
+def _first_step(alpha):
+    """What a first step from the sheet's start is computed from: α, checked, and the start q0
+    (radians, and degrees as printed), J(q0) and e = t − K(q0) for the sheet's target t.
 
-
-def _step_size(alpha):
-    """α for a first step checked by hand: a number in (0, 10]. (Beyond that q(1)'s angles run round
-    many turns, and at α = 1e12 not even their degrees modulo 360 survive in floating point.)"""
+    α is a number in (0, 10]: beyond that q(1)'s angles run round many turns, and at α = 1e12 not
+    even their degrees modulo 360 survive in floating point.
+    """
     alpha = positive(alpha, "alpha")
     if alpha > 10:
         raise ValueError(f"alpha must be at most 10 for a step checked by hand, got {alpha:g}")
-    return alpha
+    q0 = sheet.q0()
+    return alpha, q0, np.asarray(sheet.Q0_DEG), ARM.jacobian(q0), ik.error(sheet.TARGET, ARM.position(q0))
 
 
-def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
-    """The problem 'the first iterate q(1) = q0 + α·Δq from the sheet's start', in degrees (angles
-    modulo 360); a step that leaves the limits may also be given clipped, as the package's solver does.
-    Besides the method's own `mistakes`: q(1) left in radians, the step alone (with or without α), and
-    the sheet's α used for another."""
+def _step_problem(method, dq, alpha, sheet_alpha, mistakes):
+    """The problem 'the `method`'s first iterate q(1) = q0 + α·Δq from the sheet's start', in degrees
+    (angles modulo 360); a step that leaves the limits may also be given clipped, as the package's
+    solver does. Besides the method's own `mistakes`: q(1) left in radians, the step alone (with or
+    without α), and the sheet's α used for another."""
     q1, decimals = sheet.q0() + alpha * dq, 2
     exp = ARM.to_degrees(q1)
     mistakes = mistakes + [
@@ -760,10 +750,10 @@ def _step_problem(what, dq, alpha, sheet_alpha, mistakes):
     clipped = ARM.clip(q1)
     if not np.array_equal(clipped, q1):
         accepted.append((ARM.to_degrees(clipped), f"clipped into the limits l2 ∈ {L2_LIMITS_TEXT}, as the "
-                         f"package's solver does (unclipped: {_fmt_array(exp, decimals + 3)})"))
+                         f"package's solver does (unclipped: {_fmt(exp, decimals + 3)})"))
         note = (f"unclipped, l2 = {_fmt(exp[2])} leaves {L2_LIMITS_TEXT}, and the package's solver clips it "
                 "to the limit")
-    return Problem(what, exp, ["α1 (°)", "α2 (°)", "l2"],
+    return Problem(f"{method}'s q(1) with α = {alpha:g}", exp, ["α1 (°)", "α2 (°)", "l2"],
                    "q(1) = (α1 in degrees, α2 in degrees, l2), three numbers", mistakes,
                    min_decimals=decimals, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)
 
@@ -781,8 +771,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     >>> check_newton_step([88.671, 359.409, 8.8]).slips
     ('step_sign',)
     """
-    alpha = _step_size(alpha)
-    q0, q0_deg, J, e = _sheet_start()
+    alpha, q0, q0_deg, J, e = _first_step(alpha)
     dq = pinv.right(J) @ e
     printed = sheet.PRINTED["newton_q1"]
     mistakes = [
@@ -808,8 +797,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
         mistakes.insert(0, Mistake("sheet", printed.value, "that is the worked solution's printed q(1), "
                                    f"which holds two slips: {printed.slip}.",
                                    "the worked solution's printed value (a slip)"))
-    what = f"Newton's q(1) with α = {alpha:g}"
-    return _judge(answer_q1_deg, _step_problem(what, dq, alpha, sheet.ALPHA_NEWTON, mistakes))
+    return _judge(answer_q1_deg, _step_problem("Newton", dq, alpha, sheet.ALPHA_NEWTON, mistakes))
 
 
 def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
@@ -824,8 +812,7 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     >>> check_gradient_step([89.1, -0.4, 7.92]).slips
     ('radians_into_degrees',)
     """
-    alpha = _step_size(alpha)
-    q0, q0_deg, J, e = _sheet_start()
+    alpha, q0, q0_deg, J, e = _first_step(alpha)
     g = J.T @ e                                   # −∇E
     step = f"{alpha * g[0]:g} rad = {np.degrees(alpha * g[0]):.2f}°".replace("-", "−")     # Δα1
     mistakes = [
@@ -840,5 +827,4 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
         Mistake("per_degree", q0_deg + alpha * _per_degree(J).T @ e,
                 "the step was computed with J per degree; work in radians and convert Δq at the end."),
     ]
-    what = f"gradient descent's q(1) with α = {alpha:g}"
-    return _judge(answer_q1_deg, _step_problem(what, g, alpha, sheet.ALPHA_GRADIENT, mistakes))
+    return _judge(answer_q1_deg, _step_problem("gradient descent", g, alpha, sheet.ALPHA_GRADIENT, mistakes))
