@@ -214,9 +214,10 @@ def _fmt(a, decimals=None):
     return np.format_float_positional(np.round(float(a), decimals) + 0.0, trim="-")
 
 
-def _q_text(q_deg):
+def _q_text(q_deg, degree="°"):
+    """q as the sheet writes it, ``(90°, 0°, 8)``; with ``degree=""`` as Python does, ``(90, 0, 8)``."""
     a1, a2, l2 = (float(v) for v in q_deg)
-    return f"({a1:g}°, {a2:g}°, {l2:g})"
+    return f"({a1:g}{degree}, {a2:g}{degree}, {l2:g})"
 
 
 def _clean(x, scale):
@@ -280,7 +281,8 @@ def _judge(answer, p):
     if not np.isfinite(a).all():
         return p.verdict(False, [_not_finite(a, p)], ["nan"], a)
     if a.shape != p.expected.shape:
-        return p.verdict(False, *_wrong_shape(a, p), a)
+        why, slips = _wrong_shape(a, p)
+        return p.verdict(False, [why, p.shape_text], slips, a)
     right = _right(a, p)
     if right:
         return p.verdict(True, [right], [], a)
@@ -341,24 +343,22 @@ def _not_finite(a, p):
 
 
 def _wrong_shape(a, p):
-    """Reasons and slips for an answer of the wrong shape: a mistake of that shape, or what the shape says."""
+    """Why the answer has the wrong shape, and the slips: a mistake of that shape, or what the shape says."""
     exp = p.expected
     for m in p.mistakes:
         if m.value.shape == a.shape and np.all(_close(a, m.value, False, p.scale)):
-            return [m.hint, p.shape_text], [m.key, "shape"]
+            return m.hint, [m.key, "shape"]
     if a.ndim == 2 and a.T.shape == exp.shape:
         numbers = (" and the right numbers: you transposed it." if np.all(_close(a.T, exp, False, p.scale))
                    else " (but not the right numbers either).")
-        return ([f"the answer has shape {a.shape}, its transpose has the right shape {exp.shape}" + numbers,
-                 p.shape_text], ["transpose", "shape"])
-    if a.size == exp.size:
-        same = np.all(_close(a.reshape(exp.shape), exp, False, p.scale))
-        why = (f"the answer has shape {a.shape}, not {exp.shape}"
-               + (" — the numbers are right, arrange them as rows and columns." if same else "."))
-    else:
+        return (f"the answer has shape {a.shape}, its transpose has the right shape {exp.shape}" + numbers,
+                ["transpose", "shape"])
+    if a.size != exp.size:
         count = f"{a.size} number" + ("" if a.size == 1 else "s")
-        why = f"the answer has shape {a.shape} ({count}), not {exp.shape} ({exp.size} numbers)."
-    return [why, p.shape_text], ["shape"]
+        return f"the answer has shape {a.shape} ({count}), not {exp.shape} ({exp.size} numbers).", ["shape"]
+    same = np.all(_close(a.reshape(exp.shape), exp, False, p.scale))
+    arrange = " — the numbers are right, arrange them as rows and columns." if same else "."
+    return f"the answer has shape {a.shape}, not {exp.shape}{arrange}", ["shape"]
 
 
 def _right(a, p):
@@ -464,10 +464,9 @@ def _degrees_as_radians(q_deg, value):
     """The slip 'degrees handed to np.cos': `value` is the quantity computed from `q_deg`'s numbers
     read as radians; the hint quotes the student's own numbers."""
     a = next((v for v in q_deg[:2] if v != 0), 90.0)
-    text = "(" + ", ".join(f"{v:g}" for v in q_deg) + ")"
     hint = (f"degrees were used where radians are needed — numpy's trigonometric functions take radians: "
             f"np.cos({a:g}) is the cosine of {a:g} radians, not of {a:g}°. Convert first: np.radians({a:g}), "
-            f"or PS05_ARM.from_degrees({text}).")
+            f"or PS05_ARM.from_degrees({_q_text(q_deg, degree='')}).")
     return Mistake("degrees_as_radians", value, hint, "degrees used as radians")
 
 
