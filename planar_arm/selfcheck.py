@@ -542,12 +542,10 @@ def check_jacobian(answer, q_deg=sheet.Q0_DEG):
                 "in radians — the sheet's J, and every step computed with it, is in radians; convert Δq to "
                 "degrees only at the end.", "per degree instead of per radian"),
         Mistake("sign", -J, "every sign is flipped: J = ∂K/∂q, not ∂(−K)/∂q (or t − K differentiated)."),
-        Mistake("sign", J * [[-1, -1, 1], [1, 1, 1]],
-                "the sign of the x row's angle entries is flipped: d/dα cos α = −sin α.",
-                "d/dα cos α = −sin α"),
-        Mistake("sign", J * [[1, 1, 1], [-1, -1, 1]],
-                "the sign of the y row's angle entries is flipped: d/dα sin α = +cos α.",
-                "d/dα sin α = +cos α"),
+        Mistake("sign", J * [[-1, -1, 1], [1, 1, 1]], "the sign of the x row's angle entries is flipped: "
+                "d/dα cos α = −sin α.", "d/dα cos α = −sin α"),
+        Mistake("sign", J * [[1, 1, 1], [-1, -1, 1]], "the sign of the y row's angle entries is flipped: "
+                "d/dα sin α = +cos α.", "d/dα sin α = +cos α"),
         Mistake("local_angle", [[-L1 * np.sin(a1), -l2 * np.sin(a2), np.cos(a2)],
                                 [L1 * np.cos(a1), l2 * np.cos(a2), np.sin(a2)]],
                 _LOCAL + ", so both angle columns contain sin(α1+α2), cos(α1+α2).", "α2 used without α1"),
