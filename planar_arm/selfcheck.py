@@ -221,8 +221,7 @@ def _q_text(q_deg, degree="°"):
 
 
 def _clean(x, scale):
-    """Round-off below 1e-12 of the scale set to zero."""
-    x = np.asarray(x, float)
+    """Round-off below 1e-12 of the scale set to zero (in a float array `x`)."""
     return np.where(np.abs(x) < 1e-12 * scale, 0.0, x) + 0.0
 
 
@@ -260,8 +259,7 @@ def _tolerance(answer, expected, min_decimals, angle):
 def _close(a, b, angle, scale):
     """Loose agreement, used to recognise a slip: `a` may be rounded (at the decimals it was written
     with, at least 1) or carry rounded intermediates (a relative 1e-4); `b` is the exact value of the
-    slip."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
+    slip. Both are float arrays or numbers."""
     written = np.clip(_written(a), 1, 12)
     tol = np.maximum(0.75 * 10.0 ** -written, np.maximum(1e-4 * _size(b, angle), 1e-6 * scale)) + 1e-9
     return np.abs(_difference(a, b, angle)) <= tol
