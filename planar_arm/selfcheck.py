@@ -724,10 +724,11 @@ def _first_step(alpha):
 
 
 def _step_problem(method, dq, alpha, sheet_alpha, mistakes):
-    """The problem 'the `method`'s first iterate q(1) = q0 + α·Δq from the sheet's start', in degrees
-    (angles modulo 360); a step that leaves the limits may also be given clipped, as the package's
-    solver does. Besides the method's own `mistakes`: q(1) left in radians, the step alone (with or
-    without α), and the sheet's α used for another."""
+    """The problem 'the first iterate q(1) = q0 + α·Δq from the sheet's start' of `method` (its name,
+    as the title says it: "Newton's q(1) with α = 0.1"), in degrees (angles modulo 360); a step that
+    leaves the limits may also be given clipped, as the package's solver does. Besides the method's
+    own `mistakes`: q(1) left in radians, the step alone (with or without α), and the sheet's α used
+    for another."""
     q1, decimals = sheet.q0() + alpha * dq, 2
     exp = ARM.to_degrees(q1)
     mistakes = mistakes + [
