@@ -250,10 +250,9 @@ def _size(x, angle):
 
 def _tolerance(answer, expected, min_decimals, angle):
     """Per entry: half a unit of the last decimal written (at least `min_decimals`) with a small relative
-    floor; and the decimals written."""
-    written = _written(answer)
-    decimals = np.minimum(np.maximum(written, min_decimals), 12)
-    return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * _size(expected, angle)) * (1 + 1e-9) + 1e-12, written
+    floor."""
+    decimals = np.minimum(np.maximum(_written(answer), min_decimals), 12)
+    return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * _size(expected, angle)) * (1 + 1e-9) + 1e-12
 
 
 def _close(a, b, angle, scale):
@@ -363,8 +362,7 @@ def _right(a, p):
     """The sentence for an answer that matches the right value (or an accepted one) at the precision
     written; None if it matches none."""
     for value, note in [(p.expected, p.note)] + p.accepted:
-        tol, _ = _tolerance(a, value, p.min_decimals, p.angle)
-        if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
+        if np.all(np.abs(_difference(a, value, p.angle)) <= _tolerance(a, value, p.min_decimals, p.angle)):
             shown = _fmt(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
@@ -386,9 +384,9 @@ def _wrong(a, p):
     up to two mistakes that explain the whole answer better than the right value does (or
     rounded intermediates when none does), then each wrong entry and the problem's test.
     """
-    tol, written = _tolerance(a, p.expected, p.min_decimals, p.angle)
+    written = _written(a)
     diff = np.abs(_difference(a, p.expected, p.angle))
-    wrong = diff > tol
+    wrong = diff > _tolerance(a, p.expected, p.min_decimals, p.angle)
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
