@@ -191,9 +191,11 @@ class Problem:
 
     @property
     def shape_text(self):
+        """What is said of the answer's shape when it cannot be read or its shape is wrong."""
         return f"expected shape {self.expected.shape}: {self.shape_help}"
 
     def verdict(self, ok, reasons, slips, answer=None):
+        """The :class:`CheckResult` for this problem."""
         return CheckResult(ok, self.what, tuple(reasons), tuple(slips), self.expected, answer)
 
 
@@ -330,6 +332,7 @@ def _as_written(answer):
 
 
 def _not_finite(a, p):
+    """The reason for an answer holding NaN or inf: where (or how many), and where such values come from."""
     bad = ~np.isfinite(a)
     where = (f"at {', '.join(str(n) for n in p.names[bad][:4])}" if a.shape == p.expected.shape
              else f"({int(bad.sum())} of {a.size} entries)")
@@ -450,6 +453,7 @@ def _entry_hints(x, i, p, live):
 # ---- the quantities and the slips, computed by the package ----------------------------------
 
 def _q(q_deg):
+    """`q_deg` checked — (α1°, α2°, l2), finite, within the joint limits — and the same q in radians."""
     q_deg = as_finite(q_deg, "q_deg")
     if q_deg.shape != (3,):
         raise ValueError(f"q_deg must be (α1 in degrees, α2 in degrees, l2), shape (3,), got {q_deg.shape}")
