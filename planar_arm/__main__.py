@@ -87,9 +87,10 @@ def _dumps(data):
 
 
 def _num(v, decimals=6):
-    """`v` with at most `decimals` decimals, trailing zeros dropped (-0 shown as 0)."""
-    if not np.isfinite(v):
-        return str(v)
+    """`v` with at most `decimals` decimals, trailing zeros dropped (-0 shown as 0); from 1e15 on,
+    where a float holds no decimals, in scientific notation (``1e+300``, not 301 digits)."""
+    if not np.isfinite(v) or abs(v) >= 1e15:
+        return f"{v:g}"
     s = f"{v:.{decimals}f}"
     s = s.rstrip("0").rstrip(".") if "." in s else s
     return "0" if s == "-0" else s

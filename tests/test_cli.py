@@ -190,6 +190,14 @@ def test_fk_table(capsys):
     assert out.splitlines() == ["q = (α1, α2, l2) = (90°, 0°, 8)", "K(q) = (x, y) = (0, 18)", "θ = α1 + α2 = 90°"]
 
 
+def test_a_huge_number_is_shown_in_scientific_notation(capsys):
+    """Written out in full, 1e300 would be 300 digits, most of them the float's rounding noise."""
+    code, out, _ = run(capsys, "fk", 1e300, 2.5e16, 8)
+    assert code == 0
+    assert out.splitlines()[0] == "q = (α1, α2, l2) = (1e+300°, 2.5e+16°, 8)"
+    assert out.splitlines()[2] == "θ = α1 + α2 = 1e+300°"
+
+
 def test_matrix_tables(capsys):
     _, out, _ = run(capsys, "jacobian", 90, 0, 8)
     assert [line.split() for line in out.splitlines()[-2:]] == [["x", "-18", "-8", "0"], ["y", "0", "0", "1"]]
