@@ -443,7 +443,8 @@ class Explorer(widgets.VBox):
     """An explorer: its arm, its style, the control panel, the status line, the figure view.
 
     The explorer functions (:func:`fk_explorer`, …) make one, add the parts they need as
-    attributes and connect the controls' events (:meth:`watch`).
+    attributes, connect the controls' events (:meth:`watch`) and lay it out with its figure
+    (:meth:`assemble`).
 
     Attributes
     ----------
@@ -511,28 +512,27 @@ class Explorer(widgets.VBox):
     def say(self, text, kind="info"):
         self.status.say(text, kind)
 
-    def show_figure(self, fig, static=()):
-        """Lay `fig` out once, cache its static parts and give it a :class:`FigureView`."""
-        self.cache(fig, static)
-        self.figure, self.view = fig, FigureView(fig)
-
     def cache(self, fig, static=()):
         """Lay `fig` out once and keep its unchanging parts as a raster (``self.background``)."""
         plotting.freeze_layout(fig)
         self.background = plotting.StaticBackground(fig, static)
 
-    def assemble(self, controls, below=(), beside=True):
-        """Controls beside (or above) the figure, then the status line and `below`.
+    def assemble(self, fig, controls, below=(), static=(), beside=True):
+        """Show `fig`: laid out once, its `static` parts cached, in a :class:`FigureView`, with the
+        controls beside (or above) it, then the status line, the player's row (if any) and `below`.
 
         In projector mode the layout fits one screen instead (:meth:`projector_layout`).
         """
+        self.cache(fig, static)
+        self.figure, self.view = fig, FigureView(fig)
+        play = [] if self.player is None else [self.player.widget]
         if self.projector:
-            self.children = self.projector_layout(controls, below)
+            self.children = self.projector_layout(controls, play, below)
         else:
             col = self.control_column(controls, beside)
             top = [widgets.HBox([col, self.view.widget], layout=widgets.Layout(
                 flex_flow="row wrap", align_items="flex-start"))] if beside else [col, self.view.widget]
-            self.children = top + [self.status, *below]
+            self.children = top + [self.status, *play, *below]
         self.children += (screen.page_script(KEYS_JS),)
         self.view.refresh()
 
@@ -542,18 +542,18 @@ class Explorer(widgets.VBox):
         return widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
             flex="0 0 auto", margin="0 10px 0 0", min_width=width, width=width if fixed else None))
 
-    def projector_layout(self, controls, below):
+    def projector_layout(self, controls, play, below):
         """The children of an explorer that fits one screen of a lecture hall.
 
-        The figure's column holds the figure, the status line and the player (the rest of
-        `below`, a table of iterates, goes under everything); the controls sit beside it, or
-        above it in rows when the figure is more than 2.5 times as wide as tall; and the figure
-        takes the room the screen leaves (:func:`planar_arm.screen.fit_to_room`).
+        The figure's column holds the figure, the status line and `play` (the player's row in a
+        list, empty without one); `below` (a table of iterates) goes under everything; the controls
+        sit beside the column, or above it in rows when the figure is more than 2.5 times as wide
+        as tall; and the figure takes the room the screen leaves
+        (:func:`planar_arm.screen.fit_to_room`).
         """
         self.add_class("planar-arm-projector")
         w, h = self.figure.get_size_inches()
         beside = w < 2.5 * h
-        play = [b for b in below if self.player is not None and b is self.player.widget]
         column = widgets.VBox([self.view.widget, self.status, *play], layout=widgets.Layout(
             flex="1 1 0" if beside else "0 0 auto", min_width="0"))
         column.add_class("planar-arm-figure")
@@ -561,7 +561,7 @@ class Explorer(widgets.VBox):
                           layout=widgets.Layout(flex_flow="row" if beside else "column",
                                                 align_items="flex-start" if beside else "stretch"))
         return [widgets.HTML(PROJECTOR_CSS, layout=widgets.Layout(display="none")), top,
-                *[b for b in below if b not in play], *screen.fit_to_room(self.view)]
+                *below, *screen.fit_to_room(self.view)]
 
     def _repr_mimebundle_(self, **kwargs):
         """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site) an explorer of IK
@@ -810,10 +810,10 @@ def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None)
     w.numbers, w.matrices = widgets.HTML(), widgets.HTML()
     fig, ax, disc = arm_figure(w, "forward kinematics K(q)")
     w.arm_artist = plotting.ArmArtist(ax, arm, w.controls.q(arm), frames=frames, projector=projector)
-    w.show_figure(fig, [disc])
     w.watch([*sliders, w.show_frames], lambda: show_forward_kinematics(w))
+    w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.show_frames, w.numbers], [w.matrices],
+               [disc])
     show_forward_kinematics(w)
-    w.assemble([w.controls.heading("joints q"), *sliders, w.show_frames, w.numbers], [w.matrices])
     return w
 
 
@@ -884,10 +884,10 @@ def jacobian_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5,
     q = w.controls.q(arm)
     w.arm_artist = plotting.ArmArtist(ax, arm, q, projector=projector)
     w.velocity = plotting.VelocityArtist(ax, arm, q, scale=scale, projector=projector)
-    w.show_figure(fig, [disc, w.velocity.legend])
     w.watch([*sliders, w.pose], lambda: show_jacobian(w))
+    w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.pose, w.numbers], [w.matrix],
+               [disc, w.velocity.legend])
     show_jacobian(w)
-    w.assemble([w.controls.heading("joints q"), *sliders, w.pose, w.numbers], [w.matrix])
     return w
 
 
@@ -980,8 +980,7 @@ def ik_explorer(method="newton", pose=False, arm=sheet.ARM, target=None, q0_deg=
     w.error_curve = f.error_curve
     runs.start(lambda: [(w.method.value, w.sliders["alpha"].value, w.inverse.value)], messages,
                lambda results: f)
-    w.show_figure(f.figure, f.static)
-    w.assemble(controls, [w.player.widget, w.table])
+    w.assemble(f.figure, controls, [w.table], f.static)
     return w
 
 
@@ -1058,8 +1057,7 @@ def race(pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newt
     w.ik_figure = f = plotting.IKFigure(arm, ("Newton", "gradient descent"), projector=projector)
     w.arm_artists = f.arm_artists
     w.runs.start(lambda: race_runs(w), messages, lambda results: f)
-    w.show_figure(f.figure, f.static)
-    w.assemble(controls, [w.player.widget, w.table], beside=False)
+    w.assemble(f.figure, controls, [w.table], f.static, beside=False)
     return w
 
 
@@ -1123,8 +1121,8 @@ def family_explorer(arm=sheet.ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alp
         return w.family_plot
 
     w.runs.start(lambda: race_runs(w), lambda results: family_report(w, results), drawing, cached_runs=True)
-    w.show_figure(fig, w.family_plot.static)      # all but the markers at k and the "k = …" label
-    w.assemble(controls, [w.player.widget, w.table], beside=False)
+    # cached: all but the markers at k and the "k = …" label
+    w.assemble(fig, controls, [w.table], w.family_plot.static, beside=False)
     return w
 
 
@@ -1179,8 +1177,7 @@ def basin_explorer(arm=sheet.ARM, target=sheet.TARGET, method="newton", alpha=No
         raise ValueError(str(err)) from None
     fig = plotting.new_figure(plotting.LAB_SIZE, projector)
     w.basin_plot = plotting.plot_basins(w.map, by, fig=fig, legend="all", projector=projector)
-    w.show_figure(fig)
-    w.assemble(controls)
+    w.assemble(fig, controls)
     return w
 
 
