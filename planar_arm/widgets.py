@@ -236,9 +236,9 @@ class Controls:
         self.sliders[key] = s
         return s
 
-    def alpha_slider(self, key, description, value):
-        """A step size on a log scale over [1e-4, 2]."""
-        return self.slider(key, description, positive(value, key), 1e-4, 2.0, None, False, ".3g", log=True)
+    def alpha_slider(self, key, description, value, lo=1e-4, hi=2.0):
+        """A step size on a log scale over [lo, hi], by default [1e-4, 2]."""
+        return self.slider(key, description, positive(value, key), lo, hi, None, False, ".3g", log=True)
 
     def dropdown(self, options, value, description):
         return widgets.Dropdown(options=options, value=value, description=description, **self.look())
@@ -251,24 +251,22 @@ class Controls:
         return widgets.Checkbox(value=bool(value), description=description, indent=False,
                                 layout=self.look()["layout"])
 
-    def joints(self, arm, q_deg, continuous, what="q0_deg"):
-        """One slider per joint of `arm`, degrees for angles; `q_deg` is checked against the limits."""
-        q_deg = as_vector(q_deg, what, arm.n)
+    def joints(self, arm, q0_deg, continuous):
+        """One slider per joint of `arm`, degrees for angles, at `q0_deg` (checked against the limits)."""
+        q0_deg = as_vector(q0_deg, "q0_deg", arm.n)
         try:
-            q = arm.clip(arm.check(arm.from_degrees(q_deg)))     # (check allows round-off past a limit)
+            q = arm.clip(arm.check(arm.from_degrees(q0_deg)))     # (check allows round-off past a limit)
         except ValueError as err:
-            raise ValueError(f"{what}: {err}") from None
+            raise ValueError(f"q0_deg: {err}") from None
         q[arm.revolute_mask] = wrap_angle(q[arm.revolute_mask])
-        out = []
+        sliders = []
         for j, v in zip(arm.joints, arm.to_degrees(q)):
-            lo, hi = j.limits
-            if j.kind == "revolute":
-                finite = np.isfinite(lo) and np.isfinite(hi)
-                lo, hi = (np.degrees(lo), np.degrees(hi)) if finite else (-180, 180)
-                out.append(self.slider(j.name, f"{j.label} (°)", float(v), lo, hi, 0.5, continuous))
+            if j.kind == "revolute":      # all the way round where the angle has no limits
+                lo, hi = np.degrees(j.limits) if np.all(np.isfinite(j.limits)) else (-180, 180)
+                sliders.append(self.slider(j.name, f"{j.label} (°)", float(v), lo, hi, 0.5, continuous))
             else:
-                out.append(self.slider(j.name, j.label, float(v), lo, hi, 0.05, continuous, ".2f"))
-        return out
+                sliders.append(self.slider(j.name, j.label, float(v), *j.limits, 0.05, continuous, ".2f"))
+        return sliders
 
     def q(self, arm):
         """q (radians) from the joint sliders of `arm`."""
@@ -692,8 +690,7 @@ class Runs:
         if np.max(np.abs(t[:2])) > r:
             raise ValueError(f"target = ({t[0]:.15g}, {t[1]:.15g}) is outside the target sliders' range "
                              f"[−{r:g}, {r:g}] (1.1 × this arm's reach {w.arm.reach:g}): give one within it")
-        w.target_sliders = [c.slider("x", "x", t[0], -r, r, 0.1, False),
-                            c.slider("y", "y", t[1], -r, r, 0.1, False)]
+        w.target_sliders = [c.slider(key, key, value, -r, r, 0.1, False) for key, value in zip("xy", t)]
         if w.pose_target:
             w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))
         w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
@@ -1187,10 +1184,10 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
     choice(by, "by", convergence.BASIN_VIEWS)
     w.target, w.n = convergence.as_position(target), count(n, "n", 2)
     max_iter = count(max_iter, "max_iter", 1, MAX_CAP)
-    alpha = BASIN_ALPHA[method] if alpha is None else positive(alpha, "alpha")
     c = w.controls
     w.method = c.method(method)
-    alpha_slider = c.slider("alpha", "step α", alpha, *ALPHA_RANGES[method], None, False, ".3g", log=True)
+    alpha_slider = c.alpha_slider("alpha", "step α", BASIN_ALPHA[method] if alpha is None else alpha,
+                                  *ALPHA_RANGES[method])
     l2_slider = c.slider("l2", "start l2", scalar(l2, "l2"), *w.arm.joints[2].limits, 0.05, False,
                          ".2f")
     cap = c.int_slider("max_iter", "cap", max_iter, 1, max(1000, max_iter), False)
