@@ -12,7 +12,7 @@ r"""Interactive explorers for the sheet, each one call in a notebook.
 Each explorer is an :class:`Explorer` (an :class:`ipywidgets.VBox`) assembled from small
 parts: a control panel (:class:`Controls`), a figure view (:class:`FigureView`), a status
 line (:class:`StatusLine`) and, for the IK explorers, the runs (:class:`Runs`), a run
-table (:class:`RunTable`) and a player (:class:`Player`). Its controls and drawings are
+table (:func:`run_table`) and a player (:class:`Player`). Its controls and drawings are
 attributes (``w.sliders["a1"]``, ``w.status``, ``w.play``, ``w.result``, ``w.arm_artist``),
 so tests and notebooks can set ``.value`` and read what is drawn. Angles are degrees on
 every slider and table, radians inside.
@@ -73,7 +73,7 @@ from .arm import L2_LIMITS_TEXT, as_arm
 from .transforms import wrap_angle
 
 __all__ = ["fk_explorer", "jacobian_explorer", "ik_explorer", "race", "family_explorer", "basin_explorer",
-           "Explorer", "Controls", "StatusLine", "FigureView", "RunTable", "Player", "Runs", "KEYS_JS"]
+           "Explorer", "Controls", "StatusLine", "FigureView", "Player", "Runs", "run_table", "KEYS_JS"]
 
 INVERSE_OPTIONS = [("auto", "auto"), ("right  Jᵀ(JJᵀ)⁻¹", "right"), ("SVD  VW⁺Uᵀ", "svd"),
                    ("damped  Jᵀ(JJᵀ+λ²I)⁻¹", "damped"), ("inverse  J⁻¹", "inv")]
@@ -575,36 +575,30 @@ class Explorer(widgets.VBox):
                 "text/plain": "; ".join(r.message for r in self.results)}
 
 
-class RunTable(widgets.HTML):
-    """q_k and Δq_k (degrees) of every run at iteration k, with K(q_k) and ‖e_k‖."""
-
-    def __init__(self, arm, style):
-        super().__init__()
-        self.arm, self.font = arm, style.widget_font
-
-    def show(self, results, k):
-        """Show the table of `results` at iteration k (each run clipped to its length)."""
-        rows = [[j.label + (" (°)" if j.kind == "revolute" else "")] for j in self.arm.joints]
-        head, foot = [], []
-        for r in results:
-            row = ik.history_rows(r, [min(k, r.nit)])[0]
-            j = row.k
-            name = ik.METHOD_NAMES[r.method] if len(results) > 1 else ""
-            head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
-            for cells, a, b in zip(rows, row.q, [None] * len(row.q) if row.dq is None else row.dq):
-                cells += [fixed(a), "—" if b is None else fixed(b)]
-            x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
-            foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
-                        f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
-        cell = "padding:1px 9px;text-align:right"
-        out = [f"<div style='font-size:{self.font}'><table style='border-collapse:collapse'><tr><th></th>"]
-        out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]
-        for row in rows:
-            out += ["<tr>", f"<th style='{cell}'>{row[0]}</th>"]
-            out += [f"<td style='{cell}'>{v}</td>" for v in row[1:]] + ["</tr>"]
-        rule = "q<sub>k+1</sub> = q<sub>k</sub> + α Δq<sub>k</sub>"
-        out.append("</table>" + "<br>".join(foot) + f"<div style='color:#666'>{rule}</div></div>")
-        self.value = "".join(out)
+def run_table(results, k, font):
+    """The run table's HTML: q_k and Δq_k (degrees) of every run in `results` at iteration k
+    (each run clipped to its length), with K(q_k) and ‖e_k‖, at the font size `font`."""
+    rows = [[j.label + (" (°)" if j.kind == "revolute" else "")] for j in results[0].arm.joints]
+    head, foot = [], []
+    for r in results:
+        row = ik.history_rows(r, [min(k, r.nit)])[0]
+        j = row.k
+        name = ik.METHOD_NAMES[r.method] if len(results) > 1 else ""
+        head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
+        for cells, a, b in zip(rows, row.q, [None] * len(row.q) if row.dq is None else row.dq):
+            cells += [fixed(a), "—" if b is None else fixed(b)]
+        x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
+        foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
+                    f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
+    cell = "padding:1px 9px;text-align:right"
+    out = [f"<div style='font-size:{font}'><table style='border-collapse:collapse'><tr><th></th>"]
+    out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]
+    for row in rows:
+        out += ["<tr>", f"<th style='{cell}'>{row[0]}</th>"]
+        out += [f"<td style='{cell}'>{v}</td>" for v in row[1:]] + ["</tr>"]
+    rule = "q<sub>k+1</sub> = q<sub>k</sub> + α Δq<sub>k</sub>"
+    out.append("</table>" + "<br>".join(foot) + f"<div style='color:#666'>{rule}</div></div>")
+    return "".join(out)
 
 
 class Player:
@@ -665,9 +659,9 @@ class Runs:
 
     Made for an explorer `w`, it adds to it the target t (``w.target_sliders``: x, y and,
     with `pose`, θ in degrees), the start q0 (``w.start_sliders``), the cap
-    (``w.sliders["max_iter"]``), the run table (``w.table``) and the player (``w.player``,
-    ``w.play``); a change of t, q0 or the cap re-solves (:meth:`solve`). :meth:`start`
-    solves the first runs and draws them.
+    (``w.sliders["max_iter"]``), the run table (``w.table``, an HTML of :func:`run_table`) and
+    the player (``w.player``, ``w.play``); a change of t, q0 or the cap re-solves
+    (:meth:`solve`). :meth:`start` solves the first runs and draws them.
 
     Attributes
     ----------
@@ -696,7 +690,7 @@ class Runs:
         w.start_sliders = c.joints(w.arm, q0_deg, continuous=False)
         max_iter = count(max_iter, "max_iter", 1, MAX_CAP)
         c.int_slider("max_iter", "cap", max_iter, 1, max(2000, max_iter), False)
-        w.table = RunTable(w.arm, w.style)
+        w.table = widgets.HTML()
         w.player = Player(c, lambda k: w.safely(self.show, k))
         w.play = w.player.play
         w.watch([*w.target_sliders, *w.start_sliders, w.sliders["max_iter"]], self.solve)
@@ -747,7 +741,7 @@ class Runs:
 
     def show(self, k):
         self.drawing.show(k)
-        self.w.table.show(self.w.results, k)
+        self.w.table.value = run_table(self.w.results, k, self.w.style.widget_font)
         if self.w.view is not None:
             self.w.view.refresh()
 
@@ -1059,13 +1053,13 @@ def race(pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newt
 
 
 # ---- the convergence lab ------------------------------------------------------------
-def family_report(w, results):
+def family_report(results):
     """Each run's message and where it landed on the family; a warning if t is out of reach."""
     lines = []
     for r in results:
         text = f"{ik.METHOD_NAMES[r.method]}: {r.message}"
         if r.success:
-            a1, a2, l2 = w.arm.to_degrees(r.q)
+            a1, a2, l2 = r.arm.to_degrees(r.q)
             b = int(convergence.branch_of(r.q, r.target))
             text += (f" — lands on the branch {convergence.BRANCHES[b]} at (α1, α2, l2) = "
                      f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})".replace("-", "−"))
@@ -1117,7 +1111,7 @@ def family_explorer(arm=sheet.ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alp
         w.family_plot = plotting.plot_family(results[0].target, results, fig=fig, projector=projector)
         return w.family_plot
 
-    w.runs.start(lambda: race_runs(w), lambda results: family_report(w, results), drawing, cached_runs=True)
+    w.runs.start(lambda: race_runs(w), family_report, drawing, cached_runs=True)
     # cached: all but the markers at k and the "k = …" label
     w.assemble(fig, controls, [w.table], w.family_plot.static, beside=False)
     return w
