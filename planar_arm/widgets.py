@@ -418,13 +418,11 @@ class FigureView:
         request that comes while a picture is on its way; without a last request the figure
         could stay a few frames behind the controls when they stop (say when Play ends).
         """
-        try:
+        with contextlib.suppress(RuntimeError):     # no kernel's loop: nothing to wait for
             loop = asyncio.get_running_loop()
-        except RuntimeError:        # no kernel's loop: nothing to wait for
-            return
-        for timer in self.timers:
-            timer.cancel()
-        self.timers = [loop.call_later(delay, self.figure.canvas.draw_idle) for delay in (0.3, 1.0)]
+            for timer in self.timers:
+                timer.cancel()
+            self.timers = [loop.call_later(delay, self.figure.canvas.draw_idle) for delay in (0.3, 1.0)]
 
     def draw(self):
         """Draw the figure now (and, in "image" mode, put it into the Image widget)."""
@@ -708,17 +706,14 @@ class Runs:
         self.drawing = drawing(results)
         self.draw(results)
 
-    def target(self):
-        """t from the target sliders: (x, y), or (x, y, θ) with θ in radians."""
-        t = [s.value for s in self.w.target_sliders]
-        if self.w.pose_target:
-            t[2] = np.radians(t[2])
-        return np.array(t)
-
     def compute(self):
-        """Solve every run for the current controls (nothing drawn yet)."""
+        """Solve every run for the current controls (nothing drawn yet): t from the target
+        sliders ((x, y), or (x, y, θ) with θ in radians), q0 from the start sliders, the cap."""
         w = self.w
-        t, q0, cap = self.target(), w.controls.q(w.arm), w.sliders["max_iter"].value
+        t = np.array([s.value for s in w.target_sliders])
+        if w.pose_target:
+            t[2] = np.radians(t[2])
+        q0, cap = w.controls.q(w.arm), w.sliders["max_iter"].value
         return [ik.solve(w.arm, t, q0, m, a, max_iter=cap, inverse=None if inv == "auto" else inv)
                 for m, a, inv in self.runs()]
 
@@ -891,12 +886,11 @@ def show_jacobian(w):
     w.velocity.update(q)
     w.J, w.svd = J, s
     S, f = s.S, w.style.widget_font
-    title = (f"J(q), {J.shape[0]}×{J.shape[1]}: column i = ∂K/∂q<sub>i</sub> "
-             "(per radian, per length unit)")
+    m, n = J.shape
+    title = f"J(q), {m}×{n}: column i = ∂K/∂q<sub>i</sub> (per radian, per length unit)"
     head = [f"∂/∂{j.label}" for j in w.arm.joints]
-    table = matrix_html(J, title, head, ["x", "y", "θ"][:len(J)])
+    table = matrix_html(J, title, head, ["x", "y", "θ"][:m])
     w.matrix.value = f"<div style='font-size:{f}'>{table}</div>"
-    m = J.shape[0]
     singular = int(s.rank) < m            # σ_min below pinv.RANK_TOL · σ_max: 0 to round-off
     ratio, product = (0, 0) if singular else (S[-1] / S[0], np.prod(S))
     sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
