@@ -798,7 +798,7 @@ def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None)
     w.arm_artist = plotting.ArmArtist(ax, arm, w.controls.q(arm), frames=frames, projector=projector)
     w.watch([*sliders, w.show_frames], lambda: show_forward_kinematics(w))
     w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.show_frames, w.numbers], [w.matrices],
-               [disc])
+               static=[disc])
     show_forward_kinematics(w)
     return w
 
@@ -872,7 +872,7 @@ def jacobian_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5,
     w.velocity = plotting.VelocityArtist(ax, arm, q, scale=scale, projector=projector)
     w.watch([*sliders, w.pose], lambda: show_jacobian(w))
     w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.pose, w.numbers], [w.matrix],
-               [disc, w.velocity.legend])
+               static=[disc, w.velocity.legend])
     show_jacobian(w)
     return w
 
@@ -965,7 +965,7 @@ def ik_explorer(method="newton", pose=False, arm=sheet.ARM, target=None, q0_deg=
     w.error_curve = f.error_curve
     runs.start(lambda: [(w.method.value, w.sliders["alpha"].value, w.inverse.value)], messages,
                lambda results: f)
-    w.assemble(f.figure, controls, [w.table], f.static)
+    w.assemble(f.figure, controls, [w.table], static=f.static)
     return w
 
 
@@ -1042,7 +1042,7 @@ def race(pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newt
     w.ik_figure = f = plotting.IKFigure(arm, ("Newton", "gradient descent"), projector=projector)
     w.arm_artists = f.arm_artists
     w.runs.start(lambda: race_runs(w), messages, lambda results: f)
-    w.assemble(f.figure, controls, [w.table], f.static, beside=False)
+    w.assemble(f.figure, controls, [w.table], static=f.static, beside=False)
     return w
 
 
@@ -1107,7 +1107,7 @@ def family_explorer(arm=sheet.ARM, target=sheet.TARGET, q0_deg=sheet.Q0_DEG, alp
 
     w.runs.start(lambda: race_runs(w), family_report, drawing, cached_runs=True)
     # cached: all but the markers at k and the "k = …" label
-    w.assemble(fig, controls, [w.table], w.family_plot.static, beside=False)
+    w.assemble(fig, controls, [w.table], static=w.family_plot.static, beside=False)
     return w
 
 
