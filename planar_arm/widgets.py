@@ -503,10 +503,7 @@ class Explorer(widgets.VBox):
             with plotting.drawing_lock(self.figure):
                 fn(*args)
         except Exception as err:  # the widget's edge: a message, never a traceback
-            self.say(f"{err} — the drawing still shows the last valid state", "error")
-
-    def say(self, text, kind="info"):
-        self.status.say(text, kind)
+            self.status.say(f"{err} — the drawing still shows the last valid state", "error")
 
     def cache(self, fig, static=()):
         """Lay `fig` out once and keep its unchanging parts as a raster (``self.background``)."""
@@ -727,7 +724,7 @@ class Runs:
         n = max(r.nit for r in results)
         with w.quiet():
             w.player.set_range(n)
-        w.say(self.report(results))
+        w.status.say(self.report(results))
         self.show(n)
 
     def solve(self):
@@ -753,15 +750,18 @@ def messages(results):
 
 
 # ---- forward kinematics -------------------------------------------------------------
-def arm_figure(w, title):
-    """The figure of the FK and Jacobian explorers: one axes for the arm over its workspace disc.
+def arm_figure(w, title, frames=False):
+    """The figure of the FK and Jacobian explorers: one axes with the arm at the joint sliders' q
+    (``w.arm_artist``, its frames drawn if `frames`) over its workspace disc.
 
     Returns the figure, the axes and the disc (it never changes: for the cached background).
     """
     fig = plotting.new_figure((5.0, 5.0), w.projector)
     ax = fig.add_subplot()
     plotting.arm_axes(ax, w.arm, title, w.projector)
-    return fig, ax, plotting.WorkspaceArtist(ax, w.arm, w.projector).disc
+    disc = plotting.WorkspaceArtist(ax, w.arm, w.projector).disc
+    w.arm_artist = plotting.ArmArtist(ax, w.arm, w.controls.q(w.arm), frames=frames, projector=w.projector)
+    return fig, ax, disc
 
 
 def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None):
@@ -794,8 +794,7 @@ def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None)
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
     w.show_frames = w.controls.checkbox(frames, "frames F0…Fm")
     w.numbers, w.matrices = widgets.HTML(), widgets.HTML()
-    fig, ax, disc = arm_figure(w, "forward kinematics K(q)")
-    w.arm_artist = plotting.ArmArtist(ax, arm, w.controls.q(arm), frames=frames, projector=projector)
+    fig, _, disc = arm_figure(w, "forward kinematics K(q)", frames)
     w.watch([*sliders, w.show_frames], lambda: show_forward_kinematics(w))
     w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.show_frames, w.numbers], [w.matrices],
                static=[disc])
@@ -820,7 +819,7 @@ def show_forward_kinematics(w):
     parts = [operator_html("·").join(matrix_html(A, n) for A, n in zip(factors, names)), operator_html("="),
              matrix_html(F[-1], "product: (x<sub>e</sub>, y<sub>e</sub>, 1) is its last column")]
     w.matrices.value = f"<div style='font-size:{f}'>{''.join(parts)}</div>"
-    w.say([])                                    # nothing to say: an earlier error is out of date
+    w.status.say([])                             # nothing to say: an earlier error is out of date
     w.view.refresh()
 
 
@@ -867,9 +866,7 @@ def jacobian_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, pose=False, scale=0.5,
     w.pose = w.controls.checkbox(pose, "pose (x, y, θ): J with the row ∂θ/\u2060∂q")
     w.matrix, w.numbers = widgets.HTML(), widgets.HTML()
     fig, ax, disc = arm_figure(w, "J's columns (scaled) and the ellipse")
-    q = w.controls.q(arm)
-    w.arm_artist = plotting.ArmArtist(ax, arm, q, projector=projector)
-    w.velocity = plotting.VelocityArtist(ax, arm, q, scale=scale, projector=projector)
+    w.velocity = plotting.VelocityArtist(ax, arm, w.controls.q(arm), scale=scale, projector=projector)
     w.watch([*sliders, w.pose], lambda: show_jacobian(w))
     w.assemble(fig, [w.controls.heading("joints q"), *sliders, w.pose, w.numbers], [w.matrix],
                static=[disc, w.velocity.legend])
@@ -902,15 +899,15 @@ def show_jacobian(w):
                        f"w = ∏σ = {product:.3g}{drawn}</div>")
     u = ", ".join(number(v) for v in s.U[:, -1])
     if singular:
-        w.say(f"singular: σ{m} = 0 to round-off (rank {int(s.rank)} < {m}); the end-effector cannot "
-              f"move along ({u}): J⁻¹ does not exist, and J⁺ cuts that direction", "warn")
+        w.status.say(f"singular: σ{m} = 0 to round-off (rank {int(s.rank)} < {m}); the end-effector "
+                     f"cannot move along ({u}): J⁻¹ does not exist, and J⁺ cuts that direction", "warn")
     elif S[-1] < SINGULAR * S[0]:
-        w.say(f"close to singular: σ{m} = {S[-1]:.2g} ≈ 0 (σ{m}/σ1 = {S[-1] / S[0]:.1g}); "
-              f"the end-effector can hardly move along ({u}), and J⁻¹ / J⁺ would amplify "
-              f"errors by {S[0] / S[-1]:.2g}", "warn")
+        w.status.say(f"close to singular: σ{m} = {S[-1]:.2g} ≈ 0 (σ{m}/σ1 = {S[-1] / S[0]:.1g}); "
+                     f"the end-effector can hardly move along ({u}), and J⁻¹ / J⁺ would amplify "
+                     f"errors by {S[0] / S[-1]:.2g}", "warn")
     else:
-        w.say(f"full rank {m}: the end-effector can move in every direction "
-              f"(σ{m}/σ1 = {S[-1] / S[0]:.2g})", "ok")
+        w.status.say(f"full rank {m}: the end-effector can move in every direction "
+                     f"(σ{m}/σ1 = {S[-1] / S[0]:.2g})", "ok")
     w.view.refresh()
 
 
@@ -1218,7 +1215,7 @@ def solve_basins(w):
                     f"is what the time is spent on; try another α{larger}")
     elif converged < 0.5:
         text.append("no start converges" if converged == 0 else "most starts do not converge")
-    w.say(text, "warn" if converged < 0.5 else "ok")
+    w.status.say(text, "warn" if converged < 0.5 else "ok")
 
 
 def update_basins(w):
