@@ -391,7 +391,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     q, nit = qs[-1], len(qs) - 1
     status = str(_why_stopped(arm, t, status, q, limits))
     return IKResult(q=q, success=status == "converged", status=status, nit=nit, error=float(errors[-1]),
-                    message=_message(arm, status, nit, errors[-1], tol, q, max_iter, t),
+                    message=_message(arm, status, errors, tol, q, max_iter, t),
                     qs=qs, positions=positions, errors=errors, dqs=dqs, method=method, inverse=inverse,
                     alpha=alpha, tol=tol, target=t, limits=limits, arm=arm, damping=damping)
 
@@ -729,16 +729,21 @@ def _at_limits(arm, q):
                      for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
 
 
-def _message(arm, status, nit, err, tol, q, max_iter, t):
+def _message(arm, status, errors, tol, q, max_iter, t):
+    """The status as a sentence, from the run's ‖e_k‖ (`errors`) and where it ended (q)."""
+    nit, err = len(errors) - 1, errors[-1]
     if status == "converged":
         return f"converged in {iterations_text(nit)} (‖e‖ = {err:.2g} < tol {tol:g})"
     if status == "diverged":
         return (f"diverged after {iterations_text(nit)}: the error grew without bound — "
                 "try a smaller step size α")
-    if status == "max_iter":
-        stuck = _at_limits(arm, q)
+    if status == "max_iter":        # the error well above its lowest: the steps overshoot
+        stuck, best = _at_limits(arm, q), int(np.argmin(errors))
         return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
-                f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else ""))
+                f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else "")
+                + (f"; the error is not falling (it was down to {errors[best]:.3g} at k = {best}): the steps "
+                   "overshoot, so a smaller step size α helps more than a larger cap"
+                   if err > 1.5 * errors[best] else ""))
     if status == "out_of_reach":
         r, stuck = np.hypot(t[0], t[1]), _at_limits(arm, q)
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "

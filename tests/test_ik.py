@@ -92,6 +92,17 @@ def test_iteration_cap_is_honoured():
     assert not r.success and r.status == "max_iter" and r.nit == 3 and len(r.qs) == 4
 
 
+def test_a_capped_run_whose_error_rose_says_a_smaller_step_helps_more_than_a_larger_cap():
+    """At α = 0.02 gradient descent overshoots: ‖e‖ falls to 1.74 at k = 6, then bounces around 6."""
+    r = ik.gradient_descent(ARM, T, Q0, alpha=0.02)
+    assert r.status == "max_iter" and np.argmin(r.errors) == 6 and r.errors[-1] > 1.5 * r.errors[6]
+    assert r.message.endswith("is still above tol 1e-06; the error is not falling (it was down to 1.74 at "
+                              "k = 6): the steps overshoot, so a smaller step size α helps more than a larger cap")
+    slow = ik.gradient_descent(ARM, T, Q0, alpha=1e-4)         # still falling at the cap: no such advice
+    assert slow.status == "max_iter" and np.all(np.diff(slow.errors) < 0)
+    assert slow.message == "iteration cap reached: 500 iterations, ‖e‖ = 5.91 is still above tol 1e-06"
+
+
 def test_a_stalled_run_says_its_step_stopped_moving_not_that_the_error_did():
     """With tol below what the steps resolve, gradient descent stalls while ‖e‖ still shrinks."""
     r = ik.gradient_descent(ARM, T, Q0, tol=1e-12, max_iter=5000)

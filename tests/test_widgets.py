@@ -387,8 +387,8 @@ def test_family_explorer_colours_each_run_and_warns_that_nothing_can_be_drawn():
 
 def test_status_line_numbers_do_not_break_across_lines():
     w = widgets.race(target=(-10.5, 10))
-    assert w.results[1].message.endswith("is still above tol 1e-06")
-    assert 'tol <span style="white-space:nowrap">1e-06</span></div>' in w.status.value
+    assert "is still above tol 1e-06; the error is not falling" in w.results[1].message
+    assert 'tol <span style="white-space:nowrap">1e-06;</span> the error' in w.status.value
     for number in widgets.NUMBER.findall(status_text(w)):      # every number sits in a span of its own
         assert f'<span style="white-space:nowrap">{number}</span>' in w.status.value
     assert '<span style="white-space:nowrap">‖e‖ = 5.61</span>' in w.status.value   # with its "‖e‖ = "
