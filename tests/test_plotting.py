@@ -214,6 +214,9 @@ def test_save_gif_validates(tmp_path):
         plotting.save_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.png")
     with pytest.raises(ValueError, match="single-start solve"):
         plotting.save_gif(ik.solve_batch(ARM, T, Q0[None]), ARM, tmp_path / "a.gif")
+    with pytest.raises(ValueError, match="arm must be a planar_arm.Arm"):    # refused before any folder is made
+        plotting.save_gif(ik.newton(ARM, T, Q0), "PS05", tmp_path / "slides" / "a.gif")
+    assert not (tmp_path / "slides").exists()
 
 
 def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():

@@ -197,7 +197,6 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     path = _file_path(path, (".gif",))
     fps, dpi = positive(fps, "fps"), positive(dpi, "dpi")
     frames = frame_indices(max(r.nit for r in results), max_frames, hold)
-    path.parent.mkdir(parents=True, exist_ok=True)
     ikf = ik_figure(results, arm, projector)
     fig = ikf.figure
     fig.set_dpi(dpi)
@@ -211,5 +210,6 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
         rgb = Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
         # Fast octree quantisation: Pillow's default median cut costs as much as the drawing.
         images.append(rgb.quantize(colors=255, method=Image.Quantize.FASTOCTREE))
+    path.parent.mkdir(parents=True, exist_ok=True)        # only once there is a GIF to write
     images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     return path
