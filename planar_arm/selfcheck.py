@@ -250,10 +250,10 @@ def _size(x, angle):
     return np.where(angle, np.minimum(np.abs(x), 360.0), np.abs(x))
 
 
-def _tolerance(answer, expected, min_decimals, angle):
-    """Per entry: half a unit of the last decimal written (at least `min_decimals`) with a small relative
-    floor."""
-    decimals = np.minimum(np.maximum(_written(answer), min_decimals), 12)
+def _tolerance(written, expected, min_decimals, angle):
+    """Per entry: half a unit of the last decimal written (`written`, from :func:`_written`; at least
+    `min_decimals`) with a small relative floor."""
+    decimals = np.minimum(np.maximum(written, min_decimals), 12)
     return np.maximum(0.5 * 10.0 ** -decimals, 2e-5 * _size(expected, angle)) * (1 + 1e-9) + 1e-12
 
 
@@ -364,8 +364,10 @@ def _wrong_shape(a, p):
 def _right(a, p):
     """The sentence for an answer that matches the right value (or an accepted one) at the precision
     written; None if it matches none."""
+    written = _written(a)
     for value, note in [(p.expected, p.note)] + p.accepted:
-        if np.all(np.abs(_difference(a, value, p.angle)) <= _tolerance(a, value, p.min_decimals, p.angle)):
+        tol = _tolerance(written, value, p.min_decimals, p.angle)
+        if np.all(np.abs(_difference(a, value, p.angle)) <= tol):
             shown = _fmt(_clean(_near(value, a, p.angle), p.scale), p.shown)
             return (f"it agrees with the exact value {shown} at the precision you wrote"
                     + (f"; {note}." if note else "."))
@@ -389,7 +391,7 @@ def _wrong(a, p):
     """
     written = _written(a)
     diff = np.abs(_difference(a, p.expected, p.angle))
-    wrong = diff > _tolerance(a, p.expected, p.min_decimals, p.angle)
+    wrong = diff > _tolerance(written, p.expected, p.min_decimals, p.angle)
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
