@@ -16,7 +16,7 @@ from ._validate import choice, texts
 from .arm import PS05_ARM
 
 __all__ = ["ARM", "Q0_DEG", "TARGET", "ALPHA_NEWTON", "ALPHA_GRADIENT", "q0",
-           "Printed", "PRINTED", "computed", "compare", "slips"]
+           "Printed", "PRINTED", "FORMULA_SLIPS", "computed", "compare", "slips"]
 
 #: The arm of the sheet: R(α1) T(10) R(α2) T(l2), l2 ∈ [5, 10].
 ARM = PS05_ARM
