@@ -88,7 +88,8 @@ def newton_step(J, e, inverse="right", damping=0.1):
     >>> newton_step(np.array([[-18.0, -8.0, 0.0], [0.0, 0.0, 1.0]]), np.array([5.0, -8.0])).round(6)
     array([-0.231959, -0.103093, -8.      ])
     """
-    return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))      # (which checks J)
+    J, inverse = as_matrices(J, "J"), choice(inverse, "inverse", INVERSES)    # named as the caller named them
+    return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))
 
 
 def gradient_step(J, e):
