@@ -36,9 +36,9 @@ def as_finite(x, name):
     return a
 
 
-def as_vectors(x, name, n):
-    """`x` as a finite float array of shape (..., n)."""
-    a = as_finite(x, name)
+def as_vectors(x, name, n, check=as_finite):
+    """`x` as a float array of shape (..., n), finite (or as `check` takes it, e.g. as_float)."""
+    a = check(x, name)
     if a.ndim == 0 or a.shape[-1] != n:
         raise ValueError(f"{name} must have shape (..., {n}), got {a.shape}")
     return a

@@ -217,11 +217,12 @@ class Arm:
 
     def clip(self, q):
         """`q` with every joint clipped into its limits."""
-        return np.minimum(np.maximum(as_float(q, "q"), self.limits[:, 0]), self.limits[:, 1])
+        lo, hi = self.limits.T
+        return np.minimum(np.maximum(as_vectors(q, "q", self.n, as_float), lo), hi)
 
     def at_limit(self, q, tol=1e-9):
         """Boolean array (..., n): which joints sit on a limit (within tol·(1 + |limit|))."""
-        q, tol, (lo, hi) = as_float(q, "q"), non_negative(tol, "tol"), self.limits.T
+        q, tol, (lo, hi) = as_vectors(q, "q", self.n, as_float), non_negative(tol, "tol"), self.limits.T
         with np.errstate(invalid="ignore"):
             return (np.isfinite(lo) & (np.abs(q - lo) <= tol * (1 + np.abs(lo)))) | (
                 np.isfinite(hi) & (np.abs(q - hi) <= tol * (1 + np.abs(hi))))
@@ -229,7 +230,7 @@ class Arm:
     def limit_side(self, q):
         """Which limit each joint is on or beyond (within 1e-9·(1 + |limit|)): −1 the lower,
         +1 the upper, 0 neither; int8 array (..., n)."""
-        q = as_float(q, "q")
+        q = as_vectors(q, "q", self.n, as_float)
         return np.subtract(q >= self._upper_inside, q <= self._lower_inside, dtype=np.int8)
 
     # ---- the chain ---------------------------------------------------------------------

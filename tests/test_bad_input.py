@@ -125,6 +125,10 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: MAP.at([90, 0], 0), "a1 must be a single number"),
     (lambda: convergence.convergence_order([1e-2] * 5), "pair.*with different ‖e_k‖"),
     (lambda: PS05_ARM.check([0.0, 0.0, 10.0000001]), r"l2 = 10\.0000001 is outside its limits"),
+    (lambda: PS05_ARM.clip([7.0]), r"q must have shape \(\.\.\., 3\), got \(1,\)"),    # not (7, 7, 7) clipped
+    (lambda: PS05_ARM.at_limit([1.0, 2.0]), r"q must have shape \(\.\.\., 3\), got \(2,\)"),
+    (lambda: ik.respect_limits(PS05_ARM, sheet.TARGET, [[1.0], [2.0], [10.0]], J0, [5.0, -8.0], RUN.dqs[0], 1.0),
+     r"q must have shape \(\.\.\., 3\), got \(3, 1\)"),           # (an IndexError from limit_side's (3, 3))
     (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
     (lambda: arm.revolute(["a"]), r"name must be a non-empty str, got \['a'\]"),
     (lambda: transforms.deg("a", 0, 8), "angles_and_lengths must be a number"),
