@@ -100,7 +100,7 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
     ----------
     target : array_like, shape (2,)
     l2 : array_like, shape (k,), optional
-        Where to sample; default 201 points over ``limits``.
+        Where to sample (lengths > 0); default 201 points over ``limits``.
 
     Returns
     -------
@@ -116,8 +116,8 @@ def position_family(target, l2=None, l1=L1, limits=L2_LIMITS):
     t = as_vector(target, "target", 2)
     l1, limits = positive(l1, "l1"), _interval(limits)
     l2 = np.linspace(*limits, 201) if l2 is None else np.atleast_1d(as_finite(l2, "l2"))
-    if l2.ndim != 1:
-        raise ValueError(f"l2 must be a number or a 1-D array of them, got shape {l2.shape}")
+    if l2.ndim != 1 or not (l2 > 0).all():        # a length, as l1 (at l2 = 0, c2 divides by zero)
+        raise ValueError(f"l2 must be a length > 0 or a 1-D array of them, got {l2}")
     r2 = t @ t
     with np.errstate(invalid="ignore"):
         c2 = (r2 - l1 * l1 - l2**2) / (2 * l1 * l2)

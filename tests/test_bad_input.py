@@ -110,6 +110,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.new_figure([]), "figsize must be"),
     (lambda: plotting.export(plotting.new_figure(), None), "path must be a file name"),
     (lambda: closed_form.position_family(sheet.TARGET, limits=(10, 5)), "limits must be"),
+    (lambda: closed_form.position_family(sheet.TARGET, l2=[-8.0, 8.0]), r"l2 must be a length > 0 .*, got \[-8\."),
+    (lambda: convergence.family_degrees(sheet.TARGET, l2=0.0), r"l2 must be a length > 0"),   # not a RuntimeWarning
     (lambda: symbolic.K(l1=-1), "l1 must be a length > 0 or a symbol"),
     (lambda: ik.solve_batch(PS05_ARM, sheet.TARGET, np.zeros((0, 3))), "q0s must hold at least one start"),
     (lambda: ik.newton_step(J0, [5.0, -8.0, 1.0]), r"e must have shape \(\.\.\., 2\)"),
