@@ -108,4 +108,5 @@ def wrap_angle(a):
     >>> wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi / 2])).round(6)
     array([ 3.141593,  3.141593, -1.570796])
     """
-    return np.pi - (np.pi - as_float(a, "a")) % (2 * np.pi)
+    with np.errstate(invalid="ignore"):               # ±inf has no direction: NaN, as NaN itself
+        return np.pi - (np.pi - as_float(a, "a")) % (2 * np.pi)

@@ -47,3 +47,8 @@ def test_wrap_angle_is_the_textbook_formula_to_the_last_bit(rng):
     expected = np.pi - (np.pi - a) % (2 * np.pi)
     assert np.array_equal(wrap_angle(a), expected)
     assert np.array_equal(np.signbit(wrap_angle(a)), np.signbit(expected))
+
+
+def test_wrap_angle_of_an_infinite_angle_is_nan_without_a_warning():
+    """An angle of ±inf has no direction: NaN, as for NaN, and no numpy RuntimeWarning (an error here)."""
+    assert np.isnan(wrap_angle(np.array([np.inf, -np.inf, np.nan]))).all()
