@@ -455,3 +455,11 @@ def test_a_clipped_l2_is_judged_at_the_precision_written():
     assert check_newton_step(right, alpha=10.0).ok
     right[2] = 5.0014
     assert_names(check_newton_step(right, alpha=10.0), "l2: you have 5.0014, the right value is 5.")
+
+
+@pytest.mark.parametrize("a1", [1e20, 1e300])
+def test_a_huge_angle_is_shown_the_right_value_not_a_float_of_its_own_turn(a1):
+    """The right value is shown on the answer's turn only where a float still holds it there: at
+    α1 = 1e300 that 'turn' was a 301-digit number (10000000000000002000…), not 88.67097 + 360k."""
+    assert check_newton_step([a1, -0.591, 7.2]).reasons[0] == (
+        f"α1 (°): you have {a1:g}, the right value is 88.67097.")
