@@ -219,6 +219,18 @@ def test_save_gif_validates(tmp_path):
     assert not (tmp_path / "slides").exists()
 
 
+@pytest.mark.parametrize("option, message", [
+    ({"fps": 0.001}, "fps must be in 0.01 … 100"),     # OverflowError: a delay of 1000 s is no GIF's
+    ({"fps": 1000}, "fps must be in 0.01 … 100"),      # a delay of 1 ms: written as none at all
+    ({"dpi": 5}, "dpi must be in 10 … 400"),           # RuntimeError from FreeType: text under a pixel
+    ({"dpi": 1e300}, "dpi must be in 10 … 400"),       # TypeError from the Agg canvas
+])
+def test_save_gif_refuses_what_a_gif_cannot_hold(tmp_path, option, message):
+    with pytest.raises(ValueError, match=message):
+        plotting.save_gif(ik.newton(ARM, T, Q0), ARM, tmp_path / "a.gif", max_frames=2, **option)
+    assert not (tmp_path / "a.gif").exists()
+
+
 def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():
     rn, rg = ik.newton(ARM, T, Q0, alpha=0.1), ik.gradient_descent(ARM, T, Q0)
     plot = plotting.plot_family(T, [rn, rg])

@@ -166,6 +166,15 @@ def caption(results, arm, k):
     return "\n".join(lines)
 
 
+def _within(x, name, lo, hi):
+    """A number in lo … hi, for save_gif: a GIF holds each frame's delay as 1 … 65535 hundredths of a
+    second (fps), and below 10 dpi text is under a pixel, which FreeType refuses (above 400, huge frames)."""
+    x = positive(x, name)
+    if not lo <= x <= hi:
+        raise ValueError(f"{name} must be in {lo:g} … {hi:g}, got {x:g}")
+    return x
+
+
 def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector=None):
     r"""Animate IK runs as a GIF for slides: the arm at each iterate beside ‖e_k‖, with a caption.
 
@@ -182,8 +191,8 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     path : str or Path
         Ending in ``.gif``; parent folders are created.
     max_frames : int, default 40
-    fps : float, default 4
-    dpi : float, default 100
+    fps : float in 0.01 … 100, default 4
+    dpi : float in 10 … 400, default 100
         Pixels per inch of the figure (in projector mode about 1000 × 490 px for one run
         at 100, wider for more, with 17 pt text).
     hold : int, default 4
@@ -195,7 +204,7 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     """
     results = runs_with_history(result)
     path = _file_path(path, (".gif",))
-    fps, dpi = positive(fps, "fps"), positive(dpi, "dpi")
+    fps, dpi = _within(fps, "fps", 0.01, 100), _within(dpi, "dpi", 10, 400)
     frames = frame_indices(max(r.nit for r in results), max_frames, hold)
     ikf = ik_figure(results, arm, projector)
     fig = ikf.figure
