@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
-from ._validate import as_float, as_vectors, non_negative, scalar
+from ._validate import as_float, as_vectors, choice, non_negative, scalar
 
 __all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "L1", "L2_LIMITS", "L2_LIMITS_TEXT",
            "PS05_ARM"]
@@ -92,6 +92,13 @@ def link(length):
     return Element("link", None, length)
 
 
+def _remade(e):
+    """Element `e` as revolute(), prismatic() or link() make it: one made by hand is checked as theirs."""
+    made = {"revolute": lambda: revolute(e.name, e.limits, e.label), "link": lambda: link(e.length),
+            "prismatic": lambda: prismatic(e.name, e.limits, e.label)}
+    return made[choice(e.kind, "kind", list(made))]()
+
+
 class Arm:
     """A planar serial chain of revolute joints, prismatic joints and fixed links.
 
@@ -121,7 +128,7 @@ class Arm:
     def __init__(self, *elements, name="planar arm"):
         if not elements or not all(isinstance(e, Element) for e in elements):
             raise ValueError("an Arm needs at least one Element (revolute, prismatic or link)")
-        self.elements = tuple(elements)
+        self.elements = elements = tuple(map(_remade, elements))
         self.joints = tuple(e for e in elements if e.is_joint)
         if not self.joints:
             raise ValueError("an Arm needs at least one joint")

@@ -133,6 +133,12 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
      r"q must have shape \(\.\.\., 3\), got \(3, 1\)"),           # (an IndexError from limit_side's (3, 3))
     (lambda: sheet.compare(["K"]), "names entry must be one of 'K_q0'"),
     (lambda: arm.revolute(["a"]), r"name must be a non-empty str, got \['a'\]"),
+    # An Element made by hand is checked as the factories check theirs (an Arm took T(-3) with reach -3):
+    (lambda: arm.Arm(arm.revolute("a"), arm.Element("link", length=-3)), "length must be > 0, got -3"),
+    (lambda: arm.Arm(arm.revolute("a"), arm.Element("link", length="a")), "length must be a number"),
+    (lambda: arm.Arm(arm.revolute("a"), arm.Element("joint", "b")), "kind must be one of 'revolute', .*, got 'joint'"),
+    (lambda: arm.Arm(arm.Element("revolute"), arm.link(1)), "name must be a non-empty str, got None"),
+    (lambda: arm.Arm(arm.revolute("a"), arm.Element("prismatic", "l")), "limits of l must be finite and >= 0"),
     (lambda: transforms.deg("a", 0, 8), "angles_and_lengths must be a number"),
     (lambda: ik.solve(PS05_ARM, [10**400, 0], sheet.q0()), r"target must be a number within float's range"),
     (lambda: PS05_ARM.position([0, 0, 10**400]), r"q must be a number within float's range"),
