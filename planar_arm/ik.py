@@ -60,7 +60,10 @@ def error(target, x):
     x : array_like, shape (..., m)
         K(q): a position (m = 2) or a pose (m = 3).
     """
-    e = np.subtract(as_float(target, "target"), as_float(x, "x"))
+    t, x = as_float(target, "target"), as_float(x, "x")
+    if t.ndim == 0 or x.shape[-1:] != t.shape[-1:]:         # (broadcasting made error([5, 10], [1]) (4, 9))
+        raise ValueError(f"x must have shape (..., m), as target, got {x.shape} and {t.shape}")
+    e = np.subtract(t, x)
     if e.shape[-1:] == (3,):
         e[..., 2] = wrap_angle(e[..., 2])
     return e
