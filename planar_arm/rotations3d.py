@@ -58,7 +58,8 @@ def from_roll_pitch_yaw(roll, pitch, yaw):
 def _rotation(R):
     R = as_finite(R, "R")
     if R.shape != (3, 3) or not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
-        raise ValueError(f"R must be a 3×3 rotation matrix (orthogonal, det +1), got shape {R.shape}")
+        got = R.tolist() if R.shape == (3, 3) else f"shape {R.shape}"
+        raise ValueError(f"R must be a 3×3 rotation matrix (orthogonal, det +1), got {got}")
     return R
 
 

@@ -70,3 +70,11 @@ def test_central_differences_of_known_functions():
     assert_allclose(g, [[2, 3], [6, 3]], atol=1e-8)
     with pytest.raises(ValueError, match="h must"):
         central_differences(np.sin, [0.0], h=0)
+
+
+def test_a_square_matrix_that_is_no_rotation_is_quoted_not_its_shape():
+    """It said 'R must be a 3×3 rotation matrix (…), got shape (3, 3)': the shape it asked for."""
+    with pytest.raises(ValueError, match=r"rotation matrix \(orthogonal, det \+1\), got \[\[2\.0, 0\.0, 0\.0\]"):
+        r3.to_quaternion(2 * np.eye(3))
+    with pytest.raises(ValueError, match=r"got shape \(4, 4\)"):
+        r3.to_quaternion(np.eye(4))
