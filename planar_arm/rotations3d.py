@@ -117,10 +117,10 @@ def from_quaternion(quat):
     True
     """
     quat = as_vectors(quat, "quat", 4)
-    norm = np.linalg.norm(quat)
-    if quat.ndim != 1 or norm == 0:
+    if quat.ndim != 1 or not quat.any():
         raise ValueError(f"quat must be one non-zero 4-vector (w, x, y, z), got {quat}")
-    w, x, y, z = quat / norm
+    quat = quat / np.abs(quat).max()        # first, so that the norm neither underflows nor overflows
+    w, x, y, z = quat / np.linalg.norm(quat)
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])

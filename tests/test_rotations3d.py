@@ -78,3 +78,10 @@ def test_a_square_matrix_that_is_no_rotation_is_quoted_not_its_shape():
         r3.to_quaternion(2 * np.eye(3))
     with pytest.raises(ValueError, match=r"got shape \(4, 4\)"):
         r3.to_quaternion(np.eye(4))
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e300])
+def test_a_quaternion_of_any_length_is_normalised(scale):
+    """Its length does not matter: at 1e-300 the norm underflowed to 0 ('quat must be one non-zero
+    4-vector, got [1e-300 ...]'), at 1e300 it overflowed (a RuntimeWarning, and the identity)."""
+    assert_allclose(r3.from_quaternion([scale, 0, 0, scale]), r3.rot_z(np.pi / 2), atol=1e-15)
