@@ -322,6 +322,7 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     as_arm(arm)
     choice(method, "method", METHODS)
     choice(limits, "limits", LIMITS)
+    choice(inverse, "inverse", (None, *INVERSES))        # (gradient descent takes none, but no typo either)
     t = _target(target)
     alpha = (1.0 if method == "newton" else 0.01) if alpha is None else alpha
     max_iter = 500 if max_iter is None else max_iter
@@ -333,7 +334,6 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     m = t.size
     if inverse is None:
         inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
-    choice(inverse, "inverse", INVERSES)
     if inverse == "inv" and m != arm.n:
         raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
                          f"use 'right', 'svd' or 'damped'")
