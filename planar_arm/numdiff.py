@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ._validate import as_finite, positive
+from ._validate import as_finite, as_float, positive
 
 __all__ = ["central_differences"]
 
@@ -37,5 +37,5 @@ def central_differences(f, x, h=1e-6):
     if np.any(x + h == x - h):      # then f(x + h u_i) - f(x - h u_i) is 0 and so is the "derivative"
         raise ValueError(f"h = {h:g} is too small for x = {x}: x ± h round to the same number")
     steps = h * np.eye(x.shape[-1])
-    cols = [(np.asarray(f(x + u)) - np.asarray(f(x - u))) / (2 * h) for u in steps]
+    cols = [(as_float(f(x + u), "f(x)") - as_float(f(x - u), "f(x)")) / (2 * h) for u in steps]
     return np.stack(cols, axis=-1)

@@ -150,6 +150,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.subplots(nrows=True), "nrows must be an integer in 1 … 50, got True"),
     (lambda: plotting.subplots(1, 2.0), "ncols must be an integer in 1 … 50, got 2.0"),
     (lambda: numdiff.central_differences(np.sin, [1.0], 1e-17), r"h = 1e-17 is too small for x = \[1.\]"),
+    (lambda: numdiff.central_differences(lambda x: None, [1.0]), r"f\(x\) must be a number .*, got None"),  # TypeError
+    (lambda: numdiff.central_differences(lambda x: "a", [1.0]), r"f\(x\) must be a number .*, got 'a'"),
     (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([RUN]).show(np.inf), "k must be an integer >= 0"),
     (lambda: plotting.plot_family(sheet.TARGET, [RUN]).show(None), "k must be an integer >= 0, got None"),
     (lambda: plotting.IKFigure(PS05_ARM, ("run",)).set_results([BATCH]), "results must come from a single-start"),
