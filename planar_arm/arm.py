@@ -94,9 +94,12 @@ def link(length):
 
 def _remade(e):
     """Element `e` as revolute(), prismatic() or link() make it: one made by hand is checked as theirs."""
-    made = {"revolute": lambda: revolute(e.name, e.limits, e.label), "link": lambda: link(e.length),
-            "prismatic": lambda: prismatic(e.name, e.limits, e.label)}
-    return made[choice(e.kind, "kind", list(made))]()
+    kind = choice(e.kind, "kind", ("revolute", "prismatic", "link"))
+    if kind == "revolute":
+        return revolute(e.name, e.limits, e.label)
+    if kind == "prismatic":
+        return prismatic(e.name, e.limits, e.label)
+    return link(e.length)
 
 
 class Arm:
