@@ -425,7 +425,8 @@ def _entry_lines(a, wrong, p, live, hints):
     where = list(zip(*np.nonzero(wrong)))
     for i in where[:6]:
         near = _near(p.expected[i], a[i], p.angle[i])    # on the answer's turn, if that is close to it
-        held = abs(_difference(near, p.expected[i], True)) < 10.0 ** -p.shown  # (1e20 + 88.67 is no float)
+        # (1e20 + 88.67 is no float: then the expected value is shown, not its turn)
+        held = abs(_difference(near, p.expected[i], p.angle[i])) < 10.0 ** -p.shown
         right = _fmt(near if abs(near - a[i]) <= 10 and held else p.expected[i], p.shown)
         if p.formulas is not None and p.formulas[i]:
             right += f" = {p.formulas[i]}"
