@@ -201,7 +201,7 @@ class Arm:
         >>> PS05_ARM.from_degrees([90, 0, 8]).round(6)
         array([1.570796, 0.      , 8.      ])
         """
-        q = as_vectors(q_deg, "q", self.n).copy()
+        q = as_vectors(q_deg, "q_deg", self.n).copy()
         q[..., self.revolute_mask] = np.radians(q[..., self.revolute_mask])
         return q
 

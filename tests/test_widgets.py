@@ -125,7 +125,7 @@ def test_fk_explorer_says_what_went_wrong_until_the_next_good_event():
     w = widgets.fk_explorer()
     assert status_text(w).strip() == ""
     w.sliders["a1"].value = np.nan                      # (code can set it; the slider cannot)
-    assert "q must be finite" in status_text(w) and "last valid state" in status_text(w)
+    assert "q_deg must be finite" in status_text(w) and "last valid state" in status_text(w)
     w.sliders["a1"].value = 30.0
     assert status_text(w).strip() == ""
     assert_allclose(w.arm_artist.end_point, PS05_ARM.position(deg(30, 0, 8)), atol=1e-12)
