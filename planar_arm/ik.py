@@ -92,6 +92,9 @@ def newton_step(J, e, inverse="right", damping=0.1):
     array([-0.231959, -0.103093, -8.      ])
     """
     J, inverse = as_matrices(J, "J"), choice(inverse, "inverse", INVERSES)    # named as the caller named them
+    m, n = J.shape[-2:]
+    if inverse == "inv" and m != n:
+        raise ValueError(f"inverse='inv' needs a square J, J is {m}×{n}: use 'right' or 'svd'")
     return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))
 
 
@@ -507,8 +510,9 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     >>> dq.round(4), respect_limits(PS05_ARM, t, q, J, t - x, dq, alpha=1.0).round(4) + 0.0
     (array([ 1.6373, -4.6373, -0.6275]), array([ 1.7, -4.7,  0. ]))
     """
-    target, dq, alpha = as_float(target, "target"), as_float(dq, "dq"), positive(alpha, "alpha")
-    blocked = as_arm(arm).limit_side(q) * dq > 0          # on a limit, and the step points outward
+    arm, target, alpha = as_arm(arm), as_float(target, "target"), positive(alpha, "alpha")
+    dq = as_vectors(dq, "dq", arm.n, check=as_float)
+    blocked = arm.limit_side(q) * dq > 0          # on a limit, and the step points outward
     if not blocked.any():
         return dq
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns
@@ -760,6 +764,6 @@ def _message(arm, status, errors, tol, q, max_iter, t):
                 f"{iterations_text(nit)}")
     if status == "singular":
         return (f"singular Jacobian after {iterations_text(nit)}: its inverse does not exist here — "
-                "use the SVD or the damped pseudo-inverse (inverse='svd' or 'damped')")
+                'use the SVD or the damped pseudo-inverse (inverse "svd" or "damped")')
     return (f"stalled after {iterations_text(nit)}: ‖e‖ = {err:.3g}, and the step no longer moves the joints "
             "(a critical point of E such as a local minimum, or a tol below what the step can resolve)")

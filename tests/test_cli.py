@@ -165,6 +165,15 @@ def test_ik_full_pose_target(capsys):
     assert (d["theta"] - 90) % 360 == pytest.approx(0, abs=1e-6)
 
 
+def test_ik_a_singular_start_says_what_to_type(capsys):
+    """At α2 = 90° the pose Jacobian is singular (det J = l1 cos α2): the advice reads on a
+    command line as in Python (it said "inverse='svd'"), and the advice works."""
+    pose = ("--target", 8.660254, 13, "--theta", 90, "--start", 0, 90, 8)      # K(30°, 60°, 8), θ = 90°
+    code, out, _ = run(capsys, "ik", *pose)
+    assert code == 1 and "singular Jacobian" in out and 'inverse "svd" or "damped"' in out
+    assert run(capsys, "ik", *pose, "--inverse", "svd")[0] == 0
+
+
 def test_ik_divergence_is_reported_in_valid_json(capsys):
     code, d = run_json(capsys, "ik", "--method", "gradient", "--alpha", 20, "--limits", "ignore")
     assert code == 1 and d["status"] == "diverged" and d["trace"][-1]["dq"] is None
