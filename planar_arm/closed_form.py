@@ -80,7 +80,8 @@ class PositionFamily(NamedTuple):
         ``q[b, i]`` is the solution on branch b at ``l2[i]``: branch 0 has α2 ≥ 0
         (the second link turns counter-clockwise, so the elbow sits to the right of the line from
         the base to t), branch 1 has α2 ≤ 0 (at α2 = 0, the arm stretched, both rows hold the same
-        solution, which ``convergence.branch_of`` counts as branch 0). NaN where that l2 cannot reach t.
+        solution, which ``convergence.branch_of`` counts as branch 0; folded back, at r = |l1 − l2| > 0,
+        they hold one configuration too, as α2 = 180° and −180°). NaN where that l2 cannot reach t.
     """
 
     l2: np.ndarray
