@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import pinv
+from . import closed_form, pinv
 from ._validate import as_finite, as_float, as_matrices, as_vectors, choice, count, positive
 from .arm import as_arm
 from .transforms import wrap_angle
@@ -536,8 +536,18 @@ def _why_stopped(arm, t, status, q, limits):
     if np.hypot(t[0], t[1]) > arm.reach * (1 + 1e-12):
         return np.where((status == "stalled") | (status == "max_iter"), "out_of_reach", status)
     if limits == "clip":
-        return np.where((status == "stalled") & np.any(arm.at_limit(q), axis=-1), "limit", status)
+        status = np.where((status == "stalled") & np.any(arm.at_limit(q), axis=-1), "limit", status)
+        if _pose_out_of_reach(arm, t):
+            return np.where((status == "stalled") | (status == "max_iter"), "out_of_reach", status)
     return np.asarray(status)
+
+
+def _pose_out_of_reach(arm, t):
+    """For a pose t and an arm of the sheet's shape, R(α1) T(l1) R(α2) T(l2): True when no l2 within
+    its limits takes the pose (:func:`planar_arm.closed_form.pose_solutions` finds none)."""
+    if t.size != 3 or [e.kind for e in arm.elements] != ["revolute", "link", "revolute", "prismatic"]:
+        return False
+    return closed_form.pose_solutions(t, arm.elements[1].length, arm.elements[3].limits).size == 0
 
 
 def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, damping=0.1,
@@ -754,10 +764,18 @@ def _message(arm, status, errors, tol, q, max_iter, t):
                    if err > 1.5 * errors[best] else ""))
     if status == "out_of_reach":
         r, stuck = np.hypot(t[0], t[1]), _at_limits(arm, q)
+        how = (f"the whole cap, {iterations_text(nit)}" if nit == max_iter
+               else f"{iterations_text(nit)}, when its steps stopped moving the arm")
+        ended = (f"the run ended at ‖e‖ = {err:.4g} after {how}"
+                 + (f", with {stuck} on its limit" if stuck else ""))
+        if r <= arm.reach:            # (x, y) within the reach, but not with this heading
+            l2 = arm.elements[3]
+            return (f"target pose out of reach: no configuration with {l2.label} in [{l2.limits[0]:g}, "
+                    f"{l2.limits[1]:g}] puts the tip at ({t[0]:.4g}, {t[1]:.4g}) with heading θ = "
+                    f"{np.degrees(t[2]):.4g}° (closed_form.pose_solutions finds none), so no step size α "
+                    f"helps; {ended}")
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
-                f"reachable point is {r - arm.reach:.4g} away, and the run ended at ‖e‖ = {err:.4g} after "
-                + ("the whole cap, " if nit == max_iter else "") + iterations_text(nit)
-                + (f", with {stuck} on its limit" if stuck else ""))
+                f"reachable point is {r - arm.reach:.4g} away, and {ended}")
     if status == "limit":
         return (f"stuck at a joint limit ({_at_limits(arm, q)}): the error would fall only past it, so "
                 f"the step within the limits no longer moves the arm; ‖e‖ = {err:.3g} after "

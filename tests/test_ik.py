@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from planar_arm import PS05_ARM, deg, ik, pinv, sheet
+from planar_arm import PS05_ARM, closed_form, deg, ik, pinv, sheet
 from planar_arm.arm import Arm, link, prismatic, revolute
 from planar_arm.numdiff import central_differences
 
@@ -329,7 +329,31 @@ def test_an_out_of_reach_message_keeps_how_the_run_ended():
     assert slow.status == "out_of_reach" and slow.message.endswith("after the whole cap, 50 iterations")
     stretched = ik.newton(PS05_ARM, [25, 5], q0)
     assert stretched.status == "out_of_reach" and stretched.nit < 50
-    assert stretched.message.endswith(f"after {stretched.nit} iterations, with l2 = 10 on its limit")
+    assert stretched.message.endswith(f"after {stretched.nit} iterations, when its steps stopped moving the arm, "
+                                      "with l2 = 10 on its limit")       # (why before the cap: it said nothing)
+
+
+@pytest.mark.parametrize("method, alpha", [("newton", 1.0), ("newton", 0.1), ("gradient", None)])
+def test_a_pose_no_configuration_takes_is_out_of_reach(method, alpha):
+    """(−8.5, 10) with θ = 5° has no solution (closed_form: the quadratic in l2 has no real root), so
+    a run that hits the cap is out of reach; it was told that "a smaller step size α helps"."""
+    t = [-8.5, 10, np.radians(5)]
+    assert closed_form.pose_solutions(t).size == 0
+    r = ik.solve(PS05_ARM, t, Q0, method, alpha)
+    assert r.status == "out_of_reach" and "step size" not in r.message.replace("no step size α helps", "")
+    assert r.message.startswith("target pose out of reach: no configuration with l2 in [5, 10] puts the tip "
+                                "at (-8.5, 10) with heading θ = 5°")
+    # the fast path renames its runs too (a run that bounces about for 500 steps need not end as
+    # solve's does: at α = 1 two of these stall on l2's limit after 191 and 292 steps)
+    batch = ik.solve_batch(PS05_ARM, t, [Q0, deg(30, 60, 8), deg(-120, 45, 6)], method, alpha).status
+    assert batch[0] == "out_of_reach" and set(batch) <= {"out_of_reach", "limit"}
+
+
+def test_a_reachable_pose_and_a_pose_stuck_on_a_limit_keep_their_status():
+    """The pose check renames only runs that hit the cap or stall off the limits: (5, 10, 45°) needs l2
+    outside [5, 10] and stays "limit" (notebook 06 says so); a pose that exists still converges."""
+    assert ik.newton(PS05_ARM, [5, 10, np.radians(45)], Q0).status == "limit"
+    assert ik.newton(PS05_ARM, PS05_ARM.pose(deg(30, 60, 8)), Q0).success
 
 
 # ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
