@@ -889,25 +889,28 @@ def show_jacobian(w):
     table = matrix_html(J, title, head, ["x", "y", "θ"][:m])
     w.matrix.value = f"<div style='font-size:{f}'>{table}</div>"
     singular = int(s.rank) < m            # σ_min below pinv.RANK_TOL · σ_max: 0 to round-off
-    ratio, product = (0, 0) if singular else (S[-1] / S[0], np.prod(S))
-    sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v)}" for i, v in enumerate(S))
+    ratio, product = (0, 0) if singular else (f"{S[-1] / S[0]:.3g}", np.prod(S))
+    # σ beyond the rank is 0; one below 0.01 gets 2 digits, as in the status line (not "0.002" or "0")
+    sig = "<br>".join(f"σ<sub>{i + 1}</sub> = {number(v) if i >= s.rank or v >= 0.01 else f'{v:.2g}'}"
+                      for i, v in enumerate(S))
     # on short lines, so that the control column keeps its width
     drawn = ("<br><span style='color:#666'>arrows and ellipse: rows x, y only<br>"
              f"(their σ = {', '.join(number(v) for v in w.velocity.svd.S)})</span>") if w.pose.value else ""
     w.numbers.value = (f"<div style='font-size:{f};line-height:1.6'>{sig}<br>"
-                       f"σ<sub>min</sub>/σ<sub>max</sub> = {ratio:.3g}<br>"
+                       f"σ<sub>{m}</sub>/σ<sub>1</sub> = {ratio}<br>"
                        f"w = ∏σ = {product:.3g}{drawn}</div>")
-    u = ", ".join(number(v) for v in s.U[:, -1])
+    u = f"({'x, y, θ' if m == 3 else 'x, y'}) = ({', '.join(number(v) for v in s.U[:, -1])})"
+    u += ", θ in radians" if m == 3 else ""
     if singular:
         w.status.say(f"singular: σ{m} = 0 to round-off (rank {int(s.rank)} < {m}); the end-effector "
-                     f"cannot move along ({u}): J⁻¹ does not exist, and J⁺ cuts that direction", "warn")
+                     f"cannot move along {u}: J⁻¹ does not exist, and J⁺ cuts that direction", "warn")
     elif S[-1] < SINGULAR * S[0]:
-        w.status.say(f"close to singular: σ{m} = {S[-1]:.2g} ≈ 0 (σ{m}/σ1 = {S[-1] / S[0]:.1g}); "
-                     f"the end-effector can hardly move along ({u}), and J⁻¹ / J⁺ would amplify "
+        w.status.say(f"close to singular: σ{m} = {S[-1]:.2g} ≈ 0 (σ{m}/σ1 = {ratio}); "
+                     f"the end-effector can hardly move along {u}, and J⁻¹ / J⁺ would amplify "
                      f"errors by {S[0] / S[-1]:.2g}", "warn")
     else:
         w.status.say(f"full rank {m}: the end-effector can move in every direction "
-                     f"(σ{m}/σ1 = {S[-1] / S[0]:.2g})", "ok")
+                     f"(σ{m}/σ1 = {ratio})", "ok")
     w.view.refresh()
 
 

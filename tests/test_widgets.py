@@ -192,6 +192,9 @@ def test_jacobian_explorer_warns_near_the_pose_singularity():
     assert w.J.shape == (3, 3) and "full rank 3" in status_text(w)
     w.sliders["a2"].value = 89                       # full rank, σ3/σ1 ≈ 1.5e-4
     assert "close to singular: σ3 = 0.0021 ≈ 0" in status_text(w)
+    ratio = f"{w.svd.S[-1] / w.svd.S[0]:.3g}"        # the status line and the numbers beside it: one name
+    assert f"σ3/σ1 = {ratio}" in status_text(w) and f"σ<sub>3</sub>/σ<sub>1</sub> = {ratio}" in w.numbers.value
+    assert "σ<sub>3</sub> = 0.0021<br>" in w.numbers.value           # as the status line: not 0.002 (or 0)
     assert "would amplify errors by 6.6e+03" in status_text(w)
     w.sliders["a2"].value = 90
     assert "singular: σ3 = 0 to round-off" in status_text(w)
@@ -207,7 +210,7 @@ def test_jacobian_explorer_calls_a_rank_deficient_J_singular_without_round_off_f
     assert text.startswith("⚠ singular: σ3 = 0 to round-off (rank 2 < 3)")
     assert "J⁻¹ does not exist" in text and "J⁺ cuts that direction" in text
     u = ", ".join(widgets.number(v) for v in w.svd.U[:, -1])
-    assert f"the end-effector cannot move along ({u})" in text        # the lost direction
+    assert f"the end-effector cannot move along (x, y, θ) = ({u}), θ in radians" in text   # the lost direction
     assert not re.search(r"e[+−-]\d", text) and "close to" not in text
     assert not re.search(r"e[+−-]\d", w.numbers.value)                 # σ3/σ1 and ∏σ: 0 as well
 
