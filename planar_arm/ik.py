@@ -338,8 +338,8 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     if inverse is None:
         inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
     if inverse == "inv" and m != arm.n:
-        raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n}: "
-                         f"use 'right', 'svd' or 'damped'")
+        raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n} (a {m}×{arm.n} "
+                         "matrix has no inverse J⁻¹): use 'right' (Jᵀ(JJᵀ)⁻¹), 'svd' or 'damped'")
     if inverse == "right" and m > arm.n:
         raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
     damping = positive(damping, "damping")

@@ -188,7 +188,8 @@ def test_newton_solutions_satisfy_forward_kinematics_and_the_limits(r, phi):
     ({"max_iter": 2.5}, "max_iter must be an integer"),
     ({"method": "bfgs"}, "method must be one of"),
     ({"limits": "wrap"}, "limits must be one of"),
-    ({"inverse": "inv"}, r"inverse='inv' needs a square Jacobian, but J is 2×3"),
+    ({"inverse": "inv"}, r"inverse='inv' needs a square Jacobian, but J is 2×3 \(a 2×3 matrix has no inverse J⁻¹\): "
+                         r"use 'right' \(Jᵀ\(JJᵀ\)⁻¹\), 'svd' or 'damped'"),
     ({"inverse": "qr"}, "inverse must be one of"),
     ({"target": [5.0]}, r"target must be \(x, y\) or \(x, y, θ\)"),
     ({"target": [5.0, np.nan]}, "target must be finite"),
