@@ -792,7 +792,7 @@ def fk_explorer(arm=sheet.ARM, q0_deg=sheet.Q0_DEG, frames=True, projector=None)
     """
     w = Explorer(arm, projector)
     sliders = w.controls.joints(arm, q0_deg, continuous=True)
-    w.show_frames = w.controls.checkbox(frames, "frames F0…Fm")
+    w.show_frames = w.controls.checkbox(frames, f"frames F0…F{len(arm.elements)}")
     w.numbers, w.matrices = widgets.HTML(), widgets.HTML()
     fig, _, disc = arm_figure(w, "forward kinematics K(q)", frames)
     w.watch([*sliders, w.show_frames], lambda: show_forward_kinematics(w))

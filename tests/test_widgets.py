@@ -121,6 +121,13 @@ def test_fk_explorer_frame_labels_keep_off_the_arm(q_deg, projector):
             assert inside.x0 <= box.x0 and box.x1 <= inside.x1, f"{text.get_text()!r} leaves the axes"
 
 
+def test_fk_explorer_names_its_frames_as_the_figure_does():
+    """The checkbox says F0…F4 for the sheet's arm, as the figure labels them (it said F0…Fm)."""
+    assert widgets.fk_explorer().show_frames.description == "frames F0…F4"
+    short = Arm(revolute("a"), link(5.0))
+    assert widgets.fk_explorer(short, q0_deg=[0]).show_frames.description == "frames F0…F2"
+
+
 def test_fk_explorer_says_what_went_wrong_until_the_next_good_event():
     w = widgets.fk_explorer()
     assert status_text(w).strip() == ""
