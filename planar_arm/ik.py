@@ -777,9 +777,11 @@ def _message(arm, status, errors, tol, q, max_iter, t):
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
                 f"reachable point is {r - arm.reach:.4g} away, and {ended}")
     if status == "limit":
+        there = ("no configuration within the limits takes this pose (closed_form.pose_solutions finds none)"
+                 if _pose_out_of_reach(arm, t) else "another start may still reach the target")
         return (f"stuck at a joint limit ({_at_limits(arm, q)}): the error would fall only past it, so "
                 f"the step within the limits no longer moves the arm; ‖e‖ = {err:.3g} after "
-                f"{iterations_text(nit)}")
+                f"{iterations_text(nit)}; {there}")
     if status == "singular":
         return (f"singular Jacobian after {iterations_text(nit)}: its inverse does not exist here — "
                 'use the SVD or the damped pseudo-inverse (inverse "svd" or "damped")')

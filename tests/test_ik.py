@@ -357,6 +357,17 @@ def test_a_reachable_pose_and_a_pose_stuck_on_a_limit_keep_their_status():
     assert ik.newton(PS05_ARM, PS05_ARM.pose(deg(30, 60, 8)), Q0).success
 
 
+@pytest.mark.parametrize("target, says", [
+    ([0.0, 0.0], "another start may still reach the target"),      # reachable: l2 = 10, α2 = 180°
+    ([5, 10, np.radians(123)], "another start may still reach the target"),    # a pose with a solution
+    ([5, 10, np.radians(45)], "no configuration within the limits takes this pose (closed_form"),
+])
+def test_a_run_stuck_on_a_limit_says_whether_the_target_is_there_to_reach(target, says):
+    """"Stuck at a joint limit" is where this start led; the base (0, 0) read as unreachable."""
+    r = ik.newton(PS05_ARM, target, Q0)
+    assert r.status == "limit" and r.message.startswith("stuck at a joint limit") and says in r.message
+
+
 # ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
 
 
