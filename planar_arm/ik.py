@@ -512,7 +512,7 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     """
     arm, target, alpha = as_arm(arm), as_float(target, "target"), positive(alpha, "alpha")
     dq = as_vectors(dq, "dq", arm.n, check=as_float)
-    blocked = arm.limit_side(q) * dq > 0          # on a limit, and the step points outward
+    blocked = arm.limit_side(q) * dq > 0                 # on a limit, and the step points outward
     if not blocked.any():
         return dq
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns

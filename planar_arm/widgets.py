@@ -1181,7 +1181,8 @@ def basin_controls(w, target, method, alpha, by, l2, n, max_iter):
     cap = c.int_slider("max_iter", "cap", max_iter, 1, max(1000, max_iter), False)
     w.colour_by = c.dropdown([("branch reached", "branch"), ("iterations", "nit"), ("failure", "failure")],
                              by, "colour by")
-    w.watch([w.method], lambda: basin_method_changed(w))
+    w.alphas = {**BASIN_ALPHA, method: alpha_slider.value}      # each method's own α, kept across switches
+    w.method.observe(lambda change: w.safely(basin_method_changed, w, change["old"]), "value")
     w.watch([alpha_slider, cap, l2_slider], lambda: update_basins(w))
     w.watch([w.colour_by], lambda: recolour_basins(w))
     return [c.heading("solver"), w.method, alpha_slider, cap, c.heading("starts (α1, α2) on a grid, at"),
@@ -1228,12 +1229,14 @@ def update_basins(w):
     w.view.refresh()
 
 
-def basin_method_changed(w):
-    """A new method: its own step size and the slider's range for it; then solve."""
+def basin_method_changed(w, old):
+    """A new method: the `old` one keeps the current step size, the new one gets its own (its
+    default, or what it had when last chosen) and the slider's range for it; then solve."""
+    w.alphas[old] = w.sliders["alpha"].value
     s, (lo, hi) = w.sliders["alpha"], ALPHA_RANGES[w.method.value]
     with w.quiet():             # widen first, so that min <= max holds at every step
         s.min, s.max = min(s.min, math.log10(lo)), max(s.max, math.log10(hi))
-        s.value = BASIN_ALPHA[w.method.value]
+        s.value = w.alphas[w.method.value]
         s.min, s.max = math.log10(lo), math.log10(hi)
     update_basins(w)
 

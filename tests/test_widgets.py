@@ -881,6 +881,19 @@ def test_each_method_keeps_its_own_step_size_across_switches():
     assert w.sliders["alpha"].value == pytest.approx(0.005, rel=1e-2) and w.result.alpha == w.sliders["alpha"].value
 
 
+def test_the_basin_explorer_keeps_each_methods_step_size_too(basin_w):
+    """As the IK explorer: Newton at α = 1.07, to gradient descent and back, came back at α = 1."""
+    w = basin_w
+    w.sliders["alpha"].value = 1.07
+    w.method.value = "gradient"
+    assert w.sliders["alpha"].value == pytest.approx(sheet.ALPHA_GRADIENT)
+    w.sliders["alpha"].value = 0.02
+    w.method.value = "newton"
+    assert w.sliders["alpha"].value == pytest.approx(1.07, rel=1e-3) and w.map.alpha == w.sliders["alpha"].value
+    w.method.value = "gradient"
+    assert w.sliders["alpha"].value == pytest.approx(0.02, rel=1e-3) and w.map.method == "gradient"
+
+
 @pytest.mark.parametrize("width, height, message", [
     (0, 300, "width must be a single number > 0, got 0"), (400, None, "height must be a number"),
     (np.nan, 300, "width must be finite"), (20000, 20000, r"width × height must be at most 3840 × 2160")])
