@@ -744,9 +744,12 @@ def run_line(r, text):
 
 
 def messages(results):
-    """The status lines of IK runs: each run's message (after its method's name if there are several)."""
+    """The status lines of IK runs: each run's message (after its method's name if there are
+    several; with λ for a damped run, which no control shows)."""
     named = len(results) > 1
-    return [run_line(r, f"{ik.METHOD_NAMES[r.method]}: {r.message}" if named else r.message) for r in results]
+    return [run_line(r, (f"{ik.METHOD_NAMES[r.method]}: " if named else "") + r.message
+                     + ("" if r.damping is None else f" (damped least squares, λ = {r.damping:g})"))
+            for r in results]
 
 
 # ---- forward kinematics -------------------------------------------------------------

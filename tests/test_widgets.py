@@ -881,6 +881,14 @@ def test_each_method_keeps_its_own_step_size_across_switches():
     assert w.sliders["alpha"].value == pytest.approx(0.005, rel=1e-2) and w.result.alpha == w.sliders["alpha"].value
 
 
+def test_a_damped_run_says_its_lambda():
+    """λ is not on a control: the status line says which one the run used (it said nothing)."""
+    w = widgets.ik_explorer(inverse="damped")
+    assert w.result.damping == 0.1 and status_text(w).rstrip().endswith("(damped least squares, λ = 0.1)")
+    w.inverse.value = "svd"
+    assert "λ" not in status_text(w)
+
+
 def test_the_basin_explorer_keeps_each_methods_step_size_too(basin_w):
     """As the IK explorer: Newton at α = 1.07, to gradient descent and back, came back at α = 1."""
     w = basin_w
