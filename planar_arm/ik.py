@@ -92,9 +92,7 @@ def newton_step(J, e, inverse="right", damping=0.1):
     array([-0.231959, -0.103093, -8.      ])
     """
     J, inverse = as_matrices(J, "J"), choice(inverse, "inverse", INVERSES)    # named as the caller named them
-    m, n = J.shape[-2:]
-    if inverse == "inv" and m != n:
-        raise ValueError(f"inverse='inv' needs a square J, J is {m}×{n}: use 'right' or 'svd'")
+    _check_square_for_inv(inverse, *J.shape[-2:])
     return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))
 
 
@@ -107,6 +105,13 @@ def gradient_step(J, e):
     array([-90., -40.,  -8.])
     """
     return _matvec(np.swapaxes(as_matrices(J, "J"), -1, -2), as_float(e, "e"))
+
+
+def _check_square_for_inv(inverse, m, n):
+    """inverse="inv" needs a square m×n Jacobian: ValueError otherwise (for newton_step and solve)."""
+    if inverse == "inv" and m != n:
+        raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{n} (a {m}×{n} matrix has no "
+                         "inverse J⁻¹): use 'right' (Jᵀ(JJᵀ)⁻¹), 'svd' or 'damped'")
 
 
 def _matvec(M, v):
@@ -337,9 +342,7 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     m = t.size
     if inverse is None:
         inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
-    if inverse == "inv" and m != arm.n:
-        raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{arm.n} (a {m}×{arm.n} "
-                         "matrix has no inverse J⁻¹): use 'right' (Jᵀ(JJᵀ)⁻¹), 'svd' or 'damped'")
+    _check_square_for_inv(inverse, m, arm.n)
     if inverse == "right" and m > arm.n:
         raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
     damping = positive(damping, "damping")

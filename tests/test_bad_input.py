@@ -165,7 +165,8 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: plotting.ErrorCurve(plotting.new_figure().add_subplot()).set_result(RUN).update(None),
      "k must be an integer >= 0, got None"),
     (lambda: plotting.frame_indices(10**400), "nit must be an integer in 0 … 100000"),
-    (lambda: ik.newton_step(J0, [5.0, -8.0], "inv"), r"inverse='inv' needs a square J, J is 2×3"),   # (said A)
+    (lambda: ik.newton_step(J0, [5.0, -8.0], "inv"),                  # (it said pinv's "A is 2×3")
+     r"inverse='inv' needs a square Jacobian, but J is 2×3 \(a 2×3 matrix has no inverse J⁻¹\)"),
     (lambda: PS05_ARM.from_degrees([90, "a", 8]), "q_deg must be a number"),     # (it said q)
     (lambda: PS05_ARM.from_degrees([90, 0]), r"q_deg must have shape \(\.\.\., 3\), got \(2,\)"),
     (lambda: ik.respect_limits(PS05_ARM, sheet.TARGET, sheet.q0(), J0, [5.0, -8.0], [0.1, 0.2], 1.0),
