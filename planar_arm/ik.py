@@ -110,8 +110,9 @@ def gradient_step(J, e):
 def _check_square_for_inv(inverse, m, n):
     """inverse="inv" needs a square m×n Jacobian: ValueError otherwise (for newton_step and solve)."""
     if inverse == "inv" and m != n:
+        right = "'right' (Jᵀ(JJᵀ)⁻¹), " if m < n else ""      # a tall J has no right inverse
         raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{n} (a {m}×{n} matrix has no "
-                         "inverse J⁻¹): use 'right' (Jᵀ(JJᵀ)⁻¹), 'svd' or 'damped'")
+                         f"inverse J⁻¹): use {right}'svd' or 'damped'")
 
 
 def _matvec(M, v):
@@ -344,7 +345,8 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
         inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
     _check_square_for_inv(inverse, m, arm.n)
     if inverse == "right" and m > arm.n:
-        raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: use 'svd'")
+        raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: "
+                         "use 'svd' or 'damped'")
     damping = positive(damping, "damping")
     return t, alpha, tol, max_iter, inverse, damping if inverse == "damped" else None
 

@@ -284,7 +284,8 @@ def pseudo_inverse(A, method="right", damping=0.1):
     A, method = as_matrices(A, "A"), choice(method, "method", METHODS)
     if method == "inv" and A.shape[-2] != A.shape[-1]:
         m, n = A.shape[-2:]
-        raise ValueError(f"method 'inv' needs a square matrix, A is {m}×{n}: use 'right' or 'svd'")
+        right = "'right', " if m < n else ""                   # a tall A has no right inverse
+        raise ValueError(f"method 'inv' needs a square matrix, A is {m}×{n}: use {right}'svd' or 'damped'")
     if method == "svd":
         return _svd(A).pinv
     if method == "damped":

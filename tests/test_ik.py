@@ -202,6 +202,15 @@ def test_bad_input_names_the_argument(kwargs, message):
         ik.solve(**args)
 
 
+def test_refusals_for_a_tall_jacobian_offer_only_what_applies():
+    # a tall J (more outputs than joints) has no right inverse either: the advice must not offer it
+    with pytest.raises(ValueError, match=r"J is 3×2 \(a 3×2 matrix has no inverse J⁻¹\): use 'svd' or 'damped'$"):
+        ik.newton_step(np.ones((3, 2)), np.ones(3), "inv")
+    two_link = Arm(revolute("a1"), link(4), revolute("a2"), link(3))       # a pose: J is 3×2
+    with pytest.raises(ValueError, match=r"needs a wide Jacobian, but J is 3×2: use 'svd' or 'damped'$"):
+        ik.solve(two_link, (5.0, 1.0, 0.3), [0.1, 0.2], inverse="right")
+
+
 @pytest.mark.parametrize("options", [
     dict(method="newton", alpha=0.5),
     dict(method="newton", alpha=0.1, max_iter=60),

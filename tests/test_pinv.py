@@ -166,8 +166,10 @@ def test_pseudo_inverse_is_each_route_and_nan_where_it_does_not_exist(rng):
     Si = pinv.pseudo_inverse(S, "inv")
     assert np.isnan(Si[:2]).all()
     assert_allclose(Si[2:] @ S[2:], np.broadcast_to(np.eye(3), (8, 3, 3)), atol=1e-9)
-    with pytest.raises(ValueError, match="method 'inv' needs a square matrix, A is 2×3"):
+    with pytest.raises(ValueError, match="needs a square matrix, A is 2×3: use 'right', 'svd' or 'damped'$"):
         pinv.pseudo_inverse(A, "inv")                                     # numpy's LinAlgError before
+    with pytest.raises(ValueError, match="A is 3×2: use 'svd' or 'damped'$"):            # no right inverse
+        pinv.pseudo_inverse(np.ones((3, 2)), "inv")
 
 
 # ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
