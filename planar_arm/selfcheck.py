@@ -393,6 +393,7 @@ def _wrong(a, p):
     diff = np.abs(_difference(a, p.expected, p.angle))
     wrong = diff > _tolerance(written, p.expected, p.min_decimals, p.angle)
     coarse = wrong & (diff <= 0.5 * 10.0 ** -written.astype(float) * (1 + 1e-9)) & (written < p.min_decimals)
+    coarse &= a != 0             # a 0 says "exactly zero" (∂x/∂l2 is 0 at q0, not elsewhere), not "rounded"
     if np.all(coarse == wrong):
         return [f"rounded correctly, but too coarsely: give at least {p.min_decimals} decimals "
                 f"(the right value is {_fmt(p.expected, p.shown)})."], ["precision"]
@@ -448,7 +449,9 @@ def _entry_hints(x, i, p, live):
             hints.append("the sign is flipped")
         elif abs(ratio - _DEG) < 1e-3 * _DEG or abs(ratio - 1 / _DEG) < 1e-3 / _DEG:
             hints.append("off by the factor 180/π = 57.3: a degrees/radians conversion")
-    hints += [m.label for m in live if m.label and _close(x, m.value[i], angle, p.scale)
+    # (a written 0 means exactly 0: only a slip whose entry is 0 too explains it, not one of 0.03)
+    hints += [m.label for m in live if m.label and (x != 0 or abs(m.value[i]) < 1e-12 * p.scale)
+              and _close(x, m.value[i], angle, p.scale)
               and not _close(m.value[i], exp, angle, p.scale)
               and abs(_difference(x, m.value[i], angle)) <= abs(_difference(x, exp, angle))]
     return list(dict.fromkeys(hints))
@@ -669,7 +672,7 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
         Mistake("projector", P @ J,
                 "that is J⁺J, the projector onto the row space of J (3×3); J⁺ itself is 3×2."),
     ]
-    if np.allclose(q_deg, sheet.Q0_DEG):           # the sheet's printed digits are those at its start only
+    if np.allclose(q_deg, sheet.Q0_DEG) and sheet.as_printed():     # printed digits: at the sheet's q0 only
         mistakes = _printed_pinvs() + mistakes
     return _judge(answer, Problem(
         f"J⁺(q) at q = {_q_text(q_deg)}", P, [[f"[{r}, e_{c}]" for c in "xy"] for r in _JOINTS],
@@ -774,16 +777,17 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     ('step_sign',)
     """
     alpha, q0, q0_deg, J, e = _first_step(alpha)
-    dq = pinv.right(J) @ e
-    printed = sheet.PRINTED["newton_q1"]
+    P = pinv.right(J)
+    dq, printed = P @ e, sheet.PRINTED["newton_q1"]
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * dq, "the step in radians was added to angles in "
                 "degrees: convert Δα with ·180/π first (Δq = J⁺e has its angles in radians).",
                 "a radian step added to degrees"),
         Mistake("step_sign", ARM.to_degrees(q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)),
-                "the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = 1·e_y = −8, so l2 shrinks to "
-                f"{_fmt(q0[2])} − {_fmt(-alpha * dq[2])} = {_fmt(q0[2] + alpha * dq[2])} (the target lies "
-                "below the tip).", "Δl2 has the wrong sign"),
+                f"the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = {_fmt(_clean(P[2], 1.0))}·"
+                f"{_fmt(e)} = {_fmt(dq[2])}, so l2 {'shrinks' if dq[2] < 0 else 'grows'} to {_fmt(q0[2])} "
+                f"{'−' if dq[2] < 0 else '+'} {_fmt(abs(alpha * dq[2]))} = {_fmt(q0[2] + alpha * dq[2])}.",
+                "Δl2 has the wrong sign"),
         Mistake("error_sign", ARM.to_degrees(q0 - alpha * dq), "the step goes the wrong way: the error is "
                 "e = t − K(q), target minus where the tip is; K(q) − t steps away from the target.",
                 "wrong sign of e"),
@@ -795,7 +799,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
                 "with J per degree. The pseudo-inverse picks the smallest step, and 'smallest' depends on "
                 "the units: work in radians and convert Δq at the end."),
     ]
-    if alpha == sheet.ALPHA_NEWTON:                 # the sheet printed its q(1) for its own α only
+    if alpha == sheet.ALPHA_NEWTON and sheet.as_printed():     # its printed q(1): for its own givens only
         mistakes.insert(0, Mistake("sheet", printed.value, "that is the worked solution's printed q(1), "
                                    f"which holds two slips: {printed.slip}.",
                                    "the worked solution's printed value (a slip)"))

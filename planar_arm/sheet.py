@@ -16,7 +16,7 @@ from ._validate import choice, texts
 from .arm import PS05_ARM
 
 __all__ = ["ARM", "Q0_DEG", "TARGET", "ALPHA_NEWTON", "ALPHA_GRADIENT", "q0",
-           "Printed", "PRINTED", "FORMULA_SLIPS", "computed", "compare", "slips"]
+           "Printed", "PRINTED", "FORMULA_SLIPS", "computed", "compare", "slips", "as_printed"]
 
 #: The arm of the sheet: R(α1) T(10) R(α2) T(l2), l2 ∈ [5, 10].
 ARM = PS05_ARM
@@ -193,3 +193,9 @@ def compare(names=None):
 def slips():
     """The names of the printed numbers that are slips."""
     return [p.name for p in _ENTRIES if p.slip]
+
+
+def as_printed():
+    """Whether the givens are still the worked solution's: every printed number without a slip
+    agrees with the package's (an edit of the arm, the target or the start changes some)."""
+    return all(row["agrees"] for row in compare() if row["slip"] is None)

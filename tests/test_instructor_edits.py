@@ -23,7 +23,7 @@ EDITS = {
 CHECKS = """
 import numpy as np
 import planar_arm
-from planar_arm import closed_form, convergence, selfcheck, sheet, symbolic, widgets
+from planar_arm import closed_form, convergence, ik, selfcheck, sheet, symbolic, widgets
 assert planar_arm.__file__.startswith(ROOT), planar_arm.__file__        # the edited copy
 arm, t, q0 = sheet.ARM, np.array(sheet.TARGET), sheet.q0()
 
@@ -41,6 +41,14 @@ assert selfcheck.check_position(arm.position(q0)).ok and selfcheck.check_jacobia
 pose = selfcheck.check_pose_jacobian(arm.jacobian(q0, pose=True))
 assert pose.ok and "det = 12·cos α2" in pose.message, pose.message
 assert "12·cos α1" in selfcheck.check_position([0, 0]).message
+# ... in their hints too (Δl2 was the sheet's −8); the worked solution's printed slips are no longer theirs
+J, e = arm.jacobian(q0), t - arm.position(q0)
+dq = ik.newton_step(J, e)
+flipped = selfcheck.check_newton_step(arm.to_degrees(q0 + 0.1 * dq * [1, 1, -1]))
+assert flipped.slips == ("step_sign",) and f"= {dq[2]:.6g}, so l2" in flipped.message, flipped.message
+assert "−8" not in flipped.message and "below the tip" not in flipped.message, flipped.message
+assert not sheet.as_printed()
+assert "sheet" not in selfcheck.check_pinv(sheet.PRINTED["J_pinv_right"].value).slips
 
 # the sheet's own numbers no longer hold, and the comparison says so (its integers exactly)
 rows = {r["name"]: r for r in sheet.compare()}

@@ -435,13 +435,26 @@ def test_a_clipped_q1_is_told_which_entry_is_off_from_it():
     assert_names(r, "l2: you have 5.3, the right value is 5.")
 
 
+def test_a_zero_entry_is_read_as_zero_not_as_a_coarse_rounding_or_a_slip():
+    # a 0 where J has 0.259 (∂x/∂l2, which is 0 at q0) read as "rounded too coarsely"; a 0 where it has
+    # 1.81 matched the per-degree 1.81·π/180 = 0.032 within the tolerance of a written 0
+    J = PS05_ARM.jacobian(np.radians([30, 45, 0]) + [0, 0, 7]).round(4)
+    for i, reason in [((0, 2), "∂x/∂l2: you have 0, the right value is 0.258819 = cos(α1+α2)."),
+                      ((1, 1), "∂y/∂α2: you have 0, the right value is 1.811733 = l2·cos(α1+α2).")]:
+        a = J.copy()
+        a[i] = 0
+        r = check_jacobian(a, (30, 45, 7))
+        assert r.slips == () and r.reasons == (reason,), r.message
+
+
 def test_a_slip_is_explained_with_the_numbers_of_the_alpha_asked_for():
     # the hints quoted the sheet's α = 0.1 (Newton) and α = 0.01 (gradient descent) whatever α was asked
     wrong_l2 = newton_q1(0.3)
     wrong_l2[2] = 8 + 0.3 * 8
     r = check_newton_step(wrong_l2, alpha=0.3)
     assert r.slips == ("step_sign",)
-    assert_names(r, "so l2 shrinks to 8 − 2.4 = 5.6")
+    assert_names(r, "Δl2 = (third row of J⁺)·e = [0, 1]·[5, -8] = -8, so l2 shrinks to 8 − 2.4 = 5.6.")
+    assert sheet.as_printed()                       # the givens are the worked solution's: its slips apply
     g = -ik.gradient(PS05_ARM, sheet.TARGET, sheet.q0())
     r = check_gradient_step(np.array(sheet.Q0_DEG) + 0.05 * g, alpha=0.05)
     assert r.slips == ("radians_into_degrees",)
