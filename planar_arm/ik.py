@@ -403,7 +403,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     q, nit = qs[-1], len(qs) - 1
     status = str(_why_stopped(arm, t, status, q, limits))
     return IKResult(q=q, success=status == "converged", status=status, nit=nit, error=float(errors[-1]),
-                    message=_message(arm, status, errors, tol, q, max_iter, t),
+                    message=_message(arm, status, errors, tol, qs, max_iter, t),
                     qs=qs, positions=positions, errors=errors, dqs=dqs, method=method, inverse=inverse,
                     alpha=alpha, tol=tol, target=t, limits=limits, arm=arm, damping=damping)
 
@@ -752,21 +752,26 @@ def _at_limits(arm, q):
                      for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
 
 
-def _message(arm, status, errors, tol, q, max_iter, t):
-    """The status as a sentence, from the run's ‖e_k‖ (`errors`) and where it ended (q)."""
-    nit, err = len(errors) - 1, errors[-1]
+def _message(arm, status, errors, tol, qs, max_iter, t):
+    """The status as a sentence, from the run's ‖e_k‖ (`errors`) and its iterates q_k (`qs`)."""
+    nit, err, q = len(errors) - 1, errors[-1], qs[-1]
     if status == "converged":
         return f"converged in {iterations_text(nit)} (‖e‖ = {err:.2g} < tol {tol:g})"
     if status == "diverged":
         return (f"diverged after {iterations_text(nit)}: the error grew without bound — "
                 "try a smaller step size α")
-    if status == "max_iter":        # the error well above its lowest: the steps overshoot
-        stuck, best = _at_limits(arm, q), int(np.argmin(errors))
+    if status == "max_iter":
+        stuck, best, steps = _at_limits(arm, q), int(np.argmin(errors)), np.diff(qs[-11:], axis=0)
+        if err > 1.5 * errors[best]:        # the error well above its lowest: the steps overshoot
+            advice = (f"; the error is not falling (it was down to {errors[best]:.3g} at k = {best}): the "
+                      "steps overshoot, so a smaller step size α helps more than a larger cap")
+        elif np.any(np.sum(steps[1:] * steps[:-1], axis=-1) < 0):      # a step turned back on the last
+            advice = "; the steps swing back and forth: a smaller step size α may get there sooner"
+        else:
+            advice = ("; the error is still falling: a larger cap takes it further, and a larger step size α "
+                      "may get there sooner")
         return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
-                f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else "")
-                + (f"; the error is not falling (it was down to {errors[best]:.3g} at k = {best}): the steps "
-                   "overshoot, so a smaller step size α helps more than a larger cap"
-                   if err > 1.5 * errors[best] else ""))
+                f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else "") + advice)
     if status == "out_of_reach":
         r, stuck = np.hypot(t[0], t[1]), _at_limits(arm, q)
         how = (f"the whole cap, {iterations_text(nit)}" if nit == max_iter

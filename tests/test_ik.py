@@ -92,15 +92,22 @@ def test_iteration_cap_is_honoured():
     assert not r.success and r.status == "max_iter" and r.nit == 3 and len(r.qs) == 4
 
 
-def test_a_capped_run_whose_error_rose_says_a_smaller_step_helps_more_than_a_larger_cap():
+def test_a_capped_run_says_whether_a_smaller_or_a_larger_step_size_helps():
     """At α = 0.02 gradient descent overshoots: ‖e‖ falls to 1.74 at k = 6, then bounces around 6."""
     r = ik.gradient_descent(ARM, T, Q0, alpha=0.02)
     assert r.status == "max_iter" and np.argmin(r.errors) == 6 and r.errors[-1] > 1.5 * r.errors[6]
     assert r.message.endswith("is still above tol 1e-06; the error is not falling (it was down to 1.74 at "
                               "k = 6): the steps overshoot, so a smaller step size α helps more than a larger cap")
-    slow = ik.gradient_descent(ARM, T, Q0, alpha=1e-4)         # still falling at the cap: no such advice
+    slow = ik.gradient_descent(ARM, T, Q0, alpha=1e-4)         # still falling at the cap: a larger α helps
     assert slow.status == "max_iter" and np.all(np.diff(slow.errors) < 0)
-    assert slow.message == "iteration cap reached: 500 iterations, ‖e‖ = 5.91 is still above tol 1e-06"
+    assert slow.message == ("iteration cap reached: 500 iterations, ‖e‖ = 5.91 is still above tol 1e-06; the "
+                            "error is still falling: a larger cap takes it further, and a larger step size α "
+                            "may get there sooner")
+    swinging = ik.gradient_descent(ARM, T, Q0, alpha=0.014)     # falling, slowly: each step undoes the last
+    steps = np.diff(swinging.qs[-11:], axis=0)
+    assert swinging.status == "max_iter" and np.all(np.sum(steps[1:] * steps[:-1], axis=1) < 0)
+    assert swinging.message.endswith("the steps swing back and forth: a smaller step size α may get there sooner")
+    assert ik.gradient_descent(ARM, T, Q0, alpha=0.012).nit == 48          # (it does)
 
 
 def test_a_stalled_run_says_its_step_stopped_moving_not_that_the_error_did():
