@@ -38,7 +38,8 @@ ROOM_JS = """
     const screen = panel ? panel.clientHeight : window.innerHeight;
     const above = (box.top - top) + (panel ? 0 : Math.min(48, top + window.scrollY));
     const w = Math.floor(column.clientWidth - 8);    // ipympl's canvas and its box: 2 px margins each side
-    const h = Math.floor(screen - above - 16 - (box.height - figure.height));
+    const left = Math.floor(screen - above - 16 - (box.height - figure.height));
+    const h = left > 0 ? left : screen - 16;    // controls fill the screen: the figure below, a screen tall
     if (w > 0 && h > 0 && `${w} ${h}` !== sent) {
       sent = room.value = `${w} ${h}`;
       room.dispatchEvent(new Event('input', {bubbles: true}));

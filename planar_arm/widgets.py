@@ -135,8 +135,8 @@ PROJECTOR_CSS = """<style>
 .planar-arm-projector .widget-html-content, .planar-arm-projector select,
 .planar-arm-projector .jupyter-button, .planar-arm-projector .widget-checkbox label {
   font-size: 20px !important; line-height: 26px !important; }
-.planar-arm-projector .widget-slider .noUi-handle { width: 22px !important; height: 22px !important;
-  top: -8px !important; }
+.planar-arm-projector { --jp-widgets-slider-handle-size: 22px; }
+.planar-arm-projector .widget-readout { min-width: 5em !important; }
 .planar-arm-projector .jupyter-widgets.widget-inline-hbox { min-height: 32px; }
 .planar-arm-projector .jupyter-button { height: 36px !important; }
 .planar-arm-projector sub, .planar-arm-projector sup { font-size: max(18px, 0.8em); }

@@ -325,7 +325,7 @@ class BasinPlot:
 
     def __init__(self, fig, maps, by, every_label, projector=None):
         s = style(projector)
-        self.fig, self.by = fig, by
+        self.fig, self.by, self.compact = fig, by, s.compact
         fig.get_layout_engine().set(wspace=0.06)       # keep "180" and "−180" of neighbours apart
         self.axes = [style_axes(ax, projector)
                      for ax in np.atleast_1d(fig.subplots(1, len(maps), sharex=True, sharey=True))]
@@ -381,7 +381,8 @@ class BasinPlot:
             im.set_data(basin_values(m, self.by))
             fam = family_degrees(m.target, [m.l2])
             sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
-            ax.title.set_text(f"{run_title(m.result)}, start l2 = {m.l2:.3g}")
+            where = "\n" if self.compact else ", "       # (two lines: the big text fits a panel)
+            ax.title.set_text(f"{run_title(m.result)}{where}start l2 = {m.l2:.3g}")
         self.legend.get_texts()[-1].set_text(stars_label(maps))     # the stars are its last entry
         if self.by == "nit":     # the colour scale follows the new maps: one norm, the panels' and the bar's
             self.images[0].norm.vmax = nit_top(maps)

@@ -40,6 +40,10 @@ SHOWS = {"fk_explorer": {"figure"}, "jacobian_explorer": {"figure", "status"},
          "basin_explorer": {"figure", "status"}}
 IK_SHOWS = {"figure", "status", "player"}
 VIEWPORTS = [(1280, 720), (1920, 1080)]
+# Values with the widest readouts ("−179.9", "0.00100"): at 20 px a readout clipped them ("0.0010(").
+ARGUMENTS = {"fk_explorer": ", q0_deg=(-179.9, 0, 8)", "basin_explorer": ', method="gradient", alpha=0.001'}
+# A 1280×720 projector at 150 % browser zoom: the race's controls fill the screen above its figure.
+ZOOMED = (853, 480)
 MIN_FONT_PX = 18
 LOCAL = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:", "about:")  # as conftest's
 SLACK_PX = 1  # sub-pixel rounding of the boxes
@@ -97,6 +101,8 @@ MEASURE_JS = """
     const px = parseFloat(getComputedStyle(el).fontSize);
     if (px < minFont) { minFont = px; minWhat = n.textContent.trim().slice(0, 30); }
   }
+  const clipped = Array.from(root.querySelectorAll('.widget-readout')).filter(
+    (r) => shown(r) && r.scrollWidth > r.clientWidth + %(slack)d).map((r) => r.textContent);
   const room = root.querySelector('.planar-arm-room input');
   // ipympl draws its resize handle into the bottom right corner of its top canvas
   const top = root.querySelectorAll('.jupyter-matplotlib-canvas-div canvas')[1];
@@ -110,7 +116,7 @@ MEASURE_JS = """
           hOverflow: Math.max(0, area.scrollWidth - area.clientWidth,
                               column ? column.scrollWidth - column.clientWidth : 0,
                               document.documentElement.scrollWidth - window.innerWidth),
-          minFont, minWhat, dpr: window.devicePixelRatio, room: room && room.value,
+          minFont, minWhat, clipped, dpr: window.devicePixelRatio, room: room && room.value,
           figureText: room ? parseFloat(room.placeholder) : null, handle: !!handle};
 }
 """ % {"slack": SLACK_PX}
@@ -125,7 +131,7 @@ def write_notebooks(folder):
               "cells": [{"cell_type": "code", "id": "explorer", "metadata": {},
                          "execution_count": None, "outputs": [],
                          "source": "%matplotlib widget\nfrom planar_arm import widgets\n"
-                                   f"widgets.{name}(projector=True)"}]}
+                                   f"widgets.{name}(projector=True{ARGUMENTS.get(name, '')})"}]}
         (folder / f"{name}.ipynb").write_text(json.dumps(nb), encoding="utf-8")
     return folder
 
@@ -153,7 +159,8 @@ def record(app, name, size, m):
            "fits": not m["outside"] and m["hOverflow"] == 0 and not missing,
            "min_font": m["minFont"], "figure_text": m["figureText"], "room_css": m["room"],
            "corner_handle": m["handle"], "missing": missing,
-           "outside": m["outside"], "h_overflow": m["hOverflow"], "smallest": m["minWhat"]}
+           "outside": m["outside"], "h_overflow": m["hOverflow"], "smallest": m["minWhat"],
+           "clipped": m["clipped"]}
     RESULTS.append(row)
     with open(ARTIFACTS / "projector.txt", "a", encoding="utf-8") as out:
         out.write(json.dumps(row, ensure_ascii=False) + "\n")
@@ -226,6 +233,16 @@ def measure_with_file_browser(page, name, size=(1400, 1000)):
     return record("lab, file browser open", name, size, m)
 
 
+def measure_zoomed(page, name):
+    """The explorer at :data:`ZOOMED`, where its controls leave no room below them on screen."""
+    page.set_viewport_size({"width": ZOOMED[0], "height": ZOOMED[1]})
+    settle(page)
+    m = page.evaluate(MEASURE_JS)
+    shoot(page, ARTIFACTS / f"projector-lab-{name}-{ZOOMED[0]}x{ZOOMED[1]}.png")
+    page.set_viewport_size({"width": VIEWPORTS[0][0], "height": VIEWPORTS[0][1]})
+    return record("lab, zoomed", name, ZOOMED, m)
+
+
 def check(rows):
     bad = []
     for r in rows:
@@ -236,6 +253,8 @@ def check(rows):
             bad.append(f"{where}: outside the screen: {'; '.join(r['outside'])}")
         if r["h_overflow"]:
             bad.append(f"{where}: {r['h_overflow']} px of horizontal overflow")
+        if r["clipped"]:
+            bad.append(f"{where}: readouts too narrow for their values: {r['clipped']}")
         if r["height"] > r["room"] + SLACK_PX:
             bad.append(f"{where}: {r['height']} px tall in {r['room']} px of screen")
         if r["min_font"] < MIN_FONT_PX:
@@ -330,12 +349,15 @@ def test_lab_projector_fits(name, lab_projector):
         rows = measure_both(page, "lab", name)
         if name == "race":  # as the issue measured it: 1400×1000 with the file browser open
             rows.append(measure_with_file_browser(page, name))
+            zoomed = measure_zoomed(page, name)
     finally:
         page.evaluate(CLOSE_JS)
     log_timing(f"projector lab {name}: {time.monotonic() - t0:.1f}s")
     unexpected = console.unexpected(first)
     assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)
     check(rows)
+    if name == "race":      # below its controls, the figure fits the width (it kept its first 1334 px)
+        assert zoomed["h_overflow"] == 0 and zoomed["room_css"], zoomed
 
 
 def test_voila_projector_sharp_on_hidpi(voila, browser):
