@@ -487,10 +487,12 @@ def test_animation_subsamples_the_iterates_and_plays_as_html():
 
 def test_save_gif_writes_the_frames(tmp_path):
     r = ik.solve(ARM, sheet.TARGET, Q0, "gradient", 0.01)
-    path = plotting.save_gif(r, ARM, tmp_path / "gd.gif", max_frames=3, hold=1, dpi=30)
+    path = plotting.save_gif(r, ARM, tmp_path / "gd.gif", max_frames=3, hold=1, dpi=30, projector=False)
     with Image.open(path) as gif:
         assert gif.format == "GIF" and gif.n_frames >= 3  # identical held frames may be merged
         assert gif.size == (210, 102)  # the 7.0 × 3.4 in figure at 30 dpi
+    with Image.open(plotting.save_gif(r, ARM, tmp_path / "slide.gif", max_frames=3, dpi=30)) as gif:
+        assert gif.size == (304, 147)  # for slides by default, as export: projector mode's 1.45 × the size
 
 
 def test_static_mode_shows_an_offline_animation(monkeypatch):

@@ -175,7 +175,7 @@ def _within(x, name, lo, hi):
     return x
 
 
-def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector=None):
+def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector=True):
     r"""Animate IK runs as a GIF for slides: the arm at each iterate beside ‖e_k‖, with a caption.
 
     Built from :class:`~planar_arm.plotting.IKFigure` (one arm panel per run, one shared
@@ -196,7 +196,8 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
         Pixels per inch of the figure (in projector mode about 1000 × 490 px for one run
         at 100, wider for more, with 17 pt text).
     hold : int, default 4
-    projector : bool, optional
+    projector : bool, default True
+        Sized for a projector, as :func:`export` (False: the notebook's size, about 700 × 340 px).
 
     Returns
     -------
