@@ -24,7 +24,7 @@ from matplotlib.text import Text
 from . import plotting
 from ._validate import scalar
 
-__all__ = ["ROOM_JS", "LARGEST", "fit_to_room", "smallest_text", "page_script"]
+__all__ = ["ROOM_JS", "LARGEST", "SMALLEST", "fit_to_room", "smallest_text", "page_script"]
 
 #: Keeps ``.planar-arm-room input`` set to the room for the figure (a :func:`page_script` body).
 ROOM_JS = """
@@ -54,10 +54,14 @@ ROOM_JS = """
 #: only make every frame slower to draw.
 LARGEST = (3840, 2160)
 
+#: The narrowest figure, as a fraction of its first width (below about 0.4 the race's three panels
+#: no longer fit their tick labels).
+SMALLEST = 0.45
+
 _PIXEL = "data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7"
 
 
-def fit_to_room(view, smallest=0.45):
+def fit_to_room(view, smallest=SMALLEST):
     """Widgets that keep `view`'s figure as large as the room on screen allows, at its aspect ratio.
 
     Parameters
@@ -66,8 +70,8 @@ def fit_to_room(view, smallest=0.45):
         Its widget must sit first in a column with class ``planar-arm-figure``.
     smallest : float
         The narrowest figure, as a fraction of its first width, however little room there is
-        (below about 0.4 the race's three panels no longer fit their tick labels). The largest
-        is :data:`LARGEST`; a room that is not two finite numbers changes nothing.
+        (:data:`SMALLEST`). The largest is :data:`LARGEST`; a room that is not two finite numbers
+        changes nothing.
 
     Returns
     -------

@@ -540,18 +540,20 @@ class Explorer(widgets.VBox):
 
         The figure's column holds the figure, the status line and `play` (the player's row in a
         list, empty without one); `below` (a table of iterates) goes under everything; the controls
-        sit beside the column, or above it in rows when the figure is more than 2.5 times as wide
-        as tall; and the figure takes the room the screen leaves
+        sit beside the column (it wraps below them in a window too narrow for its narrowest figure),
+        or above it in rows when the figure is more than 2.5 times as wide as tall; and the figure
+        takes the room the screen leaves
         (:func:`planar_arm.screen.fit_to_room`).
         """
         self.add_class("planar-arm-projector")
         w, h = self.figure.get_size_inches()
         beside = w < 2.5 * h
+        narrowest = f"{screen.SMALLEST * w * self.figure.dpi:.0f}px"
         column = widgets.VBox([self.view.widget, self.status, *play], layout=widgets.Layout(
-            flex="1 1 0" if beside else "0 0 auto", min_width="0"))
+            flex="1 1 0" if beside else "0 0 auto", min_width=narrowest if beside else "0"))
         column.add_class("planar-arm-figure")
         top = widgets.Box([self.control_column(controls, beside, fixed=beside), column],
-                          layout=widgets.Layout(flex_flow="row" if beside else "column",
+                          layout=widgets.Layout(flex_flow="row wrap" if beside else "column",
                                                 align_items="flex-start" if beside else "stretch"))
         return [widgets.HTML(PROJECTOR_CSS, layout=widgets.Layout(display="none")), top,
                 *below, *screen.fit_to_room(self.view)]

@@ -44,6 +44,7 @@ VIEWPORTS = [(1280, 720), (1920, 1080)]
 ARGUMENTS = {"fk_explorer": ", q0_deg=(-179.9, 0, 8)", "basin_explorer": ', method="gradient", alpha=0.001'}
 # A 1280×720 projector at 150 % browser zoom: the race's controls fill the screen above its figure.
 ZOOMED = (853, 480)
+ZOOMED_EXPLORERS = ("ik_explorer", "race")     # controls above the figure, and beside it
 MIN_FONT_PX = 18
 LOCAL = ("http://127.0.0.1", "ws://127.0.0.1", "data:", "blob:", "about:")  # as conftest's
 SLACK_PX = 1  # sub-pixel rounding of the boxes
@@ -349,6 +350,7 @@ def test_lab_projector_fits(name, lab_projector):
         rows = measure_both(page, "lab", name)
         if name == "race":  # as the issue measured it: 1400×1000 with the file browser open
             rows.append(measure_with_file_browser(page, name))
+        if name in ZOOMED_EXPLORERS:
             zoomed = measure_zoomed(page, name)
     finally:
         page.evaluate(CLOSE_JS)
@@ -356,8 +358,8 @@ def test_lab_projector_fits(name, lab_projector):
     unexpected = console.unexpected(first)
     assert not unexpected, "JavaScript errors:\n" + "\n".join(unexpected)
     check(rows)
-    if name == "race":      # below its controls, the figure fits the width (it kept its first 1334 px)
-        assert zoomed["h_overflow"] == 0 and zoomed["room_css"], zoomed
+    if name in ZOOMED_EXPLORERS:    # the figure fits the width (the race's kept its first 1334 px;
+        assert zoomed["h_overflow"] == 0 and zoomed["room_css"], zoomed   # ik_explorer's was cut off)
 
 
 def test_voila_projector_sharp_on_hidpi(voila, browser):
