@@ -767,9 +767,11 @@ def _message(arm, status, errors, tol, qs, max_iter, t):
                       "steps overshoot, so a smaller step size α helps more than a larger cap")
         elif np.any(np.sum(steps[1:] * steps[:-1], axis=-1) < 0):      # a step turned back on the last
             advice = "; the steps swing back and forth: a smaller step size α may get there sooner"
-        else:
+        elif nit and err < errors[-2]:
             advice = ("; the error is still falling: a larger cap takes it further, and a larger step size α "
                       "may get there sooner")
+        else:
+            advice = ""
         return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
                 f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else "") + advice)
     if status == "out_of_reach":

@@ -108,6 +108,11 @@ def test_a_capped_run_says_whether_a_smaller_or_a_larger_step_size_helps():
     assert swinging.status == "max_iter" and np.all(np.sum(steps[1:] * steps[:-1], axis=1) < 0)
     assert swinging.message.endswith("the steps swing back and forth: a smaller step size α may get there sooner")
     assert ik.gradient_descent(ARM, T, Q0, alpha=0.012).nit == 48          # (it does)
+    rose = ik.gradient_descent(ARM, (11.02, 3.964), [1.352, 0.923, 7.156], alpha=0.02, max_iter=1)
+    assert rose.errors[1] > rose.errors[0] and rose.status == "max_iter"    # 17.6 → 25.9: no advice
+    assert rose.message == "iteration cap reached: 1 iteration, ‖e‖ = 25.9 is still above tol 1e-06"
+    none = ik.newton(ARM, T, Q0, max_iter=0)                                # no step at all: nothing to say
+    assert none.message == "iteration cap reached: 0 iterations, ‖e‖ = 9.43 is still above tol 1e-06"
 
 
 def test_a_stalled_run_says_its_step_stopped_moving_not_that_the_error_did():
