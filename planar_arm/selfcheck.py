@@ -115,12 +115,17 @@ class Mistake:
         The sentence said when the whole answer is this slip.
     label : str
         A short phrase said beside a single entry the slip explains (empty: never).
+    whole : bool
+        The slip changes all its entries at once (a transpose, the sign of e), so that it explains
+        an entry only where the answer's right entries agree with it too; otherwise (a derivative's
+        sign, say) it may be made in one entry alone.
     """
 
     key: str
     value: np.ndarray
     hint: str
     label: str = ""
+    whole: bool = False
 
     def __post_init__(self):
         self.value = np.asarray(self.value, float)
@@ -348,7 +353,8 @@ def _wrong_shape(a, p):
     for m in p.mistakes:
         if m.value.shape == a.shape and np.all(_close(a, m.value, False, p.scale)):
             return m.hint, [m.key, "shape"]
-    if a.ndim == 2 and a.T.shape == exp.shape:
+    same = a.size == exp.size and np.all(_close(a.reshape(exp.shape), exp, False, p.scale))
+    if a.ndim == 2 and a.T.shape == exp.shape and (np.all(_close(a.T, exp, False, p.scale)) or not same):
         numbers = (" and the right numbers: you transposed it." if np.all(_close(a.T, exp, False, p.scale))
                    else " (but not the right numbers either).")
         return (f"the answer has shape {a.shape}, its transpose has the right shape {exp.shape}" + numbers,
@@ -356,7 +362,6 @@ def _wrong_shape(a, p):
     if a.size != exp.size:
         count = f"{a.size} number" + ("" if a.size == 1 else "s")
         return f"the answer has shape {a.shape} ({count}), not {exp.shape} ({exp.size} numbers).", ["shape"]
-    same = np.all(_close(a.reshape(exp.shape), exp, False, p.scale))
     arrange = " — the numbers are right, arrange them as rows and columns." if same else "."
     return f"the answer has shape {a.shape}, not {exp.shape}{arrange}", ["shape"]
 
@@ -403,8 +408,9 @@ def _wrong(a, p):
         reasons = [f"some entries are huge (up to {_fmt(np.max(np.abs(a)))}): {p.huge_note}"]
     live = [m for m in p.mistakes if m.value.shape == a.shape
             and not np.all(_close(m.value, p.expected, p.angle, p.scale))]
-    matches = [m for m in live if np.all(_close(a, m.value, p.angle, p.scale))
-               and np.all(np.abs(_difference(a, m.value, p.angle)) <= diff + 1e-12)]
+    near = [(m, np.abs(_difference(a, m.value, p.angle))) for m in live]
+    matches = [m for m, off in near if np.all(_close(a, m.value, p.angle, p.scale))     # nearer everywhere,
+               and np.all(off <= diff + 1e-12) and np.all(off[wrong] < diff[wrong])]   # where wrong strictly
     for m in matches:
         if len(slips) < 2 and m.key not in slips:      # at most two readings of the same numbers
             reasons.append("or: " + m.hint if slips else m.hint)
@@ -414,6 +420,8 @@ def _wrong(a, p):
         reasons.append("nearly right: every entry agrees to about 3 significant digits, but not at the "
                        "precision you wrote. Did you round an intermediate result (such as π/2 ≈ 1.5708 "
                        "or 1/388 ≈ 0.0026)? Carry full precision and round only the final answer.")
+    # a slip of the whole answer that its right entries rule out explains none of its wrong ones
+    live = [m for m in live if not m.whole or np.all(_close(a, m.value, p.angle, p.scale)[~wrong])]
     reasons += _entry_lines(a, wrong, p, live, hints=not matches)
     if p.test is not None:
         reasons.append(p.test(a))
@@ -435,7 +443,8 @@ def _entry_lines(a, wrong, p, live, hints):
         lines.append(f"{p.names[i]}: you have {_fmt(a[i])}, the right value is {right}"
                      + (f" ({'; '.join(said)})" if said else "") + ".")
     if len(where) > 6:
-        lines.append(f"… and {len(where) - 6} more entries are off.")
+        more = len(where) - 6
+        lines.append(f"… and {more} more {'entry is' if more == 1 else 'entries are'} off.")
     return lines
 
 
@@ -464,7 +473,10 @@ def _q(q_deg):
     q_deg = as_finite(q_deg, "q_deg")
     if q_deg.shape != (3,):
         raise ValueError(f"q_deg must be (α1 in degrees, α2 in degrees, l2), shape (3,), got {q_deg.shape}")
-    return q_deg, ARM.check(ARM.from_degrees(q_deg))
+    try:
+        return q_deg, ARM.check(ARM.from_degrees(q_deg))
+    except ValueError as err:                                  # l2 outside its limits
+        raise ValueError(f"q_deg = {_q_text(q_deg, degree='')}: {err}") from None
 
 
 def _degrees_as_radians(q_deg, value):
@@ -601,7 +613,7 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
                 "the angles share a unit, so ∂θ/∂α1 = ∂θ/∂α2 = 1."),
         _degrees_as_radians(q_deg, ARM.jacobian(q_deg, pose=True, check_limits=False)),
         Mistake("transpose", pose_J.T, "that is the transpose: rows are the outputs (x, y, θ), columns the "
-                "joints (α1, α2, l2).", "transposed"),
+                "joints (α1, α2, l2).", "transposed", whole=True),
         Mistake("sign", -pose_J, "every sign is flipped."),
         Mistake("rows_swapped", pose_J[[1, 0, 2]], "the x and y rows are swapped: the rows are ∂x/∂q, ∂y/∂q, "
                 "∂θ/∂q, in that order."),
@@ -779,6 +791,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     alpha, q0, q0_deg, J, e = _first_step(alpha)
     P = pinv.right(J)
     dq, printed = P @ e, sheet.PRINTED["newton_q1"]
+    l2, clipped = q0[2] + alpha * dq[2], ARM.clip(q0 + alpha * dq)[2]      # q(1)'s l2, and within its limits
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * dq, "the step in radians was added to angles in "
                 "degrees: convert Δα with ·180/π first (Δq = J⁺e has its angles in radians).",
@@ -786,11 +799,12 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
         Mistake("step_sign", ARM.to_degrees(q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)),
                 f"the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = {_fmt(_clean(P[2], 1.0))}·"
                 f"{_fmt(e)} = {_fmt(dq[2])}, so l2 {'shrinks' if dq[2] < 0 else 'grows'} to {_fmt(q0[2])} "
-                f"{'−' if dq[2] < 0 else '+'} {_fmt(abs(alpha * dq[2]))} = {_fmt(q0[2] + alpha * dq[2])}.",
+                f"{'−' if dq[2] < 0 else '+'} {_fmt(abs(alpha * dq[2]))} = {_fmt(l2)}"
+                + (f", which the limits clip to {_fmt(clipped)}." if clipped != l2 else "."),
                 "Δl2 has the wrong sign"),
         Mistake("error_sign", ARM.to_degrees(q0 - alpha * dq), "the step goes the wrong way: the error is "
                 "e = t − K(q), target minus where the tip is; K(q) − t steps away from the target.",
-                "wrong sign of e"),
+                "wrong sign of e", whole=True),
         Mistake("no_alpha", ARM.to_degrees(q0 + dq),
                 f"that is the full step, α = 1: q(1) = q0 + α·Δq with α = {alpha:g}."),
         Mistake("gradient", ARM.to_degrees(q0 + alpha * J.T @ e), "that is a gradient-descent step (Jᵀe); "
@@ -802,7 +816,7 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     if alpha == sheet.ALPHA_NEWTON and sheet.as_printed():     # its printed q(1): for its own givens only
         mistakes.insert(0, Mistake("sheet", printed.value, "that is the worked solution's printed q(1), "
                                    f"which holds two slips: {printed.slip}.",
-                                   "the worked solution's printed value (a slip)"))
+                                   "the worked solution's printed value, a slip"))
     return _judge(answer_q1_deg, _step_problem("Newton", dq, alpha, sheet.ALPHA_NEWTON, mistakes))
 
 
@@ -825,7 +839,8 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
         Mistake("radians_into_degrees", q0_deg + alpha * g, "the step in radians was added to angles in "
                 f"degrees: convert Δα with ·180/π first ({step}).", "a radian step added to degrees"),
         Mistake("uphill", ARM.to_degrees(q0 - alpha * g), "that step goes uphill, along +∇E: descent "
-                "subtracts the gradient, q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", "uphill (sign of ∇E)"),
+                "subtracts the gradient, q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", "uphill: the sign of ∇E",
+                whole=True),
         Mistake("no_alpha", ARM.to_degrees(q0 + g),
                 f"that is the full step, α = 1: q(1) = q0 + α·Jᵀe with α = {alpha:g}."),
         Mistake("newton", ARM.to_degrees(q0 + alpha * pinv.right(J) @ e),

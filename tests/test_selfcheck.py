@@ -447,6 +447,46 @@ def test_a_zero_entry_is_read_as_zero_not_as_a_coarse_rounding_or_a_slip():
         assert r.slips == () and r.reasons == (reason,), r.message
 
 
+@pytest.mark.parametrize("check, answer, label", [
+    # one entry wrong; the slip's other entries differ from the answer's right ones, which rules it out
+    (check_pose_jacobian, [[-18, 0, 0], [0, 0, 1], [1, 1, 0]], "transposed"),
+    (check_newton_step, [88.671, 0.591, 7.2], "wrong sign of e"),
+    (check_gradient_step, [38.43, 337.08, 8.08], "uphill"),
+])
+def test_an_entry_is_not_labelled_with_a_whole_answer_slip_that_the_right_entries_rule_out(check, answer, label):
+    r = check(answer)
+    assert not r.ok and r.slips == () and len(r.reasons) == 1 and "the right value is" in r.reasons[0]
+    assert label not in r.message, r.message
+
+
+def test_a_slip_that_leaves_the_wrong_entry_as_it_is_does_not_explain_it():
+    # 1 mistyped as 0.9999: the SVD route's digits are 1 there too, so they explain nothing
+    r = check_pinv([[-0.0464, 0], [-0.0206, 0], [0, 0.9999]])
+    assert r.slips == ("rounding",) and "SVD" not in r.message, r.message      # (1 − 10⁻⁴ reads as rounded)
+
+
+def test_right_numbers_in_another_grid_are_called_right_numbers():
+    r = check_jacobian(np.array([[-18, -8, 0], [0, 0, 1]]).reshape(3, 2))
+    assert r.slips == ("shape",) and r.reasons[0] == (
+        "the answer has shape (3, 2), not (2, 3) — the numbers are right, arrange them as rows and columns.")
+
+
+def test_a_q_deg_outside_the_limits_is_named():
+    with pytest.raises(ValueError, match=r"^q_deg = \(90, 0, 11\): l2 = 11 is outside its limits \[5, 10\]$"):
+        check_position([0, 18], (90, 0, 11))
+
+
+def test_a_wrong_sign_of_the_l2_step_says_where_the_solver_clips_it():
+    r = check_newton_step([76.71, -5.907, 16], 1.0)
+    assert r.slips == ("step_sign",)
+    assert_names(r, "so l2 shrinks to 8 − 8 = 0, which the limits clip to 5.", "l2: you have 16, the right value is 5.")
+
+
+def test_more_entries_off_in_good_english():
+    r = check_pose_jacobian([[-18, -8, 7], [7, 7, 7], [7, 7, 7]])         # 7 entries off, 6 shown
+    assert r.reasons[-1] == "… and 1 more entry is off.", r.message
+
+
 def test_a_slip_is_explained_with_the_numbers_of_the_alpha_asked_for():
     # the hints quoted the sheet's α = 0.1 (Newton) and α = 0.01 (gradient descent) whatever α was asked
     wrong_l2 = newton_q1(0.3)
