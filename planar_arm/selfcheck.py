@@ -322,9 +322,12 @@ def _read(answer, shape):
 
 def _as_written(answer):
     """The answer with each number as the student sees it: a sympy Float by the digits it prints
-    (``sp.N(x, 3)`` shows −0.0464 but holds −0.0463943…), a float32 by its own shortest form."""
+    (``sp.N(x, 3)`` shows −0.0464 but holds −0.0463943…), a float32 by its own shortest form (and 0
+    where it is its round-off: cos 90° is −4.4e-8 in float32)."""
     if isinstance(answer, np.ndarray) and answer.dtype.kind == "f" and answer.dtype.itemsize < 8:
-        return np.array([float(str(v)) for v in answer.ravel()]).reshape(answer.shape)
+        x = np.array([float(str(v)) for v in answer.ravel()]).reshape(answer.shape)
+        tiny = 8 * np.finfo(answer.dtype).eps * np.max(np.abs(x), initial=0.0)    # its round-off: 0
+        return np.where(np.abs(x) < tiny, 0.0, x)
     if hasattr(answer, "tolist") and not isinstance(answer, (np.ndarray, np.generic)):   # sympy Matrix
         answer = answer.tolist()
     if isinstance(answer, np.ndarray) and answer.dtype == object:      # np.array(sympy Matrix), say

@@ -386,6 +386,16 @@ def test_a_sympy_or_float32_answer_counts_with_the_digits_it_shows():
     assert not check_position(sp.N(K, 2), (30, 45, 7)).ok          # 10, 12: two significant digits
 
 
+def test_a_jacobian_computed_in_float32_is_right():
+    # cos 90° in float32 is −4.4e-8 (and 8 cos 90° + 10 cos 90° is −7.9e-7): float32's round-off, not a
+    # slip; the answer was judged 'nearly right … did you round an intermediate result?'
+    a1, a2, l2 = np.radians(np.float32(90)), np.float32(0), np.float32(8)
+    J = np.array([[-l2 * np.sin(a1 + a2) - 10 * np.sin(a1), -l2 * np.sin(a1 + a2), np.cos(a1 + a2)],
+                  [l2 * np.cos(a1 + a2) + 10 * np.cos(a1), l2 * np.cos(a1 + a2), np.sin(a1 + a2)]], np.float32)
+    assert J[1, 0] != 0 and check_jacobian(J).ok and check_pinv(J.T @ np.linalg.inv(J @ J.T)).ok
+    assert not check_jacobian(J + np.float32([[0, 0, 1e-3], [0, 0, 0]])).ok        # a real 1e-3 still counts
+
+
 def test_the_right_value_is_shown_precisely_enough_to_round_from():
     r = check_position([10.472, 11.762], (30, 45, 7))             # y = 11.761481…; 11.7615 rounds to 11.762
     assert "the right value is 11.761481" in r.message
