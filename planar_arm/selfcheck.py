@@ -357,8 +357,10 @@ def _wrong_shape(a, p):
         if m.value.shape == a.shape and np.all(_close(a, m.value, False, p.scale)):
             return m.hint, [m.key, "shape"]
     same = a.size == exp.size and np.all(_close(a.reshape(exp.shape), exp, False, p.scale))
-    if a.ndim == 2 and a.T.shape == exp.shape and (np.all(_close(a.T, exp, False, p.scale)) or not same):
-        numbers = (" and the right numbers: you transposed it." if np.all(_close(a.T, exp, False, p.scale))
+    flipped = a.ndim == 2 and a.T.shape == exp.shape
+    transposed = flipped and np.all(_close(a.T, exp, False, p.scale))
+    if flipped and (transposed or not same):
+        numbers = (" and the right numbers: you transposed it." if transposed
                    else " (but not the right numbers either).")
         return (f"the answer has shape {a.shape}, its transpose has the right shape {exp.shape}" + numbers,
                 ["transpose", "shape"])
