@@ -169,3 +169,26 @@ def test_the_smallest_fraction_is_checked(smallest):
     view = widgets.fk_explorer().view
     with pytest.raises(ValueError, match="smallest must be (a fraction in|a number)"):
         screen.fit_to_room(view, smallest)
+
+
+def overlapping_texts(fig):
+    """Pairs of the axes' titles, and of each axes' tick labels, that overlap as drawn."""
+    with plotting.StaticBackground.paused_in(fig):
+        fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        groups = [[ax.title for ax in fig.axes]] + [ax.get_xticklabels() for ax in fig.axes]
+        pairs = []
+        for texts in groups:
+            boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in texts if t.get_text()]
+            pairs += [(a, b) for i, (a, box) in enumerate(boxes) for b, other in boxes[i + 1:]
+                      if box.overlaps(other)]
+        return pairs
+
+
+@pytest.mark.parametrize("alphas, rooms", [({}, ROOMS["race"] + ["665 225"]),  # Lab at 150 % on 1280 × 720
+                                           ({"alpha_newton": 0.000112, "alpha_gradient": 0.0001}, ROOMS["race"])])
+def test_the_projector_race_titles_and_ticks_stay_apart(alphas, rooms):
+    w = widgets.race(projector=True, **alphas)
+    for value in rooms:
+        room_of(w).value = value
+        assert overlapping_texts(w.figure) == [], value

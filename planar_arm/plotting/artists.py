@@ -347,6 +347,7 @@ class ErrorCurve:
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
+        self.most_ticks = 4 if s.compact else 6   # iterations up to 400 and more in a narrow panel
 
     def set_color(self, i, color):
         """Draw curve `i` (its line, its dot and its legend entry) in `color`."""
@@ -375,7 +376,7 @@ class ErrorCurve:
             xmax = nice[np.argmax(nice >= n)]
             # No tick at the right end: its number (2000, once the cap is raised) would stick out
             # of the figure, whose layout was made for shorter ones and is not redone.
-            ticks = nice_ticks(integer=True).tick_values(0, xmax)
+            ticks = nice_ticks(self.most_ticks, integer=True).tick_values(0, xmax)
             self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[ticks < xmax]))
         low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top
@@ -480,11 +481,13 @@ class VelocityArtist:
 
 
 # ---- IK runs, composed --------------------------------------------------------------
-def run_title(result):
-    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1'."""
+def run_title(result, short=False):
+    """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1', or
+    with only the method's first word if `short` ('gradient, α = 0.01')."""
     if not isinstance(result, ik.IKResult):
         raise ValueError(f"result must be an IKResult, got {type(result).__name__}")
-    return f"{ik.METHOD_NAMES.get(result.method, result.method)}, α = {result.alpha:.3g}"
+    name = ik.METHOD_NAMES.get(result.method, result.method)
+    return f"{name.split()[0] if short else name}, α = {result.alpha:.3g}"
 
 
 class IKFigure:
@@ -560,7 +563,7 @@ class IKFigure:
             self.targets[i].update(r.target)
             self.iterates[i].set_result(r).set_color(color)
             self.error_curve.set_result(r, i).set_color(i, color)
-            ax.title.set_text(run_title(r))
+            ax.title.set_text(run_title(r, short=self.style.compact and len(self.results) > 1))  # room
         return self
 
     def show(self, k):
