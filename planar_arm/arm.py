@@ -212,9 +212,10 @@ class Arm:
         return q
 
     # ---- checks ------------------------------------------------------------------
-    def check(self, q, check_limits=True):
-        """`q` as a float array of shape (..., n); ValueError if it is malformed or outside the limits."""
-        q = as_vectors(q, "q", self.n)
+    def check(self, q, check_limits=True, name=None):
+        """`q` as a float array of shape (..., n); ValueError if it is malformed or outside the limits
+        (naming the argument `name` where it is given, e.g. "q0: l2 = 12 is outside ...")."""
+        q = as_vectors(q, name or "q", self.n)
         if check_limits:
             slack = 1e-9 * (1 + np.abs(self.limits))
             outside = (q < self.limits[:, 0] - slack[:, 0]) | (q > self.limits[:, 1] + slack[:, 1])
@@ -222,7 +223,9 @@ class Arm:
                 i = int(np.nonzero(np.any(outside.reshape(-1, self.n), axis=0))[0][0])
                 bad = q[..., i][outside[..., i]].flat[0]
                 lo, hi = self.limits[i]
-                raise ValueError(f"{self.joints[i].name} = {bad:.10g} is outside its limits [{lo:g}, {hi:g}]")
+                where = f"{name}: " if name else ""
+                raise ValueError(f"{where}{self.joints[i].name} = {bad:.10g} is outside its limits "
+                                 f"[{lo:g}, {hi:g}]")
         return q
 
     def clip(self, q):

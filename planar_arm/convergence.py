@@ -611,7 +611,8 @@ def convergence_order(errors, lo=1e-10, hi=1e-1, floor=1e-13):
     if pairs < 2:
         raise ValueError(f"errors has {pairs} pair(s) (‖e_k‖, ‖e_k+1‖) with different ‖e_k‖ in the window "
                          f"‖e_k‖ in [{lo:g}, {hi:g}], ‖e_k+1‖ in [{floor:g}, {hi:g}], need at least 2: "
-                         "solve with a smaller tol, or widen the window")
+                         "solve with a smaller tol, or widen the window (Newton's fast phase is short: "
+                         "try hi=1)")
     x, y = np.log(a[keep]), np.log(b[keep])
     order = np.polyfit(x, y, 1)[0]
     return Order(order, np.exp(np.mean(y - x)), np.column_stack([a[keep], b[keep]]))
@@ -642,7 +643,9 @@ def predicted_rate(arm, result):
     ----------
     arm : Arm
     result : IKResult
-        A converged single-start run; q* is its last iterate.
+        A single-start run; q* is its last iterate. The rate is that of the linearisation there, so
+        it speaks of convergence where q* is a solution (or next to one, as for a run stopped by
+        l2's limit); elsewhere a rate above 1 says that steps of this α do not settle there.
 
     Returns
     -------

@@ -61,7 +61,9 @@ def error(target, x):
         K(q): a position (m = 2) or a pose (m = 3).
     """
     t, x = as_float(target, "target"), as_float(x, "x")
-    if t.ndim == 0 or x.shape[-1:] != t.shape[-1:]:         # (broadcasting made error([5, 10], [1]) (4, 9))
+    if t.ndim == 0:
+        raise ValueError(f"target must have shape (..., m), a position or a pose, got {target!r}")
+    if x.shape[-1:] != t.shape[-1:]:                    # (broadcasting made error([5, 10], [1]) (4, 9))
         raise ValueError(f"x must have shape (..., m), as target, got {x.shape} and {t.shape}")
     e = np.subtract(t, x)
     if e.shape[-1:] == (3,):
@@ -92,7 +94,7 @@ def newton_step(J, e, inverse="right", damping=0.1):
     array([-0.231959, -0.103093, -8.      ])
     """
     J, inverse = as_matrices(J, "J"), choice(inverse, "inverse", INVERSES)    # named as the caller named them
-    _check_square_for_inv(inverse, *J.shape[-2:])
+    _check_inverse_applies(inverse, *J.shape[-2:])
     return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))
 
 
@@ -107,12 +109,15 @@ def gradient_step(J, e):
     return _matvec(np.swapaxes(as_matrices(J, "J"), -1, -2), as_float(e, "e"))
 
 
-def _check_square_for_inv(inverse, m, n):
-    """inverse="inv" needs a square m×n Jacobian: ValueError otherwise (for newton_step and solve)."""
+def _check_inverse_applies(inverse, m, n):
+    """inverse="inv" needs a square m×n Jacobian, "right" a wide one: ValueError otherwise (for
+    newton_step and solve)."""
     if inverse == "inv" and m != n:
         right = "'right' (Jᵀ(JJᵀ)⁻¹), " if m < n else ""      # a tall J has no right inverse
         raise ValueError(f"inverse='inv' needs a square Jacobian, but J is {m}×{n} (a {m}×{n} matrix has no "
                          f"inverse J⁻¹): use {right}'svd' or 'damped'")
+    if inverse == "right" and m > n:
+        raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{n}: use 'svd' or 'damped'")
 
 
 def _matvec(M, v):
@@ -191,12 +196,15 @@ class IKResult:
         :math:`\lVert t - K(q_k) \rVert`.
     dqs : ndarray, shape (nit + 1, n)
         The step :math:`\Delta q_k` taken at :math:`q_k`, before α (radians and lengths, as
-        on the sheet); NaN where none was computed: at the last iterate, unless the run stalled
-        (then the step too small to move q). With ``limits="clip"``
+        on the sheet); NaN where none was computed: at the last iterate, unless the run ended by
+        stalling (status "stalled", or "limit" or "out_of_reach" for a stall they explain: then the
+        step too small to move q). With ``limits="clip"``
         it is Newton's step after :func:`respect_limits`, before q is clipped into the limits,
         so :math:`q_{k+1} - q_k` may differ from :math:`\alpha\,\Delta q_k` (the clip, and free
         angles wrapped to (−π, π]).
-    method, inverse : str
+    method : str
+    inverse : str or None
+        None for gradient descent (which takes no inverse).
     alpha, tol : float
     target : ndarray, shape (m,)
     limits : str
@@ -305,8 +313,10 @@ def history_rows(result, rows=None):
     (0, array([90.,  0.,  8.]), array([ 0., 18.]), 9.433981132056603)
     """
     if not isinstance(result, IKResult) or result.qs is None or np.ndim(result.q) != 1:
+        got = (f"a batched IKResult (q of shape {np.shape(result.q)})" if isinstance(result, IKResult)
+               else type(result).__name__)
         raise ValueError("result must be a single-start run with its history (from solve, newton or "
-                         f"gradient_descent) for a table, got {type(result).__name__}")
+                         f"gradient_descent) for a table, got {got}")
     x = result.positions.copy()
     if result.pose:
         x[:, 2] = np.degrees(wrap_angle(x[:, 2]))
@@ -343,16 +353,13 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
     m = t.size
     if inverse is None:
         inverse = "inv" if m == arm.n else "right" if m < arm.n else "svd"
-    _check_square_for_inv(inverse, m, arm.n)
-    if inverse == "right" and m > arm.n:
-        raise ValueError(f"inverse='right' needs a wide Jacobian, but J is {m}×{arm.n}: "
-                         "use 'svd' or 'damped'")
+    _check_inverse_applies(inverse, m, arm.n)
     damping = positive(damping, "damping")
     return t, alpha, tol, max_iter, inverse, damping if inverse == "damped" else None
 
 
 def _starts(arm, q0, name, limits):
-    return arm.check(as_vectors(q0, name, arm.n), check_limits=limits == "clip")
+    return arm.check(q0, check_limits=limits == "clip", name=name)
 
 
 # ---- one start: the sheet's loop ---------------------------------------------------------------
@@ -375,7 +382,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     max_iter : int, optional
         At most this many steps, at most :data:`MAX_ITER` (default 500; a history of max_iter + 1 entries).
     inverse : {"right", "svd", "damped", "inv"}, optional
-        Newton's inverse (see :func:`respect_limits`); default "inv", "right", "svd" for J square, wide, tall.
+        See :func:`planar_arm.pinv.pseudo_inverse`; default "inv", "right", "svd" for J square, wide, tall.
     damping : float, default 0.1
         λ for ``inverse="damped"``.
     limits : {"clip", "ignore"}
@@ -520,6 +527,7 @@ def respect_limits(arm, target, q, J, e, dq, alpha, step=newton_step):
     blocked = arm.limit_side(q) * dq > 0                 # on a limit, and the step points outward
     if not blocked.any():
         return dq
+    q, J, e = as_float(q, "q"), as_matrices(J, "J"), as_float(e, "e")      # (lists, from a reader)
     frozen = J * ~blocked[..., None, :]                  # J without the blocked joints' columns
     resolved = step(frozen, e, "right" if J.shape[-2] == 2 else "svd")
     lost_rank = np.isnan(resolved).any(axis=-1)          # what is left of J lost rank: the SVD route
@@ -559,8 +567,11 @@ def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, dam
            limits="clip"):
     r"""Newton's method: :math:`q_{k+1} = q_k + \alpha\,J(q_k)^{+}\,[t - K(q_k)]`.
 
-    For a position target beyond the reach, Newton aims at the closest point of the reach disc
-    instead of t (its Δq is J⁺ times the error to that point). See :func:`solve` for the parameters.
+    With ``limits="clip"`` (the default) a step that pushes a joint on its limit further out is
+    solved again (:func:`respect_limits`) and q is clipped into the limits, so that :math:`q_{k+1}` can
+    differ from this (see ``IKResult.dqs``). For a position target beyond the reach, Newton aims at
+    the closest point of the reach disc instead of t (its Δq is J⁺ times the error to that point).
+    See :func:`solve` for the parameters.
 
     Examples
     --------
@@ -575,7 +586,8 @@ def newton(arm, target, q0, alpha=1.0, tol=1e-6, max_iter=500, inverse=None, dam
 def gradient_descent(arm, target, q0, alpha=0.01, tol=1e-6, max_iter=500, limits="clip"):
     r"""Gradient descent on E: :math:`q_{k+1} = q_k + \alpha\,J(q_k)^T\,[t - K(q_k)]`.
 
-    See :func:`solve` for the parameters.
+    With ``limits="clip"`` (the default) :math:`q_{k+1}` is then clipped into the joint limits. See
+    :func:`solve` for the parameters.
 
     Examples
     --------

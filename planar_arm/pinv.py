@@ -12,13 +12,13 @@ right      :math:`A^T(AA^T)^{-1}`                 rank m (independent rows; need
 svd        :math:`V\,W^+U^T`                      always (small singular values cut off)
 damped     :math:`A^T(AA^T + \lambda^2 I)^{-1}`   always for λ > 0; biased, but bounded
                                                   near singularities
-inverse    :math:`A^{-1}`                         square and non-singular
+inv        :math:`A^{-1}` (:func:`inverse`)       square and non-singular
 =========  =====================================  ==========================================
 
 All functions take stacks of matrices, shape (..., m, n). Each checks its argument and says
-when it does not apply; the solvers call :func:`pseudo_inverse` instead, which picks one of
-them by name for a J already known to be valid and gives NaN, not an error, where the chosen
-inverse does not exist.
+when it does not apply; the solvers call :func:`pseudo_inverse` instead, which computes the same
+matrix as the one named, for a J already known to be valid, and gives NaN, not an error, where that
+inverse does not exist (a determinant test instead of the rank test; see there).
 """
 
 from typing import NamedTuple

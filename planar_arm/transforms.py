@@ -96,6 +96,9 @@ def deg(*angles_and_lengths):
     array([1.570796, 0.      , 8.      ])
     """
     q = as_finite(angles_and_lengths, "angles_and_lengths")
+    if q.ndim != 1:         # deg([90, 0, 8]) would leave every angle in degrees
+        raise ValueError(f"deg takes the joint values as separate numbers, deg(90, 0, 8), got "
+                         f"{', '.join(map(repr, angles_and_lengths))}: for an array use arm.from_degrees")
     q[:-1] = np.radians(q[:-1])
     return q
 

@@ -116,7 +116,7 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     (lambda: ik.solve_batch(PS05_ARM, sheet.TARGET, np.zeros((0, 3))), "q0s must hold at least one start"),
     (lambda: ik.newton_step(J0, [5.0, -8.0, 1.0]), r"e must have shape \(\.\.\., 2\)"),
     (lambda: ik.error(sheet.TARGET, [1.0]), r"x must have shape \(\.\.\., m\), as target, got \(1,\) and \(2,\)"),
-    (lambda: ik.error(5.0, [1.0, 2.0]), r"x must have shape \(\.\.\., m\), as target, got \(2,\) and \(\)"),
+    (lambda: ik.error(5.0, [1.0, 2.0]), r"target must have shape \(\.\.\., m\), a position or a pose, got 5\.0"),
     (lambda: ik.solve(PS05_ARM, sheet.TARGET, sheet.q0(), alpha=True), "alpha must be a number"),
     (lambda: ik.solve(PS05_ARM, sheet.TARGET, sheet.q0(), "gradient", inverse="svdd"),   # (gradient ignored it)
      "inverse must be one of None, 'right', .*, got 'svdd'"),

@@ -284,3 +284,10 @@ def test_sweep_branch_is_minus_one_where_the_run_failed():
 def test_sweep_refuses_alphas_that_are_not_one_dimensional(alphas):
     with pytest.raises(ValueError, match="alphas must be a non-empty 1-D array"):
         convergence.step_sweep(ARM, T, sheet.q0(), alphas=alphas)
+
+
+def test_too_few_pairs_for_an_order_suggests_widening_the_window():
+    r = ik.newton(PS05_ARM, [5, 10], sheet.q0(), tol=1e-10)
+    with pytest.raises(ValueError, match=r"hi=1"):
+        convergence.convergence_order(r)
+    assert convergence.convergence_order(r, hi=1).order > 1.5

@@ -491,3 +491,39 @@ def test_the_fast_newton_step_sees_the_rank_loss_of_a_frozen_stretched_arm():
     b = ik.solve_batch(PS05_ARM, [-12, 3], q[None], alpha=0.3, max_iter=150)
     assert (b.status[0], b.nit[0]) == (r.status, r.nit)
     assert_allclose(b.q[0], r.q, atol=1e-9)
+
+
+# From a read of the package as a student (its docstrings against its behaviour).
+def test_deg_refuses_a_list_which_it_would_leave_in_degrees():
+    with pytest.raises(ValueError, match=r"deg takes the joint values as separate numbers, deg\(90, 0, 8\)"):
+        deg([90, 0, 8])
+
+
+def test_newton_step_refuses_the_right_inverse_of_a_tall_jacobian():
+    with pytest.raises(ValueError, match="inverse='right' needs a wide Jacobian, but J is 3×2: use 'svd' or 'damped'"):
+        ik.newton_step(np.ones((3, 2)), [1.0, 2.0, 3.0])
+
+
+def test_a_batched_result_has_no_table_and_is_told_so():
+    batch = ik.solve_batch(PS05_ARM, [5, 10], [Q0, deg(30, 60, 8)])
+    with pytest.raises(ValueError, match=r"got a batched IKResult \(q of shape \(2, 3\)\)"):
+        batch.table()
+
+
+def test_a_start_outside_the_limits_is_named():
+    with pytest.raises(ValueError, match=r"^q0: l2 = 12 is outside its limits \[5, 10\]"):
+        ik.newton(PS05_ARM, [5, 10], deg(90, 0, 12))
+
+
+def test_error_names_a_target_without_coordinates():
+    with pytest.raises(ValueError, match=r"^target must have shape \(\.\.\., m\)"):
+        ik.error(5, [1.0, 2.0])
+
+
+def test_respect_limits_takes_lists():
+    q, t = deg(0, -90, 5), np.array([-5.0, 12.0])
+    x, J = PS05_ARM.kinematics(q)
+    dq = ik.newton_step(J, t - x)
+    expected = ik.respect_limits(PS05_ARM, t, q, J, t - x, dq, alpha=1.0)
+    as_lists = ik.respect_limits(PS05_ARM, t.tolist(), q.tolist(), J.tolist(), (t - x).tolist(), dq.tolist(), 1.0)
+    assert_allclose(as_lists, expected)
