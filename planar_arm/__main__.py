@@ -188,7 +188,8 @@ def _ik(args):
         target.append(np.radians(as_finite(args.theta, "theta")))
     options = {"alpha": args.alpha, "tol": args.tol, "max_iter": args.max_iter,
                "inverse": args.inverse, "damping": args.damping}
-    r = ik.solve(ARM, target, _radians(args.start, "start"), method=args.method, limits=args.limits,
+    start = ARM.check(_radians(args.start, "start"), check_limits=args.limits == "clip", name="start")
+    r = ik.solve(ARM, target, start, method=args.method, limits=args.limits,
                  **{k: v for k, v in options.items() if v is not None})
     qs, poses = ARM.to_degrees(r.qs), ARM.pose(r.qs, check_limits=False)
     thetas = np.degrees(poses[:, 2])
