@@ -451,3 +451,14 @@ def test_wrong_maps_or_sweeps_are_quoted_as_given(given):
         with pytest.raises(ValueError, match=f"{name} must be a .* non-empty sequence of them, got "
                                              + re.escape(repr(given))):
             plot(given)
+
+
+def test_family_paths_mark_the_iterates_and_not_where_they_cross_the_seam():
+    r = ik.gradient_descent(PS05_ARM, (21, 5), sheet.q0())     # out of reach: it wanders across ±180°
+    fam = plotting.plot_family((21, 5), [r])
+    for line, col in zip(fam.paths[0], (1, 0)):
+        xs, ys = line.get_data()
+        marked = np.column_stack([xs, ys])[line.get_markevery()]
+        expected = np.column_stack([r.qs[:, 2], np.degrees(ik.wrap_angle(r.qs[:, col]))])
+        assert len(xs) > len(r.qs)                                 # the path does cross the seam
+        assert_allclose(marked, expected, atol=1e-9)

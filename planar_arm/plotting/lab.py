@@ -52,11 +52,12 @@ def title(fig, text, projector=None, **kwargs):
     return fig.suptitle(text, fontsize=1.15 * style(projector).font, **kwargs)
 
 
-def seam_path(x, y_deg):
+def seam_path(x, y_deg, marks=False):
     """A path (x, angle) drawn on the angle's cylinder: y wrapped to (−180°, 180°], split at the seam.
 
     Each step goes the short way round (at most 180°), the view of the joint space as a torus.
-    NaN entries break the path.
+    NaN entries break the path. With `marks`, also the indices of the given points in it (where
+    the seam's crossings are not), for ``Line2D.set_markevery``.
 
     Examples
     --------
@@ -64,7 +65,7 @@ def seam_path(x, y_deg):
     >>> y
     array([ 170.,  180.,   nan, -180., -170.])
     """
-    points, prev = [], None
+    points, given, prev = [], [], None
     for xi, yi in zip(np.asarray(x, float), np.asarray(y_deg, float)):
         if not (np.isfinite(xi) and np.isfinite(yi)):
             if prev is not None:
@@ -80,9 +81,10 @@ def seam_path(x, y_deg):
                 xc = px + (edge - py) / d * (xi - px)
                 points += [(xc, edge), (np.nan, np.nan), (xc, edge - 360.0 * np.sign(d))]
         prev = (xi, yw)
+        given.append(len(points))
         points.append(prev)
     xs, ys = np.reshape(points, (-1, 2)).T
-    return xs, ys
+    return (xs, ys, given) if marks else (xs, ys)
 
 
 # ---- the solution family ---------------------------------------------------------------
@@ -201,7 +203,9 @@ class FamilyPlot:
             for j, r in enumerate(results):
                 qd = np.degrees(wrap_angle(r.qs[:, :2]))
                 for i, col in enumerate((1, 0)):
-                    self.paths[j][i].set_data(*seam_path(r.qs[:, 2], qd[:, col]))
+                    xs, ys, given = seam_path(r.qs[:, 2], qd[:, col], marks=True)
+                    self.paths[j][i].set_data(xs, ys)
+                    self.paths[j][i].set_markevery(given)       # the iterates, not the seam's crossings
                     self.paths[j][i].set_label(run_title(r))
                     self.starts[j][i].set_data(r.qs[:1, 2], qd[:1, col])
                     self.ends[j][i].set_data(r.qs[-1:, 2], qd[-1:, col])
@@ -435,7 +439,8 @@ def draw_sweep(ax, sweep, s):
     cap, conv = max(r.nit for r in sweep.results), sweep.converged
     for b in range(2):
         sel = sweep.branch == b
-        ax.plot(a[sel], sweep.nit[sel], ls="none", marker="o", ms=0.67 * s.marker, color=BRANCH_COLOURS[b])
+        ax.plot(a[sel], sweep.nit[sel], ls="none", marker="o", ms=0.67 * s.marker, color=BRANCH_COLOURS[b],
+                mec="white", mew=0.1 * s.line, zorder=3)                  # above the bounds' lines
     ax.plot(a[conv], sweep.nit[conv], color="0.4", lw=0.25 * s.line, zorder=1)
     ax.plot(a[~conv], np.full((~conv).sum(), cap), ls="none", marker="x", ms=0.75 * s.marker,
             mew=0.5 * s.line, color="0.2")
