@@ -462,3 +462,21 @@ def test_family_paths_mark_the_iterates_and_not_where_they_cross_the_seam():
         expected = np.column_stack([r.qs[:, 2], np.degrees(ik.wrap_angle(r.qs[:, col]))])
         assert len(xs) > len(r.qs)                                 # the path does cross the seam
         assert_allclose(marked, expected, atol=1e-9)
+
+
+def test_a_pose_targets_heading_is_drawn_in_no_runs_colour_and_long_enough_to_see():
+    from planar_arm.plotting import theme
+    ax = plotting.new_figure(offscreen=True).subplots()
+    heading = plotting.TargetArtist(ax, [5, 10, np.radians(60)]).heading
+    (x0, x1), (y0, y1) = heading.get_data()
+    assert np.hypot(x1 - x0, y1 - y0) >= 4 and np.degrees(np.arctan2(y1 - y0, x1 - x0)) == pytest.approx(60)
+    runs = {to_hex(c) for c in [*theme.METHOD_COLOURS.values(), *theme.OTHER_RUNS]}
+    assert to_hex(heading.get_color()) not in runs
+
+
+@pytest.mark.parametrize("max_iter, last", [(1, 1), (5, 5), (153, 150)])
+def test_the_error_axis_numbers_a_short_runs_last_iteration(max_iter, last):
+    ax = plotting.new_figure(offscreen=True).subplots()
+    curve = plotting.ErrorCurve(ax)
+    curve.set_result(ik.newton(PS05_ARM, [5, 10], sheet.q0(), alpha=0.1, max_iter=max_iter))
+    assert ax.get_xticks().max() == last

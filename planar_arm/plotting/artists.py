@@ -14,7 +14,7 @@ rebuilds a figure.
 """
 
 import numpy as np
-from matplotlib import ticker
+from matplotlib import patheffects, ticker
 from matplotlib.collections import LineCollection
 from matplotlib.colors import to_rgba_array
 from matplotlib.lines import Line2D
@@ -217,7 +217,8 @@ class WorkspaceArtist:
 
 
 class TargetArtist:
-    """The target t = (x, y), or a pose (x, y, θ) drawn with a dashed heading.
+    """The target t = (x, y), or a pose (x, y, θ) drawn with its heading: a line in the star's
+    colours (no run's), as long as the gripper's jaws and more.
 
     Attributes
     ----------
@@ -229,7 +230,9 @@ class TargetArtist:
         self._size = 0.09 * positive(reach, "reach")
         self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec=BLACK,
                               mew=0.25 * s.line, zorder=8)[0]
-        self.heading = ax.plot([], [], "--", color=BLACK, lw=0.4 * s.line, zorder=7.9)[0]
+        outline = [patheffects.Stroke(linewidth=0.7 * s.line, foreground=BLACK), patheffects.Normal()]
+        self.heading = ax.plot([], [], color=TARGET, lw=0.4 * s.line, solid_capstyle="butt", zorder=7.9,
+                               path_effects=outline)[0]
         if target is not None:
             self.update(target)
 
@@ -240,7 +243,7 @@ class TargetArtist:
             raise ValueError(f"target must have shape (2,) or (3,), got {t.shape}")
         self.marker.set_data([t[0]], [t[1]])
         if t.size == 3:
-            tip = t[:2] + 1.6 * self._size * np.array([np.cos(t[2]), np.sin(t[2])])
+            tip = t[:2] + 2.5 * self._size * np.array([np.cos(t[2]), np.sin(t[2])])
             self.heading.set_data([t[0], tip[0]], [t[1], tip[1]])
         else:
             self.heading.set_data([], [])
@@ -375,9 +378,10 @@ class ErrorCurve:
             nice = 10.0 ** np.floor(np.log10(n)) * np.array([1, 2, 5, 10])
             xmax = nice[np.argmax(nice >= n)]
             # No tick at the right end: its number (2000, once the cap is raised) would stick out
-            # of the figure, whose layout was made for shorter ones and is not redone.
+            # of the figure, whose layout was made for shorter ones and is not redone. Up to 10 it
+            # is short, and the only number a run of 1 or 5 steps has besides 0.
             ticks = nice_ticks(self.most_ticks, integer=True).tick_values(0, xmax)
-            self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[ticks < xmax]))
+            self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[(ticks < xmax) | (xmax <= 10)]))
         low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top
         self.ax.set_xlim(-0.03 * xmax, 1.04 * xmax)      # room for the dot at n = xmax
