@@ -480,3 +480,17 @@ def test_the_error_axis_numbers_a_short_runs_last_iteration(max_iter, last):
     curve = plotting.ErrorCurve(ax)
     curve.set_result(ik.newton(PS05_ARM, [5, 10], sheet.q0(), alpha=0.1, max_iter=max_iter))
     assert ax.get_xticks().max() == last
+
+
+@pytest.mark.filterwarnings("ignore:Passing unrecognized arguments to super\\(Toolbar\\)")   # ipympl's pyplot
+def test_projector_mode_thickens_a_notebook_plots_default_lines_and_restores_them():
+    import matplotlib.pyplot as plt
+    try:
+        plotting.set_projector(True)
+        line, = plotting.subplots()[1].plot([0, 1], [0, 1])
+        assert line.get_linewidth() > 2 and line.get_markersize() > 6
+    finally:
+        plotting.set_projector(False)
+    line, = plotting.subplots()[1].plot([0, 1], [0, 1])
+    assert (line.get_linewidth(), line.get_markersize()) == (1.5, 6.0)
+    plt.close("all")

@@ -73,10 +73,15 @@ PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="20px", 
                   compact=True)
 
 SETTINGS = {"projector": False}
+#: matplotlib's defaults for a notebook's own plots in projector mode, thicker by the styles' ratio
+#: (an explorer's artists take their sizes from the style itself).
+PROJECTOR_RC = {"lines.linewidth": 1.5 * PROJECTOR.line / PLAIN.line, "lines.markersize": 8.0,
+                "patch.linewidth": 1.0 * PROJECTOR.line / PLAIN.line}
 
 
 def set_projector(on=True):
-    """Switch projector mode on (or off) for every figure and widget made afterwards.
+    """Switch projector mode on (or off) for every figure and widget made afterwards; for a
+    notebook's own plots also matplotlib's default line widths (:data:`PROJECTOR_RC`).
 
     Examples
     --------
@@ -88,6 +93,8 @@ def set_projector(on=True):
     if not isinstance(on, (bool, np.bool_)):
         raise ValueError(f"on must be True or False, got {on!r}")
     SETTINGS["projector"] = bool(on)
+    plain = {k: matplotlib.rcParamsDefault[k] for k in PROJECTOR_RC}
+    matplotlib.rcParams.update(PROJECTOR_RC if on else plain)
 
 
 def style(projector=None):
