@@ -794,6 +794,7 @@ def test_lab_explorers_in_projector_mode_are_larger_with_larger_fonts():
     basins = widgets.basin_explorer(n=8, projector=True)
     size = basins.figure.get_size_inches().copy()
     assert_allclose(size, np.array(plotting.LAB_SIZE) * plotting.PROJECTOR.scale)
+    assert_allclose(widgets.basin_explorer(n=8).figure.get_size_inches(), plotting.BASIN_SIZE)   # square: narrower
     basins.colour_by.value = "nit"                       # a redrawn figure keeps its size and fonts
     assert_allclose(basins.figure.get_size_inches(), size)
     assert basins.figure.axes[0].title.get_fontsize() == pytest.approx(1.05 * plotting.PROJECTOR.font)

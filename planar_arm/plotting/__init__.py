@@ -26,12 +26,12 @@ array([ 0., 18.])
 from .artists import (ArmArtist, ErrorCurve, IKFigure, IterateArtist, TargetArtist, VelocityArtist,
                       WorkspaceArtist, arm_axes, run_title)
 from .export import PROJECTOR_SIZE, animation, export, frame_indices, save_gif
-from .lab import LAB_SIZE, BasinPlot, FamilyPlot, plot_basins, plot_family, plot_order, plot_sweep
+from .lab import BASIN_SIZE, LAB_SIZE, BasinPlot, FamilyPlot, plot_basins, plot_family, plot_order, plot_sweep
 from .theme import (PLAIN, PROJECTOR, StaticBackground, Style, drawing_lock, finish, freeze_layout,
                     new_figure, relayout, set_projector, style, subplots)
 
 __all__ = ["Style", "PLAIN", "PROJECTOR", "set_projector", "style", "new_figure", "subplots", "freeze_layout",
            "StaticBackground", "finish", "arm_axes", "ArmArtist", "WorkspaceArtist", "TargetArtist",
            "IterateArtist", "ErrorCurve", "VelocityArtist", "IKFigure", "FamilyPlot", "plot_family",
-           "LAB_SIZE", "BasinPlot", "plot_basins", "plot_sweep", "plot_order", "PROJECTOR_SIZE", "export",
-           "frame_indices", "run_title", "animation", "save_gif", "relayout", "drawing_lock"]
+           "LAB_SIZE", "BASIN_SIZE", "BasinPlot", "plot_basins", "plot_sweep", "plot_order", "PROJECTOR_SIZE",
+           "export", "frame_indices", "run_title", "animation", "save_gif", "relayout", "drawing_lock"]

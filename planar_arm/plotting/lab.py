@@ -23,11 +23,13 @@ from .artists import run_title
 from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREEN, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION,
                     YELLOW, legend, new_figure, run_colours, style, style_axes, style_colorbar)
 
-__all__ = ["LAB_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins", "plot_sweep",
-           "plot_order"]
+__all__ = ["LAB_SIZE", "BASIN_SIZE", "seam_path", "FamilyPlot", "plot_family", "BasinPlot", "plot_basins",
+           "plot_sweep", "plot_order"]
 
 #: Width and height in inches of a lab figure (before projector mode's scale).
 LAB_SIZE = (9.0, 5.2)
+#: ... and of the basin explorer's: one square map with its legend beside it (not compact).
+BASIN_SIZE = (7.4, 5.2)
 #: A basin map's colour per label (:data:`planar_arm.convergence.LABELS`): all Okabe–Ito, no two
 #: alike under deuteranopia or protanopia (grey and purple were; grey also looked like converged).
 LABEL_COLOURS = (BLUE, ORANGE, VERMILLION, BLACK, SKY, YELLOW, GREEN)
