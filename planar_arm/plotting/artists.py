@@ -218,7 +218,7 @@ class WorkspaceArtist:
 
 class TargetArtist:
     """The target t = (x, y), or a pose (x, y, θ) drawn with its heading: a line in the star's
-    colours (no run's), as long as the gripper's jaws and more.
+    colours, yellow outlined in black (no run's colour), 0.225 of the reach long.
 
     Attributes
     ----------
@@ -350,7 +350,7 @@ class ErrorCurve:
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
-        self.most_ticks = 4 if s.compact else 6   # iterations up to 400 and more in a narrow panel
+        self.most_ticks = 4 if s.compact else 6   # compact: large numbers in narrow panels
 
     def set_color(self, i, color):
         """Draw curve `i` (its line, its dot and its legend entry) in `color`."""

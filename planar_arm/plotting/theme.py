@@ -75,8 +75,9 @@ PROJECTOR = Style(font=17, line=5.0, marker=13, scale=1.45, widget_font="20px", 
 SETTINGS = {"projector": False}
 #: matplotlib's defaults for a notebook's own plots in projector mode, thicker by the styles' ratio
 #: (an explorer's artists take their sizes from the style itself).
-PROJECTOR_RC = {"lines.linewidth": 1.5 * PROJECTOR.line / PLAIN.line, "lines.markersize": 8.0,
-                "patch.linewidth": 1.0 * PROJECTOR.line / PLAIN.line}
+PROJECTOR_RC = {"lines.linewidth": 1.5 * PROJECTOR.line / PLAIN.line,
+                "patch.linewidth": 1.0 * PROJECTOR.line / PLAIN.line,
+                "lines.markersize": 6.0 * PROJECTOR.marker / PLAIN.marker}
 
 
 def set_projector(on=True):
