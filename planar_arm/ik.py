@@ -12,10 +12,12 @@ A target of length 2 is a position (x, y); of length 3 a full pose (x, y, θ), w
 angle error is wrapped to (−π, π]. Not converging is a result (``success=False`` and a
 status), never an exception.
 
-Read in this order: the two steps; :func:`solve`, whose loop :func:`_iterate` computes the
-error, tests when to stop, applies the joint-limit policy :func:`respect_limits` to Newton's step
-and takes the step ``q = q + alpha * dq``; then the fast path, :func:`solve_batch`, the same loop over
-arrays of many starts at once for basin-of-attraction maps.
+Read in this order: the two steps; :func:`solve` (which :func:`newton` and
+:func:`gradient_descent`, at the end of the module, call with their method), whose loop
+:func:`_iterate` computes the error, tests when to stop, applies the joint-limit policy
+:func:`respect_limits` to Newton's step and takes the step ``q = q + alpha * dq``; then the fast
+path, :func:`solve_batch`, the same loop over arrays of many starts at once for basin-of-attraction
+maps.
 """
 
 from dataclasses import dataclass, field
@@ -95,6 +97,7 @@ def newton_step(J, e, inverse="right", damping=0.1):
     """
     J, inverse = as_matrices(J, "J"), choice(inverse, "inverse", INVERSES)    # named as the caller named them
     _check_inverse_applies(inverse, *J.shape[-2:])
+    # J⁺ e, with J⁺ = Jᵀ(JJᵀ)⁻¹ for "right" (pinv.right: the sheet's formula), NaN where it has none
     return _matvec(pinv.pseudo_inverse(J, inverse, damping), as_float(e, "e"))
 
 

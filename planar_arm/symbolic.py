@@ -272,9 +272,10 @@ def J(l1=L1):
 
 
 def J_minor(columns=(1, 2), l1=L1):
-    r"""The 2×2 minor of J made of two of its columns (0-based; default columns 2–3: α2 and l2).
+    r"""The 2×2 minor of J made of two of its columns, counted from 0 (default (1, 2): the α2 and
+    l2 columns).
 
-    Columns 2–3 give :math:`-l_2`, never zero for :math:`l_2 \in [5, 10]`: J always has rank 2.
+    The α2 and l2 columns give :math:`-l_2`, never zero for :math:`l_2 \in [5, 10]`: J always has rank 2.
 
     Examples
     --------
