@@ -478,10 +478,7 @@ def _q(q_deg):
     q_deg = as_finite(q_deg, "q_deg")
     if q_deg.shape != (3,):
         raise ValueError(f"q_deg must be (α1 in degrees, α2 in degrees, l2), shape (3,), got {q_deg.shape}")
-    try:
-        return q_deg, ARM.check(ARM.from_degrees(q_deg))
-    except ValueError as err:                                  # l2 outside its limits
-        raise ValueError(f"q_deg = {_q_text(q_deg, degree='')}: {err}") from None
+    return q_deg, ARM.check(ARM.from_degrees(q_deg), name=f"q_deg = {_q_text(q_deg, degree='')}")
 
 
 def _degrees_as_radians(q_deg, value):

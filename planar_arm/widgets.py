@@ -254,10 +254,8 @@ class Controls:
     def joints(self, arm, q0_deg, continuous):
         """One slider per joint of `arm`, degrees for angles, at `q0_deg` (checked against the limits)."""
         q0_deg = as_vector(q0_deg, "q0_deg", arm.n)
-        try:
-            q = arm.clip(arm.check(arm.from_degrees(q0_deg)))     # (check allows round-off past a limit)
-        except ValueError as err:
-            raise ValueError(f"q0_deg: {err}") from None
+        q = arm.check(arm.from_degrees(q0_deg), name="q0_deg")
+        q = arm.clip(q)                                       # (check allows round-off past a limit)
         q[arm.revolute_mask] = wrap_angle(q[arm.revolute_mask])
         sliders = []
         for j, v in zip(arm.joints, arm.to_degrees(q)):

@@ -918,3 +918,8 @@ def test_a_figure_view_refuses_a_size_it_cannot_take(width, height, message):
 def test_a_status_line_refuses_an_unknown_kind():
     with pytest.raises(ValueError, match="kind must be one of 'ok', 'warn', 'error', 'info', got 'bogus'"):
         widgets.fk_explorer().status.say("text", "bogus")
+
+
+def test_a_start_outside_the_limits_names_q0_deg():
+    with pytest.raises(ValueError, match=r"^q0_deg: l2 = 12 is outside its limits \[5, 10\]$"):
+        widgets.ik_explorer(q0_deg=(90, 0, 12))
