@@ -77,11 +77,22 @@ chromium:
 # Every notebook in JupyterLab and in the lite site (run all, drag a slider, arrow keys,
 # press Play, no JS errors; lite: no request leaves the machine), one Voilà page and the
 # static site, in headless chromium; screenshots and timings in artifacts/browser/.
-# `make lite` runs in the background while the JupyterLab tests run (tests/browser/test_lite.py
-# waits for it; its output goes to artifacts/browser/build_lite.log).
+# The lite site's tests (tests/browser/test_lite.py, which first runs `make lite`) are a pytest
+# of their own beside the others, niced so that JupyterLab's Play rates stay the Lab's own; their
+# screenshots go to artifacts/browser/lite/ and their output follows the others'.
 test-browser: $(TESTED) chromium
-	PLANAR_ARM_BROWSER=1 PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
-	    $(BIN)/python -m pytest tests/browser --browser -q -rfEs
+	@lite_log=$$(mktemp); \
+	PLANAR_ARM_BROWSER=1 PLANAR_ARM_ARTIFACTS="$(CURDIR)/artifacts/browser/lite" \
+	    PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
+	    nice -n 10 $(BIN)/python -m pytest tests/browser/test_lite.py --browser -q -rfEs \
+	    -p no:cacheprovider >"$$lite_log" 2>&1 & lite=$$!; \
+	trap 'kill $$lite 2>/dev/null' INT TERM; \
+	PLANAR_ARM_BROWSER=1 $(BIN)/python -m pytest tests/browser --browser -q -rfEs \
+	    --ignore=tests/browser/test_lite.py; others=$$?; \
+	wait $$lite; lite_status=$$?; \
+	echo "--- the lite site's tests (ran beside the others): exit status $$lite_status"; \
+	cat "$$lite_log"; rm -f "$$lite_log"; \
+	[ $$others -eq 0 ] && [ $$lite_status -eq 0 ]
 
 # The course as a static site in build/html/: every notebook executed, the iterate
 # animations embedded so they play offline.

@@ -25,7 +25,7 @@ from ._harness import (ARTIFACTS, CHROMIUM, CHROMIUM_ARGS, PLAY_RATES, TIMINGS, 
                        timing_table)
 
 HERE = Path(__file__).resolve().parent
-BUDGET_S = 480  # the whole browser run (Lab, Voila, static site, lite) within 8 minutes
+BUDGET_S = 480  # a browser run within 8 minutes (make test-browser runs two side by side: lite, the rest)
 _start = time.monotonic()
 
 
