@@ -10,8 +10,9 @@ beside JupyterLab's.
 
 PLANAR_ARM_LITE_DIR (default build/lite) points at another build. PLANAR_ARM_LITE_BUILD, a
 shell command that builds build/lite (``make test-browser`` sets it to ``make lite``), runs
-in the background from the start of the run (conftest), beside the Lab tests; the site is
-served once it has finished (its output goes to build_lite.log in the artifacts folder).
+in the background from the start of the run (conftest), beside any Lab tests of the same run;
+the site is served once it has finished (its output goes to build_lite.log in the artifacts
+folder). ``make test-browser`` runs this module in a pytest of its own, beside the others.
 """
 from __future__ import annotations
 
