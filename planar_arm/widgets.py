@@ -1042,7 +1042,8 @@ def race(pose=False, arm=sheet.ARM, target=None, q0_deg=sheet.Q0_DEG, alpha_newt
     """
     w = Explorer(arm, projector)
     controls = race_controls(w, pose, target, q0_deg, alpha_newton, alpha_gradient, max_iter)
-    w.ik_figure = f = plotting.IKFigure(arm, ("Newton", "gradient descent"), projector=projector)
+    w.ik_figure = f = plotting.IKFigure(arm, ("Newton", "gradient descent"), projector=projector,
+                                        short_titles=w.style.compact)  # α is on the sliders above
     w.arm_artists = f.arm_artists
     w.runs.start(lambda: race_runs(w), messages, lambda results: f)
     w.assemble(f.figure, controls, [w.table], static=f.static, beside=False)

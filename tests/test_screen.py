@@ -185,10 +185,11 @@ def overlapping_texts(fig):
         return pairs
 
 
-@pytest.mark.parametrize("alphas, rooms", [({}, ROOMS["race"] + ["665 225"]),  # Lab at 150 % on 1280 × 720
-                                           ({"alpha_newton": 0.000112, "alpha_gradient": 0.0001}, ROOMS["race"])])
-def test_the_projector_race_titles_and_ticks_stay_apart(alphas, rooms):
+@pytest.mark.parametrize("alphas", [{}, {"alpha_newton": 0.000112, "alpha_gradient": 0.0001}])
+def test_the_projector_race_titles_and_ticks_stay_apart(alphas):
     w = widgets.race(projector=True, **alphas)
-    for value in rooms:
+    for value in ROOMS["race"] + ["665 225"]:  # Lab at 150 % on 1280 × 720
         room_of(w).value = value
         assert overlapping_texts(w.figure) == [], value
+    # the panels name the methods as the legend does; the step sizes are on the sliders above
+    assert [ax.get_title() for ax in w.ik_figure.axes[:2]] == ["Newton", "gradient descent"]

@@ -487,11 +487,12 @@ class VelocityArtist:
 # ---- IK runs, composed --------------------------------------------------------------
 def run_title(result, short=False):
     """A run's name in titles and legends: method and step size, e.g. 'Newton, α = 0.1', or
-    with only the method's first word if `short` ('gradient, α = 0.01')."""
+    the method alone if `short` ('gradient descent': the projector race, whose step sizes are
+    on its sliders, above)."""
     if not isinstance(result, ik.IKResult):
         raise ValueError(f"result must be an IKResult, got {type(result).__name__}")
     name = ik.METHOD_NAMES.get(result.method, result.method)
-    return f"{name.split()[0] if short else name}, α = {result.alpha:.3g}"
+    return name if short else f"{name}, α = {result.alpha:.3g}"
 
 
 class IKFigure:
@@ -510,6 +511,9 @@ class IKFigure:
     projector : bool, optional
     offscreen : bool, default False
         Passed to :func:`new_figure`: an Agg canvas even under ipympl.
+    short_titles : bool, default False
+        Name each panel by its run's method alone, without the step size (for a figure whose
+        step sizes are shown beside it, as on the race's sliders).
 
     Attributes
     ----------
@@ -528,8 +532,10 @@ class IKFigure:
     style : Style
     """
 
-    def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False):
+    def __init__(self, arm, titles=("IK",), fig=None, projector=None, offscreen=False,
+                 short_titles=False):
         s = self.style = style(projector)
+        self.short_titles = bool(short_titles)
         n = len(texts(titles, "titles"))
         self.arm = as_arm(arm)
         side = 3.4 if n == 1 else 3.0  # a panel's size: the race's three panels fit a notebook too
@@ -555,9 +561,9 @@ class IKFigure:
         self.k = 0
 
     def set_results(self, results):
-        """Take `results` (one per panel), name each panel by its method and step size and
-        colour each run by its method (:func:`run_colours`); returns self (:meth:`show` draws
-        them at an iteration)."""
+        """Take `results` (one per panel), name each panel by its method and step size (the
+        method alone with `short_titles`) and colour each run by its method (:func:`run_colours`);
+        returns self (:meth:`show` draws them at an iteration)."""
         results = runs_with_history(results, "results")
         if len(results) > len(self.results):
             raise ValueError(f"results must hold at most {len(self.results)} run(s), one per panel, "
@@ -567,7 +573,7 @@ class IKFigure:
             self.targets[i].update(r.target)
             self.iterates[i].set_result(r).set_color(color)
             self.error_curve.set_result(r, i).set_color(i, color)
-            ax.title.set_text(run_title(r, short=self.style.compact and len(self.results) > 1))  # room
+            ax.title.set_text(run_title(r, short=self.short_titles))
         return self
 
     def show(self, k):
