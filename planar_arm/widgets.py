@@ -1164,8 +1164,8 @@ def basin_explorer(arm=sheet.ARM, target=sheet.TARGET, method="newton", alpha=No
         solve_basins(w)
     except ValueError as err:
         raise ValueError(str(err)) from None
-    compact = plotting.style(projector).compact                 # (a compact map takes the room's shape)
-    fig = plotting.new_figure(plotting.LAB_SIZE if compact else plotting.BASIN_SIZE, projector)
+    size = plotting.LAB_SIZE if w.style.compact else plotting.BASIN_SIZE  # compact: the room's shape
+    fig = plotting.new_figure(size, projector)
     w.basin_plot = plotting.plot_basins(w.map, by, fig=fig, legend="all", projector=projector)
     w.assemble(fig, controls)
     return w

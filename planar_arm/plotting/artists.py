@@ -350,7 +350,7 @@ class ErrorCurve:
         style_axes(ax, projector)
         self._errors = [None] * len(self.lines)
         self._limits = (0.0, 0.0)  # x max, y max
-        self.most_ticks = 4 if s.compact else 6   # compact: large numbers in narrow panels
+        self._most_ticks = 4 if s.compact else 6   # compact: large numbers in narrow panels
 
     def set_color(self, i, color):
         """Draw curve `i` (its line, its dot and its legend entry) in `color`."""
@@ -380,7 +380,7 @@ class ErrorCurve:
             # No tick at the right end: its number (2000, once the cap is raised) would stick out
             # of the figure, whose layout was made for shorter ones and is not redone. Up to 10 it
             # is short, and the only number a run of 1 or 5 steps has besides 0.
-            ticks = nice_ticks(self.most_ticks, integer=True).tick_values(0, xmax)
+            ticks = nice_ticks(self._most_ticks, integer=True).tick_values(0, xmax)
             self.ax.xaxis.set_major_locator(ticker.FixedLocator(ticks[(ticks < xmax) | (xmax <= 10)]))
         low, top = self._log_axis(every, result.tol, top)
         self._limits = xmax, top
