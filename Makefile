@@ -80,15 +80,15 @@ chromium:
 # The lite site's tests (tests/browser/test_lite.py, which first runs `make lite`) are a pytest
 # of their own beside the others, niced so that JupyterLab's Play rates stay the Lab's own; their
 # screenshots go to artifacts/browser/lite/ and their output follows the others'.
+BROWSER_PYTEST = $(BIN)/python -m pytest --browser -q -rfEs
 test-browser: $(TESTED) chromium
 	@lite_log=$$(mktemp); \
 	PLANAR_ARM_BROWSER=1 PLANAR_ARM_ARTIFACTS="$(CURDIR)/artifacts/browser/lite" \
 	    PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
-	    nice -n 10 $(BIN)/python -m pytest tests/browser/test_lite.py --browser -q -rfEs \
-	    -p no:cacheprovider >"$$lite_log" 2>&1 & lite=$$!; \
+	    nice -n 10 $(BROWSER_PYTEST) -p no:cacheprovider tests/browser/test_lite.py \
+	    >"$$lite_log" 2>&1 & lite=$$!; \
 	trap 'kill $$lite 2>/dev/null' INT TERM; \
-	PLANAR_ARM_BROWSER=1 $(BIN)/python -m pytest tests/browser --browser -q -rfEs \
-	    --ignore=tests/browser/test_lite.py; others=$$?; \
+	PLANAR_ARM_BROWSER=1 $(BROWSER_PYTEST) tests/browser --ignore=tests/browser/test_lite.py; others=$$?; \
 	wait $$lite; lite_status=$$?; \
 	echo "--- the lite site's tests (ran beside the others): exit status $$lite_status"; \
 	cat "$$lite_log"; rm -f "$$lite_log"; \
