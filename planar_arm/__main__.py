@@ -189,6 +189,10 @@ def _ik(args):
     options = {"alpha": args.alpha, "tol": args.tol, "max_iter": args.max_iter,
                "inverse": args.inverse, "damping": args.damping}
     start = ARM.check(_radians(args.start, "start"), check_limits=args.limits == "clip", name="start")
+    turns = [f"{j.label} = {v:g}°" for j, v in zip(ARM.joints, args.start)
+             if j.kind == "revolute" and abs(v) > 360]
+    if turns:                           # (ik.solve refuses them, as degrees written for radians)
+        raise ValueError(f"start: {turns[0]} is more than a full turn: give each angle within ±360°")
     r = ik.solve(ARM, target, start, method=args.method, limits=args.limits,
                  **{k: v for k, v in options.items() if v is not None})
     qs, poses = ARM.to_degrees(r.qs), ARM.pose(r.qs, check_limits=False)

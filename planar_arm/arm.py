@@ -212,21 +212,34 @@ class Arm:
         return q
 
     # ---- checks ------------------------------------------------------------------
-    def check(self, q, check_limits=True, name=None):
+    def check(self, q, check_limits=True, name=None, turns=False):
         """`q` as a float array of shape (..., n); ValueError if it is malformed or outside the limits
-        (naming the argument `name` where it is given, e.g. "q0: l2 = 12 is outside ...")."""
+        (naming the argument `name` where it is given, e.g. "q0: l2 = 12 is outside ..."), or, with
+        `turns`, if an angle is more than a full turn: degrees where radians are expected."""
         q = as_vectors(q, name or "q", self.n)
+        where = f"{name}: " if name else ""
         if check_limits:
             slack = 1e-9 * (1 + np.abs(self.limits))
             outside = (q < self.limits[:, 0] - slack[:, 0]) | (q > self.limits[:, 1] + slack[:, 1])
-            if np.any(outside):
-                i = int(np.nonzero(np.any(outside.reshape(-1, self.n), axis=0))[0][0])
-                bad = q[..., i][outside[..., i]].flat[0]
+            i, bad = self._first(q, outside)
+            if i is not None:
                 lo, hi = self.limits[i]
-                where = f"{name}: " if name else ""
                 raise ValueError(f"{where}{self.joints[i].name} = {bad:.10g} is outside its limits "
                                  f"[{lo:g}, {hi:g}]")
+        if turns:
+            i, bad = self._first(q, self.revolute_mask & (np.abs(q) > 2 * np.pi * (1 + 1e-9)))
+            if i is not None:
+                raise ValueError(f"{where}{self.joints[i].label} = {bad:g} is more than a full turn (2π): "
+                                 f"angles are in radians here; for {bad:g}° write np.radians({bad:g}), for "
+                                 "the sheet's start in degrees deg(90, 0, 8)")
         return q
+
+    def _first(self, q, mask):
+        """Where `mask` (..., n) holds first: the joint's index and its first value there (or None, None)."""
+        if not np.any(mask):
+            return None, None
+        i = int(np.nonzero(np.any(mask.reshape(-1, self.n), axis=0))[0][0])
+        return i, q[..., i][mask[..., i]].flat[0]
 
     def clip(self, q):
         """`q` with every joint clipped into its limits."""

@@ -362,7 +362,7 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
 
 
 def _starts(arm, q0, name, limits):
-    return arm.check(q0, check_limits=limits == "clip", name=name)
+    return arm.check(q0, check_limits=limits == "clip", name=name, turns=True)     # (90, 0, 8): degrees
 
 
 # ---- one start: the sheet's loop ---------------------------------------------------------------
@@ -376,7 +376,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     target : array_like, shape (2,) or (3,)
         (x, y), or (x, y, θ) with θ in radians.
     q0 : array_like, shape (n,)
-        The start (radians and lengths). Must lie within the limits unless ``limits="ignore"``.
+        The start (radians, none past 2π, and lengths), in the limits unless ``limits="ignore"``.
     method : {"newton", "gradient"}
     alpha : float, optional
         Step size α > 0. Default 1 for Newton (the full step), 0.01 for gradient descent (the sheet's).

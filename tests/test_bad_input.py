@@ -86,6 +86,12 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
 
 @pytest.mark.parametrize("call, message", [
     (lambda: ik.newton(None, sheet.TARGET, sheet.q0()), "arm must be a planar_arm.Arm"),
+    # the sheet's start in degrees where radians are expected: it converged, on another solution
+    (lambda: ik.newton(PS05_ARM, sheet.TARGET, (90, 0, 8)),
+     r"q0: α1 = 90 is more than a full turn \(2π\): angles are in radians here; for 90° write "
+     r"np.radians\(90\), for the sheet's start in degrees deg\(90, 0, 8\)"),
+    (lambda: ik.solve_batch(PS05_ARM, sheet.TARGET, [sheet.q0(), [0, -6.3, 8]]), "q0s: α2 = -6.3 is more"),
+    (lambda: convergence.step_sweep(PS05_ARM, sheet.TARGET, (0, 90, 8)), "q0: α2 = 90 is more than a full"),
     (lambda: convergence.basin_map(PS05_ARM, sheet.TARGET, n=10**6), "n must be at most 1000"),
     (lambda: pinv.left([[]]), r"A must have shape \(\.\.\., m, n\) with m, n >= 1"),
     (lambda: arm.link([1.0, 2.0]), "length must be a single number"),

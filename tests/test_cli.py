@@ -277,6 +277,7 @@ def test_sheet_json(capsys):
     ("ik --max-iter 2.5", "--max-iter"),
     ("ik --max-iter 100000000", "max_iter must be at most 100000"),
     ("ik --start 90 0 12", "start: l2 = 12 is outside its limits [5, 10]"),
+    ("ik --start 90 -400 8", "start: α2 = -400° is more than a full turn: give each angle within ±360°"),
     ("ik --start nan 0 8", "start must be finite"),
     ("ik --target nan 10", "target must be finite"),
     ("ik --target 5", "--target"),
