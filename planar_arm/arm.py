@@ -229,9 +229,12 @@ class Arm:
         if turns:
             i, bad = self._first(q, self.revolute_mask & (np.abs(q) > 2 * np.pi * (1 + 1e-9)))
             if i is not None:
+                labels = ", ".join(j.label for j in self.joints)
+                fits_deg = self.revolute_mask[:-1].all() and not self.revolute_mask[-1]  # angles, one length
+                whole = f"deg({labels})" if fits_deg else "arm.from_degrees"
                 raise ValueError(f"{where}{self.joints[i].label} = {bad:g} is more than a full turn (2π): "
                                  f"angles are in radians here; for {bad:g}° write np.radians({bad:g}), for "
-                                 "the sheet's start in degrees deg(90, 0, 8)")
+                                 f"a whole start in degrees {whole}")
         return q
 
     def _first(self, q, mask):

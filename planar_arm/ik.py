@@ -362,7 +362,7 @@ def _options(arm, target, method, alpha, tol, max_iter, inverse, damping, limits
 
 
 def _starts(arm, q0, name, limits):
-    return arm.check(q0, check_limits=limits == "clip", name=name, turns=True)     # (90, 0, 8): degrees
+    return arm.check(q0, check_limits=limits == "clip", name=name, turns=True)  # turns: (90, 0, 8) is degrees
 
 
 # ---- one start: the sheet's loop ---------------------------------------------------------------

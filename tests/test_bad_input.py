@@ -89,8 +89,10 @@ def test_a_malformed_argument_is_accepted_or_refused_with_a_value_error(name, f,
     # the sheet's start in degrees where radians are expected: it converged, on another solution
     (lambda: ik.newton(PS05_ARM, sheet.TARGET, (90, 0, 8)),
      r"q0: α1 = 90 is more than a full turn \(2π\): angles are in radians here; for 90° write "
-     r"np.radians\(90\), for the sheet's start in degrees deg\(90, 0, 8\)"),
+     r"np.radians\(90\), for a whole start in degrees deg\(α1, α2, l2\)"),
     (lambda: ik.solve_batch(PS05_ARM, sheet.TARGET, [sheet.q0(), [0, -6.3, 8]]), "q0s: α2 = -6.3 is more"),
+    (lambda: ik.newton(arm.Arm(arm.revolute("a1"), arm.link(5.0), arm.revolute("a2"), arm.link(5.0)), [3, 4],
+                       [9, 0]), "q0: a1 = 9 is more than a full turn .* start in degrees arm.from_degrees$"),
     (lambda: convergence.step_sweep(PS05_ARM, sheet.TARGET, (0, 90, 8)), "q0: α2 = 90 is more than a full"),
     (lambda: convergence.basin_map(PS05_ARM, sheet.TARGET, n=10**6), "n must be at most 1000"),
     (lambda: pinv.left([[]]), r"A must have shape \(\.\.\., m, n\) with m, n >= 1"),
