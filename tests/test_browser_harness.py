@@ -1,10 +1,11 @@
 """The browser tests' own judgement, without a browser: which console messages they let
-pass and which widget views they call unrendered (tests/browser/_harness.py)."""
+pass, which widget views they call unrendered, and which notebooks they expect sliders and Play
+in (tests/browser/_harness.py)."""
 from __future__ import annotations
 
 import pytest
 
-from browser._harness import allowed_because, unrendered
+from browser._harness import PLAY_SOURCE, SLIDER_SOURCE, allowed_because, notebooks, source_of, unrendered
 
 LAB = "http://127.0.0.1:38401/static/lab/jlab_core.8811dd2733d03721.js?v=8811dd2733d03721"
 # As chromium logged it on CI, after a notebook was closed.
@@ -54,3 +55,11 @@ def test_unrendered_names_each_view_that_is_not_drawn():
         "cell 12: 'nothing rendered'",
     ]
     assert unrendered(views[:1]) == []
+
+
+def test_the_slider_and_play_tests_skip_only_the_notebooks_without_them():
+    """A slider or Play test skips a notebook whose source makes none; elsewhere it waits for them
+    and fails when none renders. A notebook left out of either list would let its test skip."""
+    without = lambda source: [p.stem for p in notebooks() if not source.search(source_of(p))]  # noqa: E731
+    assert without(SLIDER_SOURCE) == ["03_pseudo_inverse"]
+    assert without(PLAY_SOURCE) == ["01_forward_kinematics", "02_jacobian", "03_pseudo_inverse"]

@@ -34,7 +34,9 @@ WIDGET_SOURCE = re.compile(
     r"ipywidgets|planar_arm\.widgets|from planar_arm import[^\n]*widgets|"
     r"\b\w+_explorer\s*\(|\brace\s*\(|%matplotlib\s+(widget|ipympl)")
 # ... and one that builds an iterate animation must show a Play button.
-PLAY_SOURCE = re.compile(r"\bik_explorer\s*\(|\brace\s*\(|\bPlay\s*\(")
+PLAY_SOURCE = re.compile(r"\b(ik|family)_explorer\s*\(|\brace\s*\(|\bPlay\s*\(")
+# ... and one that makes an explorer (or a slider) must show sliders.
+SLIDER_SOURCE = re.compile(r"\b\w+_explorer\s*\(|\brace\s*\(|Slider\s*\(")
 
 # Console messages proven harmless, each with the reason. Everything else fails the test.
 CONSOLE_ALLOW = [
@@ -477,12 +479,29 @@ def try_sliders(page, sliders, shot, timeout_ms: int = 8000) -> dict:
     return {"ok": False, "tried": tried}
 
 
-def explorer_sliders(page) -> list:
+def slider_outputs(page, path: Path):
+    """The notebook's outputs that hold a slider (a locator); fails if it makes sliders but shows
+    none, skips the test if it makes none. Under load the sliders may still be rendering after
+    Run All (a drag test was skipped so in CI while Play, a moment later, found them)."""
+    import pytest
+
+    outputs = page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
+    if outputs.count() == 0:
+        if not SLIDER_SOURCE.search(source_of(path)):
+            pytest.skip("no slider in this notebook")
+        try:
+            outputs.first.wait_for(state="attached", timeout=15_000)
+        except Exception:  # noqa: BLE001 — Playwright's TimeoutError
+            pytest.fail("the notebook makes sliders, but none rendered (in 15 s)")
+    return outputs
+
+
+def explorer_sliders(page, path: Path) -> list:
     """The sliders of the first output that holds sliders and a figure (an explorer);
     skips the test when the notebook has none."""
     import pytest
 
-    outputs = page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
+    outputs = slider_outputs(page, path)
     for k in range(outputs.count()):
         out = outputs.nth(k).element_handle()
         if out.query_selector("canvas, img"):

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from ._harness import (PLAY_RATES, explorer_sliders, log_timing, notebooks, play_buttons, press_arrow_key,
-                       press_play, record_timing, try_sliders, unrendered, uses_widgets,
+                       press_play, record_timing, slider_outputs, try_sliders, unrendered, uses_widgets,
                        wait_changed, wait_stable)
 
 NOTEBOOKS = notebooks()
@@ -249,9 +249,7 @@ def test_widgets_render(nb):
 
 
 def test_slider_drag_changes_figure(nb):
-    outputs = nb.page.locator(".jp-OutputArea-output:has(.widget-slider .noUi-handle)")
-    if outputs.count() == 0:
-        pytest.skip("no slider in this notebook")
+    outputs = slider_outputs(nb.page, nb.path)
     checked = 0
     for k in range(outputs.count()):
         out = outputs.nth(k).element_handle()
@@ -270,7 +268,7 @@ def test_slider_drag_changes_figure(nb):
 def test_slider_takes_arrow_keys(nb):
     """Keyboard users: ArrowRight on a focused slider handle moves it (settings/overrides.json
     switches off the command-mode bindings that would take the key)."""
-    key = press_arrow_key(nb.page, explorer_sliders(nb.page),
+    key = press_arrow_key(nb.page, explorer_sliders(nb.page, nb.path),
                           lambda tag, el: nb.shot(f"w0-{tag}", el))
     nb.log(f"keyboard: {key['tried']}")
     assert key["ok"], f"arrow key on a focused slider handle: {key['tried']}"
