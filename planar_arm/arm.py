@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import transforms
-from ._validate import as_float, as_vectors, choice, non_negative, scalar
+from ._validate import as_float, as_vectors, choice, scalar
 
 __all__ = ["Element", "revolute", "prismatic", "link", "Arm", "as_arm", "L1", "L2_LIMITS", "L2_LIMITS_TEXT",
            "PS05_ARM"]
@@ -144,9 +144,9 @@ class Arm:
         self.revolute_mask = np.array([j.kind == "revolute" for j in self.joints])
         self.reach = sum(e.length for e in elements) + sum(
             j.limits[1] for j in self.joints if j.kind == "prismatic")
-        # The limits moved inside by a hair (±inf where there are none), for limit_side.
-        slack = np.where(np.isfinite(self.limits), 1e-9 * (1 + np.abs(self.limits)), 0.0)
-        self._lower_inside, self._upper_inside = (self.limits + slack * [1, -1]).T
+        # How near a limit a joint counts as on it, 1e-9·(1 + |limit|) (0 where there is none):
+        # check lets q past a limit by that much, at_limit and limit_side count q that near as on it.
+        self._slack = np.where(np.isfinite(self.limits), 1e-9 * (1 + np.abs(self.limits)), 0.0)
         # Which entry of q drives each element (-1 for a fixed link), for the walk along the chain.
         index = iter(range(self.n))
         self._q_index = [next(index) if e.is_joint else -1 for e in elements]
@@ -201,13 +201,13 @@ class Arm:
         >>> PS05_ARM.from_degrees([90, 0, 8]).round(6)
         array([1.570796, 0.      , 8.      ])
         """
-        q = as_vectors(q_deg, "q_deg", self.n).copy()
-        q[..., self.revolute_mask] = np.radians(q[..., self.revolute_mask])
-        return q
+        q = as_vectors(q_deg, "q_deg", self.n)
+        return np.where(self.revolute_mask, np.radians(q), q)
 
     def to_degrees(self, q):
         """Joint vector(s) with the angles in degrees (lengths unchanged); the inverse of from_degrees."""
         q = as_vectors(q, "q", self.n).copy()
+        # (the angles alone: np.where, as from_degrees, would warn of overflow for a length above 3e306)
         q[..., self.revolute_mask] = np.degrees(q[..., self.revolute_mask])
         return q
 
@@ -219,9 +219,8 @@ class Arm:
         q = as_vectors(q, name or "q", self.n)
         where = f"{name}: " if name else ""
         if check_limits:
-            slack = 1e-9 * (1 + np.abs(self.limits))
-            outside = (q < self.limits[:, 0] - slack[:, 0]) | (q > self.limits[:, 1] + slack[:, 1])
-            i, bad = self._first(q, outside)
+            lower, upper = (self.limits + self._slack * [-1, 1]).T          # widened by the slack
+            i, bad = self._first(q, (q < lower) | (q > upper))
             if i is not None:
                 lo, hi = self.limits[i]
                 raise ValueError(f"{where}{self.joints[i].name} = {bad:.10g} is outside its limits "
@@ -246,21 +245,20 @@ class Arm:
 
     def clip(self, q):
         """`q` with every joint clipped into its limits."""
-        lo, hi = self.limits.T
-        return np.minimum(np.maximum(as_vectors(q, "q", self.n, as_float), lo), hi)
+        return np.clip(as_vectors(q, "q", self.n, as_float), *self.limits.T)
 
-    def at_limit(self, q, tol=1e-9):
-        """Boolean array (..., n): which joints sit on a limit (within tol·(1 + |limit|))."""
-        q, tol, (lo, hi) = as_vectors(q, "q", self.n, as_float), non_negative(tol, "tol"), self.limits.T
-        with np.errstate(invalid="ignore"):
-            return (np.isfinite(lo) & (np.abs(q - lo) <= tol * (1 + np.abs(lo)))) | (
-                np.isfinite(hi) & (np.abs(q - hi) <= tol * (1 + np.abs(hi))))
+    def at_limit(self, q):
+        """Boolean array (..., n): which joints sit on a limit (within 1e-9·(1 + |limit|))."""
+        q = as_vectors(q, "q", self.n, as_float)
+        with np.errstate(invalid="ignore"):                  # (inf − inf, for q = ±inf)
+            return np.any(np.abs(q[..., None] - self.limits) <= self._slack, axis=-1)
 
     def limit_side(self, q):
         """Which limit each joint is on or beyond (within 1e-9·(1 + |limit|)): −1 the lower,
         +1 the upper, 0 neither; int8 array (..., n)."""
         q = as_vectors(q, "q", self.n, as_float)
-        return np.subtract(q >= self._upper_inside, q <= self._lower_inside, dtype=np.int8)
+        lower, upper = (self.limits + self._slack * [1, -1]).T          # narrowed by the slack
+        return np.subtract(q >= upper, q <= lower, dtype=np.int8)
 
     # ---- the chain ---------------------------------------------------------------------
     def _walk(self, q):
@@ -451,11 +449,10 @@ class Arm:
         _, _, _, ex, ey = after[-1]
         J = np.empty((m, self.n) + shape)
         for i, k in enumerate(self._joint_elements):
+            _, c, s, px, py = after[k]                       # the walk just after joint i
             if self.revolute_mask[i]:                        # ẑ × (p_e − p_i), p_i the pivot
-                _, _, _, px, py = after[k]
                 J[0, i], J[1, i] = py - ey, ex - px
-            else:                                            # along the joint's own axis
-                _, c, s, _, _ = after[k]
+            else:                                            # along the joint's own axis (c, s)
                 J[0, i], J[1, i] = c, s
         if m == 3:                                           # dθ/dq: 1 for a revolute joint
             J[2] = self.revolute_mask.reshape((self.n,) + (1,) * len(shape))

@@ -177,12 +177,9 @@ def nearest_branch(q, target):
     flat = q.reshape(-1, 3)
     fam = closed_form.position_family(t, l2=flat[:, 2])                 # q: (2, k, 3)
     d = np.degrees(wrap_angle(fam.q[..., :2] - flat[None, :, :2]))
-    dist = np.sqrt(np.sum(d * d, axis=-1))                              # (2, k), NaN if unreachable
-    dist = np.where(np.isnan(dist), np.inf, dist)
-    b, dmin = np.argmin(dist, axis=0), np.min(dist, axis=0)
-    ok = np.isfinite(dmin)
-    shape = q.shape[:-1]
-    return Nearest(np.where(ok, b, -1).reshape(shape), np.where(ok, dmin, np.nan).reshape(shape))
+    dist = np.sqrt(np.sum(d * d, axis=-1))              # (2, k), NaN on both branches where l2 cannot reach t
+    branch = np.where(np.isnan(dist[0]), -1, np.argmin(dist, axis=0))
+    return Nearest(branch.reshape(q.shape[:-1]), dist.min(axis=0).reshape(q.shape[:-1]))
 
 
 def _branch_sign(q):

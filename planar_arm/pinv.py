@@ -75,8 +75,7 @@ def left(A):
     if np.any(_rank_deficient(A, n)):
         raise ValueError(f"left pseudo-inverse needs linearly independent columns, "
                          f"but A ({m}×{n}) has rank < {n}: AᵀA is singular — use svd or damped")
-    At = np.swapaxes(A, -1, -2)
-    return np.linalg.solve(At @ A, At)
+    return np.linalg.solve(A.mT @ A, A.mT)
 
 
 def right(A):

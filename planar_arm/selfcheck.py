@@ -186,8 +186,7 @@ class Problem:
     @property
     def scale(self):
         """The size of `expected` (see :func:`_size`), at least 1: what "small" is measured against."""
-        x = _size(self.expected, self.angle)
-        return max(1.0, float(np.max(x))) if x.size else 1.0
+        return float(np.max(_size(self.expected, self.angle), initial=1.0))
 
     @property
     def shown(self):

@@ -340,10 +340,9 @@ def _right_pinv(jacobian):
     G = jacobian @ jacobian.T
     det = G.det(method="berkowitz")
     numerator = jacobian.T @ G.adjugate()
-    ops_raw = size(numerator / det)
     det_s = trig_simplify(det)
-    matrix = sp.ImmutableMatrix(numerator.applyfunc(trig_simplify)) / det_s
-    return RightPinv(sp.ImmutableMatrix(matrix), det_s, ops_raw, size(matrix))
+    matrix = trig_simplify(numerator) / det_s
+    return RightPinv(matrix, det_s, size(numerator / det), size(matrix))
 
 
 def right_pinv(jacobian=None):

@@ -66,6 +66,7 @@ import time
 
 import ipywidgets as widgets
 import numpy as np
+from matplotlib.image import imsave
 
 from . import convergence, ik, pinv, plotting, screen, sheet
 from ._validate import as_finite, as_vector, choice, count, positive, scalar
@@ -426,10 +427,8 @@ class FigureView:
         """Draw the figure now (and, in "image" mode, put it into the Image widget)."""
         self.figure.canvas.draw()
         if self.mode == "image":
-            from PIL import Image
             buf = io.BytesIO()
-            rgba = np.asarray(self.figure.canvas.buffer_rgba())     # (height, width, 4), no copy
-            Image.fromarray(rgba).save(buf, format="png", compress_level=1)
+            imsave(buf, self.figure.canvas.buffer_rgba(), format="png", pil_kwargs={"compress_level": 1})
             self.widget.value = buf.getvalue()
 
 
@@ -577,14 +576,13 @@ def run_table(results, k, font):
     head, foot = [], []
     for r in results:
         row = ik.history_rows(r, [min(k, r.nit)])[0]
-        j = row.k
         name = ik.METHOD_NAMES[r.method] if len(results) > 1 else ""
-        head += [f"{name} q<sub>{j}</sub>", f"Δq<sub>{j}</sub>"]
+        head += [f"{name} q<sub>{row.k}</sub>", f"Δq<sub>{row.k}</sub>"]
         for cells, a, b in zip(rows, row.q, [None] * len(row.q) if row.dq is None else row.dq):
             cells += [fixed(a), "—" if b is None else fixed(b)]
         x = [number(v) for v in row.x[:2]] + ([f"{number(row.x[2])}°"] if r.pose else [])
-        foot.append(f"{name} K(q<sub>{j}</sub>) = ({', '.join(x)})"
-                    f", ‖e<sub>{j}</sub>‖ = {row.error:.3g}")
+        foot.append(f"{name} K(q<sub>{row.k}</sub>) = ({', '.join(x)})"
+                    f", ‖e<sub>{row.k}</sub>‖ = {row.error:.3g}")
     cell = "padding:1px 9px;text-align:right"
     out = [f"<div style='font-size:{font}'><table style='border-collapse:collapse'><tr><th></th>"]
     out += [f"<th style='{cell}'>{h}</th>" for h in head] + ["</tr>"]

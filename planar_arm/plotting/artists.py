@@ -87,15 +87,14 @@ class ArmArtist:
         The joint vector drawn.
     """
 
-    def __init__(self, ax, arm, q=None, frames=False, color=LINK, alpha=1.0, projector=None,
-                 zorder=4):
+    def __init__(self, ax, arm, q=None, frames=False, color=LINK, alpha=1.0, projector=None):
         s = self.style = style(projector)
         self.ax, self.arm = ax, as_arm(arm)
         self._size = 0.06 * arm.reach
         lw, ms = s.line, s.marker
 
-        def line(z, *fmt, **kw):          # stacked from z = zorder up: the travel at the bottom
-            return ax.plot([], [], *fmt, zorder=zorder + z, alpha=alpha, **kw)[0]
+        def line(z, *fmt, **kw):          # stacked from zorder 4 up: the travel at the bottom
+            return ax.plot([], [], *fmt, zorder=4 + z, alpha=alpha, **kw)[0]
 
         self.travel = line(0, color=TRAVEL, lw=1.4 * lw, solid_capstyle="butt")
         self.sleeves = line(0.1, color=CYLINDER, lw=1.9 * lw, solid_capstyle="butt")
@@ -105,12 +104,12 @@ class ArmArtist:
         self.joints = line(0.5, "o", mfc=JOINT_FACE, mec=color, mew=0.5 * lw, ms=ms, ls="none")
         self.gripper = line(0.6, color=GRIPPER, lw=0.7 * lw, solid_joinstyle="miter")
         self.end = line(0.7, "o", color=GRIPPER, ms=0.6 * ms)
-        self.frame_x = LineCollection([], colors=FRAME_X, linewidths=0.45 * lw, zorder=zorder + 0.8)
-        self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=zorder + 0.8)
+        self.frame_x = LineCollection([], colors=FRAME_X, linewidths=0.45 * lw, zorder=4.8)
+        self.frame_y = LineCollection([], colors=FRAME_Y, linewidths=0.45 * lw, zorder=4.8)
         ax.add_collection(self.frame_x, autolim=False)
         ax.add_collection(self.frame_y, autolim=False)
         self.frame_labels = [ax.text(0, 0, "", fontsize=0.8 * s.font, color="#444444",
-                                     ha="center", va="center", zorder=zorder + 0.9, clip_on=True)
+                                     ha="center", va="center", zorder=4.9, clip_on=True)
                              for _ in range(len(arm.elements) + 1)]
         self.show_frames = bool(frames)
         self.update(arm.clip(np.zeros(arm.n)) if q is None else q)
@@ -554,9 +553,7 @@ class IKFigure:
             self.iterates.append(IterateArtist(ax, arm, projector=projector))
             self.arm_artists.append(ArmArtist(ax, arm, projector=projector))
         self.error_curve = ErrorCurve(self.axes[-1], titles if n > 1 else (None,), projector=projector)
-        self.static.append(self.error_curve.tol_label)
-        if self.error_curve.legend:
-            self.static.append(self.error_curve.legend)
+        self.static += [a for a in (self.error_curve.tol_label, self.error_curve.legend) if a is not None]
         self.results = [None] * n
         self.k = 0
 

@@ -112,10 +112,12 @@ def frame_indices(nit, max_frames=50, hold=0):
     return np.concatenate([frames, np.full(count(hold, "hold"), nit)])
 
 
-def ik_figure(results, arm, projector=None):
-    """An offscreen :class:`IKFigure` holding `results`, one panel each."""
+def frames_and_figure(results, arm, max_frames, hold, projector):
+    """The iterations to show (:func:`frame_indices`) and an offscreen :class:`IKFigure` holding
+    `results`, one panel each."""
+    frames = frame_indices(max(r.nit for r in results), max_frames, hold)
     ikf = IKFigure(arm, [run_title(r) for r in results], projector=projector, offscreen=True)
-    return ikf.set_results(results)
+    return frames, ikf.set_results(results)
 
 
 def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
@@ -143,9 +145,7 @@ def animation(result, arm, max_frames=50, interval=120, hold=0, projector=None):
         Its figure is not managed by pyplot; ``anim.ik_figure`` is the :class:`IKFigure`.
     """
     from matplotlib.animation import FuncAnimation
-    results = runs_with_history(result)
-    frames = frame_indices(max(r.nit for r in results), max_frames, hold)
-    ikf = ik_figure(results, arm, projector)
+    frames, ikf = frames_and_figure(runs_with_history(result), arm, max_frames, hold, projector)
     # Frames are written with savefig, which the cached StaticBackground does not serve:
     # lay the figure out once and draw every frame whole.
     freeze_layout(ikf.figure)
@@ -161,7 +161,7 @@ def caption(results, arm, k):
     for r in results:
         i = min(k, r.nit)
         a1, a2, l2 = arm.to_degrees(r.qs[i])
-        lines.append(f"{ik.METHOD_NAMES.get(r.method, r.method)}: α1 = {a1:.1f}°, α2 = {a2:.1f}°, "
+        lines.append(f"{run_title(r, short=True)}: α1 = {a1:.1f}°, α2 = {a2:.1f}°, "
                      f"l2 = {l2:.2f}, ‖e‖ = {r.errors[i]:.2g}".replace("-", "−"))
     return "\n".join(lines)
 
@@ -206,8 +206,7 @@ def save_gif(result, arm, path, max_frames=40, fps=4, dpi=100, hold=4, projector
     results = runs_with_history(result)
     path = _file_path(path, (".gif",))
     fps, dpi = _within(fps, "fps", 0.01, 100), _within(dpi, "dpi", 10, 400)
-    frames = frame_indices(max(r.nit for r in results), max_frames, hold)
-    ikf = ik_figure(results, arm, projector)
+    frames, ikf = frames_and_figure(results, arm, max_frames, hold, projector)
     fig = ikf.figure
     fig.set_dpi(dpi)
     title = fig.suptitle(caption(results, arm, 0), fontsize=ikf.style.font)   # laid out with its lines

@@ -206,9 +206,8 @@ class FamilyPlot:
                 qd = np.degrees(wrap_angle(r.qs[:, :2]))
                 for i, col in enumerate((1, 0)):
                     xs, ys, given = seam_path(r.qs[:, 2], qd[:, col], marks=True)
-                    self.paths[j][i].set_data(xs, ys)
-                    self.paths[j][i].set_markevery(given)       # the iterates, not the seam's crossings
-                    self.paths[j][i].set_label(run_title(r))
+                    # Dots at the iterates, not at the seam's crossings.
+                    self.paths[j][i].set(data=(xs, ys), markevery=given, label=run_title(r))
                     self.starts[j][i].set_data(r.qs[:1, 2], qd[:1, col])
                     self.ends[j][i].set_data(r.qs[-1:, 2], qd[-1:, col])
                 if self.legend is not None:
@@ -236,8 +235,7 @@ class FamilyPlot:
             qd = np.degrees(wrap_angle(r.qs[j, :2]))
             for marker, col in zip(markers, (1, 0)):
                 marker.set_data([r.qs[j, 2]], [qd[col]])
-        ended = [f"{ik.METHOD_NAMES.get(r.method, r.method)} ended at {r.nit}"
-                 for r in self.results if r.nit < self.k]
+        ended = [f"{run_title(r, short=True)} ended at {r.nit}" for r in self.results if r.nit < self.k]
         self.label.set_text(f"k = {self.k}" + (f" ({', '.join(ended)})" if ended else ""))
         return self
 

@@ -282,8 +282,7 @@ class StaticBackground(martist.Artist):
                 parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
             patch = getattr(ax, "patch", None)
             self.parts += sorted(parts, key=lambda a: (a is not patch, a.get_zorder()))
-        for a in self.parts:
-            a.set_visible(False)
+        self.show_parts(False)
         self.key = self.pixels = None
         fig.add_artist(self)
 
@@ -309,6 +308,12 @@ class StaticBackground(martist.Artist):
         if hasattr(renderer, "copy_from_bbox"):
             self.key, self.pixels = key, renderer.copy_from_bbox(self.figure.bbox)
 
+    def show_parts(self, on):
+        """Let the cached parts draw as ordinary artists (`on`), this artist then drawing nothing,
+        or hide them from the normal draw again (its own)."""
+        for a in self.parts:
+            a.set_visible(on)
+        self.set_visible(not on)
 
     def invalidate(self):
         """Draw the parts anew at the next draw (call it when one of them has changed)."""
@@ -318,15 +323,11 @@ class StaticBackground(martist.Artist):
     def paused(self):
         """Within the block the cached parts draw as ordinary artists (a ``savefig`` at another
         size, a layout that must see them) and this artist draws nothing."""
-        for a in self.parts:
-            a.set_visible(True)
-        self.set_visible(False)
+        self.show_parts(True)
         try:
             yield self
         finally:
-            for a in self.parts:
-                a.set_visible(False)
-            self.set_visible(True)
+            self.show_parts(False)
             self.invalidate()
 
     @classmethod
