@@ -97,15 +97,23 @@ MAX_CAP = 5000
 KEYS_JS = """
   // Escape gives the focus back to the notebook (in JupyterLab), out of the explorer.
   root.addEventListener('keydown', (e) => e.key === 'Escape' && root.closest('.jp-Notebook')?.focus());
-  const mark = () => {   // for screen readers: Play's icon buttons named, status lines read out
+  const mark = () => {   // for screen readers: Play's buttons named, status lines read out, sliders
     root.querySelectorAll('.widget-play button:not([aria-label])').forEach((b) => {
       b.title = b.ariaLabel = ['play / pause', 'stop', 'repeat'][[...b.parentElement.children].indexOf(b)];
     });
     root.querySelectorAll('.planar-arm-status:not([role])').forEach((s) => s.setAttribute('role', 'status'));
+    root.querySelectorAll('.widget-slider').forEach((s) => {   // a slider says what its readout shows
+      const handle = s.querySelector('.noUi-handle');          // (α 0.1, not noUiSlider's own -1, the
+      const text = s.querySelector('.widget-readout')?.textContent.trim();      // log slider's exponent)
+      if (handle && text && handle.getAttribute('aria-valuetext') !== text) {
+        handle.setAttribute('aria-valuetext', text);
+      }
+    });
   };
   mark();
   new MutationObserver(mark).observe(root, {childList: true, subtree: true});   // parts rendered later
-  // (it runs at every change of a readout, a frame of Play: only what is still unmarked is touched)
+  // (it runs at every change of a readout, a frame of Play: only what differs is touched; noUiSlider
+  // sets its aria-valuetext before the readout changes, so the readout's text comes last)
   if (window.planarArmKeys) return;
   window.planarArmKeys = true;
   // A key on a control stays with it: JupyterLab would take a, b, m, d d or an arrow as a command
@@ -626,12 +634,15 @@ class Player:
         slider as it arrives, and a slider still at its old maximum would clip it (and send the
         clipped k back, leaving a longer run shown at the old end). So for a longer run both
         maxima go first; for a shorter one both values (a smaller maximum would clip the old
-        value on its way, and a run of 0 iterations was shown at k = 1)."""
+        value on its way, and a run of 0 iterations was shown at k = 1). A run of 0 iterations has
+        nothing to play, so Play and the slider are disabled (their maximum stays 1, where Play
+        would take the error panel's cursor past the run's end)."""
         if n < self.slider.value:
             self.play.value = self.slider.value = n
         with self.play.hold_sync(), self.slider.hold_sync():
             self.play.max = self.slider.max = max(n, 1)   # a slider needs max > min; k stays 0 when n = 0
         self.play.value = self.slider.value = n
+        self.play.disabled = self.slider.disabled = n == 0
         self.play.interval = int(np.clip(6000 / max(n, 1), 50, 250))
 
 
@@ -1060,8 +1071,12 @@ def family_report(results):
             text += (f" — lands on the branch {convergence.BRANCHES[b]} at (α1, α2, l2) = "
                      f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})".replace("-", "−"))
         lines.append(run_line(r, text))
-    t = results[0].target
-    if np.all(np.isnan(convergence.family_degrees(t).a2)):
+    t, l1 = results[0].target, results[0].arm.elements[1].length
+    if not np.any(t):       # the base: K(q) = 0 takes l2 = l1 and α2 = ±180°, with any α1
+        lines.append((f"no curve to draw: t = (0, 0), the base, is reached only with l2 = {l1:g} and the "
+                      "elbow folded back (α2 = ±180°), at any α1: the whole family sits at that one l2",
+                      "warn"))
+    elif np.all(np.isnan(convergence.family_degrees(t).a2)):
         lines.append((f"no solution to draw: t = ({number(t[0])}, {number(t[1])}) is out of reach "
                       f"for every l2 in {L2_LIMITS_TEXT}", "warn"))
     return lines

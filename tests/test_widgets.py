@@ -343,6 +343,9 @@ def test_ik_explorer_pose_and_the_singular_start():
     w.sliders["a2"].value = 90  # det J = l1 cos α2 = 0
     assert w.result.status == "singular" and "singular Jacobian" in status_text(w)
     assert w.play.max == 1 and w.result.nit == 0  # a slider needs max > min; k stays 0
+    assert w.play.disabled and w.sliders["k"].disabled           # nothing to play (Play moved k to 1)
+    w.sliders["a2"].value = 0
+    assert w.result.nit > 0 and not w.play.disabled and not w.sliders["k"].disabled
     assert "theta" not in widgets.ik_explorer().sliders
 
 
@@ -393,6 +396,11 @@ def test_family_explorer_colours_each_run_and_warns_that_nothing_can_be_drawn():
     assert gradient.startswith("⚠ gradient descent: iteration cap reached")
     w.sliders["x"].value, w.sliders["y"].value = 22.0, 0.0
     assert status_lines(w)[-1] == (warn, "⚠ no solution to draw: t = (22, 0) is out of reach for every l2 in [5, 10]")
+    w.sliders["x"].value = 0.0                      # the base: one l2 reaches it, at every α1
+    assert status_lines(w)[-1] == (warn, "⚠ no curve to draw: t = (0, 0), the base, is reached only with "
+                                   "l2 = 10 and the elbow folded back (α2 = ±180°), at any α1: the whole family "
+                                   "sits at that one l2")
+    assert_allclose(ARM.position(closed_form.position_family([0, 0], l2=10.0).q), 0, atol=1e-12)
 
 
 def test_status_line_numbers_do_not_break_across_lines():
@@ -682,6 +690,29 @@ def test_basin_explorer_redraws_the_same_images(basin_w):
     assert w.sliders["alpha"].value == pytest.approx(0.01)
     assert w.basin_plot.images[0] is image
     assert w.figure is fig and w.view.widget is view
+
+
+def legends_over_axes(fig):
+    """The figure legends that overlap an axes' ticks, labels or title, as the figure is laid out now
+    (no new layout: the explorer's own, frozen once)."""
+    with plotting.StaticBackground.paused_in(fig):
+        fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        return [(legend.get_texts()[-1].get_text(), ax.get_ylabel() or ax.get_title())
+                for legend in fig.legends for ax in fig.axes
+                if legend.get_window_extent(renderer).overlaps(ax.get_tightbbox(renderer))]
+
+
+@pytest.mark.parametrize("projector", [False, True])
+def test_the_lab_explorers_keep_their_legends_off_the_axes_in_every_view(projector):
+    # The basin map by iterations had its legend over "start α2 (degrees)": constrained layout's
+    # first pass had not settled beside the square panel and its colour bar.
+    basins = widgets.basin_explorer(n=24, projector=projector)
+    for by in ("branch", "nit", "failure"):
+        basins.colour_by.value = by
+        assert legends_over_axes(basins.figure) == [], by
+    assert legends_over_axes(widgets.family_explorer(projector=projector).figure) == []
+    assert legends_over_axes(widgets.race(projector=projector).figure) == []
 
 
 @pytest.mark.parametrize("by", ["nit", "failure", "branch"])

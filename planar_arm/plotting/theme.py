@@ -233,12 +233,19 @@ def subplots(nrows=1, ncols=1, figsize=(9, 4), **kwargs):
 
 
 def freeze_layout(fig):
-    """Lay the figure out once (constrained layout), then keep the positions fixed.
+    """Lay the figure out (constrained layout), then keep the positions fixed.
 
-    Constrained layout costs more than the rest of a redraw, so it runs only here.
+    Constrained layout costs more than the rest of a redraw, so it runs only here. Where an
+    axes keeps a fixed shape, its first pass may not have settled: a square basin map beside
+    its colour bar had the legend over its y label. A second pass, from the first's positions,
+    then runs (only then: it costs as much again).
     """
     fig.set_layout_engine("constrained")
     fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    if any(legend.get_window_extent(renderer).overlaps(ax.get_tightbbox(renderer))
+           for legend in fig.legends for ax in fig.axes):
+        fig.draw_without_rendering()
     fig.set_layout_engine("none")
 
 

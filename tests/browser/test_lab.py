@@ -274,6 +274,30 @@ def test_slider_takes_arrow_keys(nb):
     assert key["ok"], f"arrow key on a focused slider handle: {key['tried']}"
 
 
+SPOKEN_JS = """(sliders) => sliders.map((s) => [
+  s.querySelector('.widget-label')?.textContent.trim(),
+  s.querySelector('.noUi-handle')?.getAttribute('aria-valuetext'),
+  s.querySelector('.widget-readout')?.textContent.trim()])"""
+
+
+def test_sliders_tell_a_screen_reader_what_their_readout_shows(nb):
+    """A screen reader says a slider's aria-valuetext: it must be the readout a student sees
+    (step α 0.1), not noUiSlider's own number (a log slider's exponent, −1.0), also after a key."""
+    sliders = nb.page.locator(".planar-arm .widget-slider")
+    slider_outputs(nb.page, nb.path)
+    spoken = sliders.evaluate_all(SPOKEN_JS)
+    assert spoken and all(said == shown for _, said, shown in spoken), spoken
+    handle = nb.page.locator(".planar-arm .widget-slider:has-text('step α') .noUi-handle").first
+    if handle.count():
+        before = handle.get_attribute("aria-valuetext")
+        handle.focus()
+        nb.page.keyboard.press("ArrowRight")
+        nb.page.wait_for_function("([h, v]) => h.getAttribute('aria-valuetext') !== v",
+                                  arg=[handle.element_handle(), before], timeout=10_000)
+        spoken = sliders.evaluate_all(SPOKEN_JS)
+        assert all(said == shown for _, said, shown in spoken), spoken
+
+
 def test_play_advances_counter(nb):
     for k, play in enumerate(play_buttons(nb.page, nb.path)):
         t0 = time.monotonic()
