@@ -236,16 +236,17 @@ def freeze_layout(fig):
     """Lay the figure out (constrained layout), then keep the positions fixed.
 
     Constrained layout costs more than the rest of a redraw, so it runs only here. Where an
-    axes keeps a fixed shape, its first pass may not have settled: a square basin map beside
-    its colour bar had the legend over its y label. A second pass, from the first's positions,
-    then runs (only then: it costs as much again).
+    axes keeps a fixed shape, one pass may not settle it: a square basin map beside its colour
+    bar had the legend over its y label. Another pass, from the last one's positions, then runs
+    (only then, as it costs as much again; up to three in all: matplotlib 3.8 needs three there).
     """
     fig.set_layout_engine("constrained")
-    fig.draw_without_rendering()
-    renderer = fig.canvas.get_renderer()
-    if any(legend.get_window_extent(renderer).overlaps(ax.get_tightbbox(renderer))
-           for legend in fig.legends for ax in fig.axes):
+    for _ in range(3):
         fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        if not any(legend.get_window_extent(renderer).overlaps(ax.get_tightbbox(renderer))
+                   for legend in fig.legends for ax in fig.axes):
+            break
     fig.set_layout_engine("none")
 
 
@@ -289,7 +290,7 @@ class StaticBackground(martist.Artist):
                 parts += [ax.patch, ax.xaxis, ax.yaxis, *ax.spines.values(), ax.title]
             patch = getattr(ax, "patch", None)
             self.parts += sorted(parts, key=lambda a: (a is not patch, a.get_zorder()))
-        self.show_parts(False)
+        self._show_parts(False)
         self.key = self.pixels = None
         fig.add_artist(self)
 
@@ -315,7 +316,7 @@ class StaticBackground(martist.Artist):
         if hasattr(renderer, "copy_from_bbox"):
             self.key, self.pixels = key, renderer.copy_from_bbox(self.figure.bbox)
 
-    def show_parts(self, on):
+    def _show_parts(self, on):
         """Let the cached parts draw as ordinary artists (`on`), this artist then drawing nothing,
         or hide them from the normal draw again (its own)."""
         for a in self.parts:
@@ -330,11 +331,11 @@ class StaticBackground(martist.Artist):
     def paused(self):
         """Within the block the cached parts draw as ordinary artists (a ``savefig`` at another
         size, a layout that must see them) and this artist draws nothing."""
-        self.show_parts(True)
+        self._show_parts(True)
         try:
             yield self
         finally:
-            self.show_parts(False)
+            self._show_parts(False)
             self.invalidate()
 
     @classmethod
