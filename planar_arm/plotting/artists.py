@@ -227,8 +227,8 @@ class TargetArtist:
     def __init__(self, ax, target=None, reach=20.0, projector=None):
         s = style(projector)
         self._size = 0.09 * positive(reach, "reach")
-        self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec=BLACK,    # whole at the
-                              mew=0.25 * s.line, zorder=8, clip_on=False)[0]       # sliders' ends too
+        self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec=BLACK,
+                              mew=0.25 * s.line, zorder=8)[0]
         outline = [patheffects.Stroke(linewidth=0.7 * s.line, foreground=BLACK), patheffects.Normal()]
         self.heading = ax.plot([], [], color=TARGET, lw=0.4 * s.line, solid_capstyle="butt", zorder=7.9,
                                path_effects=outline)[0]
