@@ -283,8 +283,7 @@ SPOKEN_JS = """(sliders) => sliders.map((s) => [
 def test_sliders_tell_a_screen_reader_what_their_readout_shows(nb):
     """A screen reader says a slider's aria-valuetext: it must be the readout a student sees
     (step α 0.1), not noUiSlider's own number (a log slider's exponent, −1.0), also after a key."""
-    sliders = nb.page.locator(".planar-arm .widget-slider")
-    slider_outputs(nb.page, nb.path)
+    sliders = slider_outputs(nb.page, nb.path).locator(".planar-arm .widget-slider")
     spoken = sliders.evaluate_all(SPOKEN_JS)
     assert spoken and all(said == shown for _, said, shown in spoken), spoken
     handle = nb.page.locator(".planar-arm .widget-slider:has-text('step α') .noUi-handle").first
