@@ -767,6 +767,17 @@ def _at_limits(arm, q):
                      for j, v, hit in zip(arm.joints, shown, arm.at_limit(q)) if hit)
 
 
+def _pose_text(t):
+    """The pose t no configuration takes, for a message, its heading θ in degrees; a θ over a full turn
+    was perhaps meant in degrees, which the text then says."""
+    found = "closed_form.pose_solutions finds none"
+    tip = f"the tip at ({t[0]:.4g}, {t[1]:.4g}) with heading θ"
+    if abs(t[2]) <= 2 * np.pi * (1 + 1e-9):
+        return f"{tip} = {np.degrees(t[2]):.4g}° ({found})"
+    return (f"{tip} = {t[2]:g} rad = {np.degrees(t[2]):.4g}° ({found}; θ is in radians here: for {t[2]:g}° "
+            f"write np.radians({t[2]:g}))")
+
+
 def _message(arm, status, errors, tol, qs, max_iter, t):
     """The status as a sentence, from the run's ‖e_k‖ (`errors`) and its iterates q_k (`qs`)."""
     nit, err, q = len(errors) - 1, errors[-1], qs[-1]
@@ -798,13 +809,11 @@ def _message(arm, status, errors, tol, qs, max_iter, t):
         if r <= arm.reach:            # (x, y) within the reach, but not with this heading
             l2 = arm.elements[3]
             return (f"target pose out of reach: no configuration with {l2.label} in [{l2.limits[0]:g}, "
-                    f"{l2.limits[1]:g}] puts the tip at ({t[0]:.4g}, {t[1]:.4g}) with heading θ = "
-                    f"{np.degrees(t[2]):.4g}° (closed_form.pose_solutions finds none), so no step size α "
-                    f"helps; {ended}")
+                    f"{l2.limits[1]:g}] puts {_pose_text(t)}, so no step size α helps; {ended}")
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
                 f"reachable point is {r - arm.reach:.4g} away, and {ended}")
     if status == "limit":
-        there = ("no configuration within the limits takes this pose (closed_form.pose_solutions finds none)"
+        there = (f"no configuration within the limits puts {_pose_text(t)}"
                  if _pose_out_of_reach(arm, t) else "another start may still reach the target")
         return (f"stuck at a joint limit ({_at_limits(arm, q)}): the error would fall only past it, so "
                 f"the step within the limits no longer moves the arm; ‖e‖ = {err:.3g} after "

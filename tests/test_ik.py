@@ -381,12 +381,24 @@ def test_a_reachable_pose_and_a_pose_stuck_on_a_limit_keep_their_status():
 @pytest.mark.parametrize("target, says", [
     ([0.0, 0.0], "another start may still reach the target"),      # reachable: l2 = 10, α2 = 180°
     ([5, 10, np.radians(123)], "another start may still reach the target"),    # a pose with a solution
-    ([5, 10, np.radians(45)], "no configuration within the limits takes this pose (closed_form"),
+    ([5, 10, np.radians(45)], "no configuration within the limits puts the tip at (5, 10) with heading θ = 45° "
+                              "(closed_form.pose_solutions finds none)"),
 ])
 def test_a_run_stuck_on_a_limit_says_whether_the_target_is_there_to_reach(target, says):
     """"Stuck at a joint limit" is where this start led; the base (0, 0) read as unreachable."""
     r = ik.newton(PS05_ARM, target, Q0)
     assert r.status == "limit" and r.message.startswith("stuck at a joint limit") and says in r.message
+
+
+@pytest.mark.parametrize("method", ["newton", "gradient"])
+def test_a_pose_whose_heading_was_written_in_degrees_is_told_radians(method):
+    """θ = 45 is 45 rad, 2578°: the run fails, and its message says how to write 45°. A heading
+    within a full turn gets no such hint."""
+    r = ik.solve(PS05_ARM, [5, 10, 45], Q0, method)
+    assert not r.success and r.status in ("limit", "out_of_reach")
+    assert "heading θ = 45 rad = 2578° (closed_form.pose_solutions finds none; θ is in radians here: for 45° " \
+           "write np.radians(45))" in r.message
+    assert "radians" not in ik.solve(PS05_ARM, [5, 10, -np.pi / 4], Q0, method).message
 
 
 # ---- from a mutation run: behaviours no test pinned (each test failed on its mutant) ----
