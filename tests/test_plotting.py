@@ -1,5 +1,6 @@
 """The figures of planar_arm.plotting: the convergence lab's figures, export, GIFs."""
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -472,6 +473,27 @@ def test_a_pose_targets_heading_is_drawn_in_no_runs_colour_and_long_enough_to_se
     assert np.hypot(x1 - x0, y1 - y0) >= 4 and np.degrees(np.arctan2(y1 - y0, x1 - x0)) == pytest.approx(60)
     runs = {to_hex(c) for c in [*theme.METHOD_COLOURS.values(), *theme.OTHER_RUNS]}
     assert to_hex(heading.get_color()) not in runs
+
+
+@pytest.mark.parametrize("target", [T, (1.0, 17.55)])
+def test_the_targets_star_leaves_the_layout_alone(target):
+    """The star reaches past the axes' edge (whole at the sliders' ends) but takes no part in
+    constrained layout: on the edge it would push the axes in; outside the limits, where 04's zoom
+    leaves t = (5, 10), an unclipped star collapsed the axes (with a warning)."""
+    def positions(target):
+        fig = plotting.new_figure((9, 4.5), offscreen=True)
+        fig.set_layout_engine("constrained")
+        axes = fig.subplots(1, 2)
+        for ax in axes:
+            if target is not None:
+                plotting.TargetArtist(ax, target)
+            ax.set(xlim=(-0.3, 1.0), ylim=(16.9, 18.2), xticks=[], yticks=[])     # no labels beyond the axes
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            fig.canvas.draw()
+        return [ax.get_position().bounds for ax in axes]
+
+    assert_allclose(positions(target), positions(None))
 
 
 @pytest.mark.parametrize("max_iter, last", [(1, 1), (5, 5), (153, 150)])

@@ -335,6 +335,17 @@ def test_no_event_handler_raises_into_the_notebook(ik_w, monkeypatch):
     assert "solver exploded" in status_text(ik_w) and ik_w.result is before
 
 
+def test_ik_explorer_draws_the_target_whole_at_the_sliders_ends():
+    w = widgets.ik_explorer()
+    w.sliders["x"].value, w.sliders["y"].value = w.sliders["x"].max, w.sliders["y"].max
+    star = w.ik_figure.targets[0].marker
+    w.figure.canvas.draw()
+    box, axes = star.get_window_extent(w.figure.canvas.get_renderer()), w.ik_figure.axes[0].bbox
+    assert box.x1 > axes.x1 and box.y1 > axes.y1         # (22, 22) sticks out of the axes' box …
+    clip = star.get_clip_box()
+    assert clip.contains(box.x1, box.y1) and w.figure.bbox.contains(box.x1, box.y1)   # … and drawn whole
+
+
 def test_ik_explorer_pose_and_the_singular_start():
     w = widgets.ik_explorer(pose=True)
     assert w.result.pose and w.result.success and "theta" in w.sliders
