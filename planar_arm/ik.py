@@ -768,8 +768,8 @@ def _at_limits(arm, q):
 
 
 def _pose_text(t):
-    """The pose t no configuration takes, for a message, its heading θ in degrees; a θ over a full turn
-    was perhaps meant in degrees, which the text then says."""
+    """For a message: the pose t that no configuration takes, its heading θ in degrees. A θ beyond a
+    full turn was perhaps written in degrees; the text then says how to write it in radians."""
     found = "closed_form.pose_solutions finds none"
     tip = f"the tip at ({t[0]:.4g}, {t[1]:.4g}) with heading θ"
     if abs(t[2]) <= 2 * np.pi * (1 + 1e-9):

@@ -336,14 +336,15 @@ def test_no_event_handler_raises_into_the_notebook(ik_w, monkeypatch):
 
 
 def test_ik_explorer_draws_the_target_whole_at_the_sliders_ends():
-    w = widgets.ik_explorer()
-    w.sliders["x"].value, w.sliders["y"].value = w.sliders["x"].max, w.sliders["y"].max
-    star = w.ik_figure.targets[0].marker
+    """At (22, 22) the star sticks out of the arm panel's box, drawn whole, and so does a pose's
+    heading pointing out of it (θ = 30°)."""
+    w = widgets.ik_explorer(pose=True)
+    w.sliders["x"].value, w.sliders["y"].value, w.sliders["theta"].value = 22, 22, 30
     w.figure.canvas.draw()
-    box, axes = star.get_window_extent(w.figure.canvas.get_renderer()), w.ik_figure.axes[0].bbox
-    assert box.x1 > axes.x1 and box.y1 > axes.y1         # (22, 22) sticks out of the axes' box …
-    clip = star.get_clip_box()
-    assert clip.contains(box.x1, box.y1) and w.figure.bbox.contains(box.x1, box.y1)   # … and drawn whole
+    target, axes, renderer = w.ik_figure.targets[0], w.ik_figure.axes[0].bbox, w.figure.canvas.get_renderer()
+    star, heading = target.marker.get_window_extent(renderer), target.heading.get_tightbbox(renderer)
+    assert star.x1 > axes.x1 and star.y1 > axes.y1 and heading.x1 > axes.x1 + 5
+    assert target.marker.get_clip_box().contains(star.x1, star.y1) and w.figure.bbox.contains(star.x1, star.y1)
 
 
 def test_ik_explorer_pose_and_the_singular_start():

@@ -228,15 +228,18 @@ class TargetArtist:
     def __init__(self, ax, target=None, reach=20.0, projector=None):
         s = style(projector)
         self._size = 0.09 * positive(reach, "reach")
-        # Clipped to the axes' box grown by a tenth, so that a star at its edge (the target sliders'
-        # ends) is drawn whole; and not in the layout, as a star clipped to the box is not: constrained
-        # layout would make room for it, and a target outside the limits (04's zoom) collapsed the axes.
         self.marker = ax.plot([], [], "*", color=TARGET, ms=1.6 * s.marker, mec=BLACK,
-                              mew=0.25 * s.line, zorder=8, in_layout=False)[0]
-        self.marker.set_clip_box(TransformedBbox(Bbox([[-0.1, -0.1], [1.1, 1.1]]), ax.transAxes))
+                              mew=0.25 * s.line, zorder=8)[0]
         outline = [patheffects.Stroke(linewidth=0.7 * s.line, foreground=BLACK), patheffects.Normal()]
         self.heading = ax.plot([], [], color=TARGET, lw=0.4 * s.line, solid_capstyle="butt", zorder=7.9,
                                path_effects=outline)[0]
+        # Both clipped to the axes' box grown by a tenth, so that a target at its edge (the target
+        # sliders' ends) is drawn whole; and kept out of the layout, as lines clipped to the box are:
+        # constrained layout would make room for them, and a target outside the limits (04's zoom)
+        # collapsed the axes.
+        near = TransformedBbox(Bbox([[-0.1, -0.1], [1.1, 1.1]]), ax.transAxes)
+        for line in (self.marker, self.heading):
+            line.set(clip_box=near, in_layout=False)
         if target is not None:
             self.update(target)
 
