@@ -193,6 +193,8 @@ def _ik(args):
              if j.kind == "revolute" and abs(v) > 360]
     if turns:                           # (ik.solve refuses them, as degrees written for radians)
         raise ValueError(f"start: {turns[0]} is more than a full turn: give each angle within ±360°")
+    if args.theta is not None and abs(args.theta) > 360:    # (ik.solve's hint for it speaks of radians)
+        raise ValueError(f"theta: {args.theta:g}° is more than a full turn: give θ within ±360°")
     r = ik.solve(ARM, target, start, method=args.method, limits=args.limits,
                  **{k: v for k, v in options.items() if v is not None})
     qs, poses = ARM.to_degrees(r.qs), ARM.pose(r.qs, check_limits=False)

@@ -282,6 +282,7 @@ def test_sheet_json(capsys):
     ("ik --target nan 10", "target must be finite"),
     ("ik --target 5", "--target"),
     ("ik --theta inf", "theta must be finite"),
+    ("ik --theta -2578.31", "theta: -2578.31° is more than a full turn: give θ within ±360°"),
     ("ik --inverse inv", "square Jacobian"),
     ("ik --method gradient --inverse svd", "--inverse applies only to --method newton"),
     ("ik --damping 0.3", "--damping applies only to --inverse damped"),
