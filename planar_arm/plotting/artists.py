@@ -233,10 +233,10 @@ class TargetArtist:
         outline = [patheffects.Stroke(linewidth=0.7 * s.line, foreground=BLACK), patheffects.Normal()]
         self.heading = ax.plot([], [], color=TARGET, lw=0.4 * s.line, solid_capstyle="butt", zorder=7.9,
                                path_effects=outline)[0]
-        # Both clipped to the axes' box grown by a tenth, so that a target at its edge (the target
-        # sliders' ends) is drawn whole; and kept out of the layout, as lines clipped to the box are:
-        # constrained layout would make room for them, and a target outside the limits (04's zoom)
-        # collapsed the axes.
+        # Both are clipped to the axes' box grown by a tenth, so that a target at its edge (the target
+        # sliders' ends) is drawn whole, and kept out of the layout, as lines clipped to the axes' own
+        # box are: constrained layout would make room for them, and a target outside the limits (04's
+        # zoom) collapsed the axes.
         near = TransformedBbox(Bbox([[-0.1, -0.1], [1.1, 1.1]]), ax.transAxes)
         for line in (self.marker, self.heading):
             line.set(clip_box=near, in_layout=False)
