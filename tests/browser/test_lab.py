@@ -57,6 +57,7 @@ async () => {
 }
 """
 
+FONT_CACHE_NOTE = "Matplotlib is building the font cache; this may take a moment."
 CELLS_JS = """
 () => {
   const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
@@ -71,6 +72,8 @@ CELLS_JS = """
       head: src.split('\\n')[0].slice(0, 70),
       errors: outputs.filter((o) => o.output_type === 'error')
                      .map((o) => o.ename + ': ' + o.evalue),
+      stderr: outputs.filter((o) => o.output_type === 'stream' && o.name === 'stderr')
+                     .map((o) => o.text).join(''),
       widgets: outputs.filter((o) => o.data &&
                               o.data['application/vnd.jupyter.widget-view+json']).length,
       checked: src.split('\\n').some((l) => l.trim() === '# NBVAL_CHECK_OUTPUT'),
@@ -230,6 +233,11 @@ def test_cells_run_without_errors(nb):
     assert nb.run_error is None, f"run-all failed: {nb.run_error}"
     errors = [f"cell {c['index']} ({c['head']!r}): {e}" for c in nb.cells for e in c["errors"]]
     assert not errors, "error outputs:\n" + "\n".join(errors)
+    # nor warnings (stderr), but for matplotlib's note while it builds its font cache: each new lite
+    # kernel does (Pyodide 0.27.7 ships a font list for a newer matplotlib; see the README)
+    warned = [f"cell {c['index']} ({c['head']!r}): {text}" for c in nb.cells
+              if (text := c["stderr"].replace(FONT_CACHE_NOTE, "").strip())]
+    assert not warned, "output on stderr:\n" + "\n".join(warned)
     # Lab shows a failing JavaScript output in the cell, not in the console
     assert not nb.page.evaluate(OUTPUTS_SAY_JS, "Javascript Error"), \
         "a JavaScript output failed in the page"
