@@ -226,7 +226,7 @@ class Arm:
                 raise ValueError(f"{where}{self.joints[i].name} = {bad:.10g} is outside its limits "
                                  f"[{lo:g}, {hi:g}]")
         if turns:
-            i, bad = self._first(q, self.revolute_mask & (np.abs(q) > 2 * np.pi * (1 + 1e-9)))
+            i, bad = self._first(q, self.revolute_mask & (np.abs(q) > transforms.FULL_TURN))
             if i is not None:
                 labels = ", ".join(j.label for j in self.joints)
                 fits_deg = self.revolute_mask[:-1].all() and not self.revolute_mask[-1]  # angles, one length

@@ -28,7 +28,7 @@ import numpy as np
 from . import closed_form, pinv
 from ._validate import as_finite, as_float, as_matrices, as_vectors, choice, count, positive
 from .arm import as_arm
-from .transforms import wrap_angle
+from .transforms import FULL_TURN, wrap_angle
 
 __all__ = ["IKResult", "newton", "gradient_descent", "solve", "solve_batch", "newton_step",
            "gradient_step", "respect_limits", "error", "error_function", "gradient", "history_rows",
@@ -772,7 +772,7 @@ def _pose_text(t):
     full turn was perhaps written in degrees; the text then says how to write it in radians."""
     found = "closed_form.pose_solutions finds none"
     tip = f"the tip at ({t[0]:.4g}, {t[1]:.4g}) with heading θ"
-    if abs(t[2]) <= 2 * np.pi * (1 + 1e-9):
+    if abs(t[2]) <= FULL_TURN:
         return f"{tip} = {np.degrees(t[2]):.4g}° ({found})"
     return (f"{tip} = {t[2]:g} rad = {np.degrees(t[2]):.4g}° ({found}; θ is in radians here: for {t[2]:g}° "
             f"write np.radians({t[2]:g}))")

@@ -10,7 +10,12 @@ import numpy as np
 
 from ._validate import as_finite, as_float
 
-__all__ = ["rot", "trans", "deg", "wrap_angle"]
+__all__ = ["rot", "trans", "deg", "wrap_angle", "FULL_TURN"]
+
+#: More than this (2π, and a hair for rounding) is more than a full turn: an angle written in
+#: degrees where radians are expected. :meth:`planar_arm.arm.Arm.check` refuses it in a start,
+#: and :mod:`planar_arm.ik`'s messages point it out in a pose's heading.
+FULL_TURN = 2 * np.pi * (1 + 1e-9)
 
 
 def rot(a):
