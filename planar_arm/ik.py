@@ -413,7 +413,7 @@ def solve(arm, target, q0, method="newton", alpha=None, tol=1e-6, max_iter=None,
     q, nit = qs[-1], len(qs) - 1
     status = str(_why_stopped(arm, t, status, q, limits))
     return IKResult(q=q, success=status == "converged", status=status, nit=nit, error=float(errors[-1]),
-                    message=_message(arm, status, errors, tol, qs, max_iter, t),
+                    message=_message(arm, status, errors, tol, qs, max_iter, t, method),
                     qs=qs, positions=positions, errors=errors, dqs=dqs, method=method, inverse=inverse,
                     alpha=alpha, tol=tol, target=t, limits=limits, arm=arm, damping=damping)
 
@@ -778,7 +778,25 @@ def _pose_text(t):
             f"write np.radians({t[2]:g}))")
 
 
-def _message(arm, status, errors, tol, qs, max_iter, t):
+def _still_falling(errors, tol, max_iter, method):
+    """The advice for a run that reached its cap with ‖e‖ still falling: how many more iterations
+    reach tol at the rate of its last steps (the factor per step over up to 20), and whether a larger
+    cap is the way there (at most another cap's worth) or too slow to be."""
+    w = min(len(errors) - 1, 20)
+    rate = (errors[-1] / errors[-1 - w]) ** (1 / w)
+    if not rate < 1:               # only the very last step fell
+        return "; the error is still falling: a larger cap takes it further"
+    more = np.log(tol / errors[-1]) / np.log(rate)
+    about = f"{float(f'{more:.2g}'):,.0f}"                # two digits: it is an estimate
+    if more <= max_iter:
+        return (f"; the error is still falling: at this rate about {about} more iterations reach tol, so a "
+                "larger cap gets there (a larger step size α may get there sooner)")
+    return (f"; the error is still falling, but slowly: at this rate tol is about {about} more iterations "
+            "away, so a larger cap is the slow way there; a larger step size α (while the steps stay stable)"
+            + (" or Newton's method" if method == "gradient" else "") + " gets there sooner")
+
+
+def _message(arm, status, errors, tol, qs, max_iter, t, method):
     """The status as a sentence, from the run's ‖e_k‖ (`errors`) and its iterates q_k (`qs`)."""
     nit, err, q = len(errors) - 1, errors[-1], qs[-1]
     if status == "converged":
@@ -794,8 +812,7 @@ def _message(arm, status, errors, tol, qs, max_iter, t):
         elif np.any(np.sum(steps[1:] * steps[:-1], axis=-1) < 0):      # a step turned back on the last
             advice = "; the steps swing back and forth: a smaller step size α may get there sooner"
         elif nit and err < errors[-2]:
-            advice = ("; the error is still falling: a larger cap takes it further, and a larger step size α "
-                      "may get there sooner")
+            advice = _still_falling(errors, tol, max_iter, method)
         else:
             advice = ""
         return (f"iteration cap reached: {iterations_text(max_iter)}, ‖e‖ = {err:.3g} is still above "
@@ -810,6 +827,10 @@ def _message(arm, status, errors, tol, qs, max_iter, t):
             l2 = arm.elements[3]
             return (f"target pose out of reach: no configuration with {l2.label} in [{l2.limits[0]:g}, "
                     f"{l2.limits[1]:g}] puts {_pose_text(t)}, so no step size α helps; {ended}")
+        best = int(np.argmin(errors))
+        if nit == max_iter and err > 1.5 * errors[best]:      # far above its lowest: it bounces about
+            ended += (f"; its steps overshoot (‖e‖ was down to {errors[best]:.4g} at k = {best}), so a "
+                      "smaller step size α gets nearer")
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
                 f"reachable point is {r - arm.reach:.4g} away, and {ended}")
     if status == "limit":

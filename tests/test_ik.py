@@ -101,8 +101,18 @@ def test_a_capped_run_says_whether_a_smaller_or_a_larger_step_size_helps():
     slow = ik.gradient_descent(ARM, T, Q0, alpha=1e-4)         # still falling at the cap: a larger α helps
     assert slow.status == "max_iter" and np.all(np.diff(slow.errors) < 0)
     assert slow.message == ("iteration cap reached: 500 iterations, ‖e‖ = 5.91 is still above tol 1e-06; the "
-                            "error is still falling: a larger cap takes it further, and a larger step size α "
-                            "may get there sooner")
+                            "error is still falling, but slowly: at this rate tol is about 31,000 more "
+                            "iterations away, so a larger cap is the slow way there; a larger step size α "
+                            "(while the steps stay stable) or Newton's method gets there sooner")
+    near = ik.newton(ARM, T, Q0, alpha=0.1, max_iter=120)       # 33 steps short of the sheet's 153
+    assert near.message.endswith("the error is still falling: at this rate about 32 more iterations reach tol, "
+                                 "so a larger cap gets there (a larger step size α may get there sooner)")
+    assert ik.newton(ARM, T, Q0, alpha=0.1).nit == 153
+    # A pose whose gradient descent crawls: 0.0509 at 500 iterations, 0.0493 at 5000, no larger α settles
+    crawl = ik.gradient_descent(ARM, [5, 10, np.radians(5)], Q0, alpha=0.01)
+    assert "but slowly: at this rate tol is about 1,600,000 more iterations away" in crawl.message
+    assert ik.gradient_descent(ARM, [5, 10, np.radians(5)], Q0, alpha=0.01, max_iter=5000).error > 0.049
+    assert ik.newton(ARM, [5, 10, np.radians(5)], Q0).success
     swinging = ik.gradient_descent(ARM, T, Q0, alpha=0.014)     # falling, slowly: each step undoes the last
     steps = np.diff(swinging.qs[-11:], axis=0)
     assert swinging.status == "max_iter" and np.all(np.sum(steps[1:] * steps[:-1], axis=1) < 0)
@@ -353,6 +363,13 @@ def test_an_out_of_reach_message_keeps_how_the_run_ended():
     assert stretched.status == "out_of_reach" and stretched.nit < 50
     assert stretched.message.endswith(f"after {stretched.nit} iterations, when its steps stopped moving the arm, "
                                       "with l2 = 10 on its limit")       # (why before the cap: it said nothing)
+    # gradient descent at the sheet's α bounces about out there: 14.83 at k = 47, 41.47 at the cap
+    bouncing = ik.gradient_descent(PS05_ARM, [-22, -22], q0, alpha=0.01)
+    assert bouncing.status == "out_of_reach" and bouncing.message.endswith(
+        "the run ended at ‖e‖ = 41.47 after the whole cap, 500 iterations, with l2 = 5 on its limit; its steps "
+        "overshoot (‖e‖ was down to 14.83 at k = 47), so a smaller step size α gets nearer")
+    nearer = ik.gradient_descent(PS05_ARM, [-22, -22], q0, alpha=0.002)
+    assert nearer.status == "out_of_reach" and nearer.error == pytest.approx(np.hypot(22, 22) - 20, abs=1e-3)
 
 
 @pytest.mark.parametrize("method, alpha", [("newton", 1.0), ("newton", 0.1), ("gradient", None)])
