@@ -446,7 +446,8 @@ def _local_bound(arm, method, q):
     return sigma, 2.0 if method == "newton" else 2.0 / sigma**2
 
 
-def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
+def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1, b_last):
+    """What the sweep shows; b_last is the local bound where the largest converging α ended."""
     ok = kind == "converged"
     if method == "newton":
         odd = alphas[(kind == "unstable") & (alphas < 2)]
@@ -459,7 +460,7 @@ def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
                      f"{', '.join(f'{a:.3g}' for a in odd)} (below 2) still wandered without settling.")
         return text
     text = (f"Local bound α < 2/σ_max²: {b0:.3g} at the start (σ_max = {s0:.3g}) and {b1:.3g} at the "
-            f"solution (σ_max = {s1:.3g}).")
+            f"solution the smallest step reaches (σ_max = {s1:.3g}).")
     if ok.any():
         text += f" Gradient descent converged up to α = {alphas[ok].max():.3g}"
         bad = alphas[(kind == "unstable") & (alphas > alphas[ok].min())]
@@ -472,6 +473,10 @@ def _sweep_explanation(method, alphas, kind, s0, s1, b0, b1):
         text += (f" Here the start's bound is conservative: α = {alphas[ok].max():.3g} > {b0:.3g} "
                  f"still converges, because J is smaller (σ_max {s1:.3g} < {s0:.3g}) where the "
                  "iterates end.")
+    if ok.any() and alphas[ok].max() > b1:
+        text += (f" And α = {alphas[ok].max():.3g}, above the bound {b1:.3g}, converges because it ends at "
+                 f"another solution of the family, where the bound is {b_last:.3g}: each α may settle on a "
+                 "different solution, with a bound of its own.")
     return text
 
 
@@ -528,10 +533,11 @@ def step_sweep(arm, target, q0, method="gradient", alphas=None, max_iter=1000, t
     ok = kind == "converged"
     q_solution = runs[int(np.argmax(ok))].q if ok.any() else np.full(3, np.nan)
     s1, b1 = _local_bound(arm, method, q_solution)
+    b_last = _local_bound(arm, method, runs[np.flatnonzero(ok)[-1]].q)[1] if ok.any() else np.nan
     branch = np.array([int(_branch_sign(r.q)) if r.success else -1 for r in runs])
     return StepSweep(method, alphas, np.array([r.nit for r in runs]), np.array([r.status for r in runs]),
                      kind, branch, runs, q0, q_solution, s0, s1, b0, b1,
-                     _sweep_explanation(method, alphas, kind, s0, s1, b0, b1))
+                     _sweep_explanation(method, alphas, kind, s0, s1, b0, b1, b_last))
 
 
 # ---- 4. convergence order ----------------------------------------------------------------

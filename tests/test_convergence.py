@@ -145,6 +145,20 @@ def test_gradient_sweep_marks_the_divergent_step_sizes(gradient_sweep):
             assert r.status == "max_iter" and r.error > 1e-3
 
 
+def test_a_step_above_the_solutions_bound_that_converges_is_explained_by_where_it_ends(gradient_sweep):
+    """07's sweep: α = 0.014 lies above the bound 0.0139 at the smallest step's solution, and converges,
+    at a neighbouring solution of the family whose bound, 0.01417, lies above it."""
+    s = convergence.step_sweep(ARM, T, sheet.q0(), "gradient", alphas=[0.001, 0.013, 0.014, 0.016])
+    assert s.kind.tolist() == ["converged", "converged", "converged", "unstable"]
+    last = s.results[2].q
+    bound = 2 / np.linalg.norm(ARM.jacobian(last), 2) ** 2
+    assert s.bound_solution < 0.014 < bound < 0.0142 and not np.allclose(last, s.q_solution, atol=1e-3)
+    assert s.explanation.endswith(f"And α = 0.014, above the bound {s.bound_solution:.3g}, converges because "
+                                  f"it ends at another solution of the family, where the bound is {bound:.3g}: "
+                                  "each α may settle on a different solution, with a bound of its own.")
+    assert "And α" not in gradient_sweep.explanation       # its largest converging α is below the bound
+
+
 def test_gradient_sweep_iterations_fall_like_one_over_alpha(gradient_sweep):
     s = gradient_sweep
     small = s.converged & (s.alphas < s.bound_start)
