@@ -684,6 +684,19 @@ def test_basin_explorer_shows_the_batched_map_and_the_time(basin_w):
     assert isinstance(w.sliders["alpha"], widgets.widgets.FloatLogSlider)
 
 
+@pytest.mark.parametrize("l2", [9.55, 10.0])
+def test_basin_explorers_legend_stays_clear_of_its_y_label_at_any_l2(basin_w, l2):
+    """The layout is fixed once, at l2 = 8: a legend entry that named l2 grew with "9.55" into the
+    y label beside it."""
+    w = basin_w
+    w.sliders["l2"].value = l2
+    assert f"start l2 = {l2:.3g}" in w.basin_plot.axes[0].get_title()
+    w.figure.canvas.draw()
+    renderer = w.figure.canvas.get_renderer()
+    label = w.basin_plot.axes[0].yaxis.label.get_window_extent(renderer)
+    assert not w.basin_plot.legend.get_window_extent(renderer).overlaps(label)
+
+
 def test_basin_explorer_redraws_the_same_images(basin_w):
     w = basin_w
     fig, view, image = w.figure, w.view.widget, w.basin_plot.images[0]
@@ -696,7 +709,7 @@ def test_basin_explorer_redraws_the_same_images(basin_w):
     fam = convergence.family_degrees(sheet.TARGET, [6.0])
     assert_allclose(stars, np.column_stack([fam.a1[:, 0], fam.a2[:, 0]]))
     assert "α = 0.5, start l2 = 6" in w.basin_plot.axes[0].get_title()
-    assert w.basin_plot.legend.get_texts()[-1].get_text() == "exact solutions at l2 = 6"
+    assert w.basin_plot.legend.get_texts()[-1].get_text() == "exact solutions at the starts' l2"
     w.method.value = "gradient"                                # takes the sheet's step size
     assert (w.map.method, w.map.alpha) == ("gradient", 0.01)
     assert w.sliders["alpha"].value == pytest.approx(0.01)

@@ -299,10 +299,6 @@ def nit_top(maps):
     return max(max(int(m.result.nit.max()) for m in maps), 10)
 
 
-def stars_label(maps):
-    return f"exact solutions at l2 = {maps[0].l2:g}"
-
-
 def many(items, kind, name):
     """One `kind` or a non-empty sequence of them, as a list."""
     listed = list(items) if isinstance(items, (list, tuple)) else [items]
@@ -342,7 +338,7 @@ class BasinPlot:
                                          norm=norm, interpolation="nearest", aspect="auto"))
             self.solutions.append(ax.plot([], [], ls="none", marker="*", ms=1.65 * s.marker,
                                           color="white", mec="black", mew=0.4 * s.line,
-                                          label=stars_label(maps))[0])
+                                          label="exact solutions at the starts' l2")[0])   # l2: in the title
             # A square box, as the ranges are equal (compact: the shape the room allows).
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
                    yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:],
@@ -387,7 +383,6 @@ class BasinPlot:
             sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
             where = "\n" if self.compact else ", "       # (two lines: the big text fits a panel)
             ax.title.set_text(f"{run_title(m.result)}{where}start l2 = {m.l2:.3g}")
-        self.legend.get_texts()[-1].set_text(stars_label(maps))     # the stars are its last entry
         if self.by == "nit":     # the colour scale follows the new maps: one norm, the panels' and the bar's
             self.images[0].norm.vmax = nit_top(maps)
         return self
