@@ -186,19 +186,21 @@ def matrix_html(M, title="", head=None, rows=None):
     pad, grey = "padding:1px 7px;text-align:right", "padding:1px 7px;font-weight:normal;color:#666"
     side = "<th></th>" if rows else ""
 
-    def td(j, v):
-        edge = ("border-left:2px solid #555;" * (j == 0)
-                + "border-right:2px solid #555;" * (j == M.shape[1] - 1))
-        return f'<td style="{pad};{edge}">{number(v)}</td>'
+    def bracket(i, edge):
+        """Row i's piece of a square bracket (not bars, which would read as a determinant)."""
+        ticks = "border-top:2px solid #555;" * (i == 0) + "border-bottom:2px solid #555;" * (i == len(M) - 1)
+        return f'<td style="width:4px;padding:0;border-{edge}:2px solid #555;{ticks}"></td>'
 
     out = ['<table style="display:inline-table;border-collapse:collapse;margin:4px 6px;'
            'vertical-align:middle">'
            f'<caption style="caption-side:top;white-space:nowrap">{title}</caption>']
-    if head:
-        out.append(f"<tr>{side}" + "".join(f'<th style="{grey}">{h}</th>' for h in head) + "</tr>")
+    if head:     # (an empty heading above each bracket)
+        out.append(f"<tr>{side}<th></th>" + "".join(f'<th style="{grey}">{h}</th>' for h in head)
+                   + "<th></th></tr>")
     for i, row in enumerate(M):
         label = f'<th style="{grey}">{rows[i]}</th>' if rows else ""
-        out.append(f"<tr>{label}" + "".join(td(j, v) for j, v in enumerate(row)) + "</tr>")
+        cells = "".join(f'<td style="{pad}">{number(v)}</td>' for v in row)
+        out.append(f"<tr>{label}{bracket(i, 'left')}{cells}{bracket(i, 'right')}</tr>")
     return "".join(out) + "</table>"
 
 
@@ -829,7 +831,9 @@ def show_forward_kinematics(w):
                        f"x<sub>e</sub> = {number(x)}<br>y<sub>e</sub> = {number(y)}<br>"
                        f"θ<sub>e</sub> = {number(np.degrees(wrap_angle(theta)))}°</div>")
     parts = [operator_html("·").join(matrix_html(A, n) for A, n in zip(factors, names)), operator_html("="),
-             matrix_html(F[-1], "product: (x<sub>e</sub>, y<sub>e</sub>, 1) is its last column")]
+             matrix_html(F[-1], "product"),      # the note beside it: as a caption it spread the columns
+             '<span style="color:#666;vertical-align:middle">its last column: '
+             "(x<sub>e</sub>, y<sub>e</sub>, 1)</span>"]
     w.matrices.value = f"<div style='font-size:{f}'>{''.join(parts)}</div>"
     w.status.say([])                             # nothing to say: an earlier error is out of date
     w.view.refresh()

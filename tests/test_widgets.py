@@ -71,6 +71,21 @@ def test_fk_explorer_draws_K_of_the_slider_values(q_deg):
     assert f"R(α2 = {widgets.number(q_deg[1])}°)" in w.matrices.value and "T(10)" in w.matrices.value
 
 
+def test_a_matrix_is_drawn_in_square_brackets_not_between_bars():
+    """Bars either side, as the tables had, are how a determinant is written."""
+    html = widgets.matrix_html(np.arange(6).reshape(2, 3), "M", head=["a", "b", "c"], rows=["x", "y"])
+    rows = re.findall(r"<tr>(.*?)</tr>", html)
+    cells = [re.findall(r"<t([dh])(?: style=\"([^\"]*)\")?>([^<]*)</t[dh]>", r) for r in rows]
+    assert [len(r) for r in cells] == [6, 6, 6]         # heading (or blank), bracket, 3 numbers, bracket
+    for i, row in enumerate(cells[1:]):
+        (_, left, _), numbers, (_, right, _) = row[1], row[2:5], row[5]
+        assert [n[2] for n in numbers] == [str(3 * i + j) for j in range(3)]
+        assert not any("border" in n[1] for n in numbers)
+        assert "border-left:2px" in left and "border-right:2px" in right
+        for edge in (left, right):          # the ticks: at the top of the first row, the bottom of the last
+            assert ("border-top" in edge, "border-bottom" in edge) == (i == 0, i == 1)
+
+
 def test_fk_explorer_l2_slider_is_held_in_its_limits_and_the_prismatic_travel_is_drawn():
     w = widgets.fk_explorer()
     w.sliders["l2"].value = 12.0
