@@ -346,7 +346,7 @@ def _not_finite(a, p):
     kinds = sorted({"NaN" if np.isnan(v) else "inf" for v in a[bad]})
     return (f"the answer contains {' and '.join(kinds)} {where}. NaN comes from 0/0 or from an undefined "
             "value (e.g. np.nan, or arccos of a number outside [−1, 1]); inf from dividing by zero, e.g. "
-            "inverting a singular matrix. Every entry here is a finite number.")
+            "inverting a singular matrix. Every entry of the right answer is a finite number.")
 
 
 def _wrong_shape(a, p):

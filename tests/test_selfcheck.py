@@ -352,7 +352,7 @@ MESSAGES = [
      "✘ Not yet: ∇E(q) at q = (90°, 0°, 8), t = (5, 10)\n"
      "  • the answer contains NaN at ∂E/∂l2. NaN comes from 0/0 or from an undefined value (e.g. np.nan, "
      "or arccos of a number outside [−1, 1]); inf from dividing by zero, e.g. inverting a singular matrix. "
-     "Every entry here is a finite number."),
+     "Every entry of the right answer is a finite number."),
     (check_gradient_step, "eighteen", {},
      "✘ Not yet: gradient descent's q(1) with α = 0.01\n"
      "  • could not read the answer as numbers: it is a str (could not convert string to float: 'eighteen')\n"
