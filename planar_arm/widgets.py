@@ -183,7 +183,8 @@ def number(v):
 def matrix_html(M, title="", head=None, rows=None):
     """An HTML table for the matrix M in brackets under a title; optional column and row headings."""
     M = np.atleast_2d(M)
-    pad, grey = "padding:1px 7px;text-align:right", "padding:1px 7px;font-weight:normal;color:#666"
+    pad = "padding:1px 7px;text-align:right"              # numbers and their headings: to the right
+    grey = pad + ";font-weight:normal;color:#666"
     side = "<th></th>" if rows else ""
 
     def bracket(i, edge):
