@@ -724,7 +724,7 @@ def test_basin_explorer_redraws_the_same_images(basin_w):
     fam = convergence.family_degrees(sheet.TARGET, [6.0])
     assert_allclose(stars, np.column_stack([fam.a1[:, 0], fam.a2[:, 0]]))
     assert "α = 0.5, start l2 = 6" in w.basin_plot.axes[0].get_title()
-    assert w.basin_plot.legend.get_texts()[-1].get_text() == "exact solutions at the starts' l2"
+    assert w.basin_plot.legend.get_texts()[-1].get_text() == "exact solutions"
     w.method.value = "gradient"                                # takes the sheet's step size
     assert (w.map.method, w.map.alpha) == ("gradient", 0.01)
     assert w.sliders["alpha"].value == pytest.approx(0.01)

@@ -338,7 +338,7 @@ class BasinPlot:
                                          norm=norm, interpolation="nearest", aspect="auto"))
             self.solutions.append(ax.plot([], [], ls="none", marker="*", ms=1.65 * s.marker,
                                           color="white", mec="black", mew=0.4 * s.line,
-                                          label="exact solutions at the starts' l2")[0])   # l2: in the title
+                                          label="exact solutions")[0])     # (at the l2 in the title)
             # A square box, as the ranges are equal (compact: the shape the room allows).
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
                    yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:],
