@@ -798,15 +798,16 @@ def _still_falling(errors, tol, max_iter, method):
 
 def _message(arm, status, errors, tol, qs, max_iter, t, method):
     """The status as a sentence, from the run's ‖e_k‖ (`errors`) and its iterates q_k (`qs`)."""
-    nit, err, q = len(errors) - 1, errors[-1], qs[-1]
+    nit, err, q, best = len(errors) - 1, errors[-1], qs[-1], int(np.argmin(errors))
+    overshoots = err > 1.5 * errors[best]        # the error well above its lowest: the steps overshoot
     if status == "converged":
         return f"converged in {iterations_text(nit)} (‖e‖ = {err:.2g} < tol {tol:g})"
     if status == "diverged":
         return (f"diverged after {iterations_text(nit)}: the error grew without bound — "
                 "try a smaller step size α")
     if status == "max_iter":
-        stuck, best, steps = _at_limits(arm, q), int(np.argmin(errors)), np.diff(qs[-11:], axis=0)
-        if err > 1.5 * errors[best]:        # the error well above its lowest: the steps overshoot
+        stuck, steps = _at_limits(arm, q), np.diff(qs[-11:], axis=0)
+        if overshoots:
             advice = (f"; the error is not falling (it was down to {errors[best]:.3g} at k = {best}): the "
                       "steps overshoot, so a smaller step size α helps more than a larger cap")
         elif np.any(np.sum(steps[1:] * steps[:-1], axis=-1) < 0):      # a step turned back on the last
@@ -827,8 +828,7 @@ def _message(arm, status, errors, tol, qs, max_iter, t, method):
             l2 = arm.elements[3]
             return (f"target pose out of reach: no configuration with {l2.label} in [{l2.limits[0]:g}, "
                     f"{l2.limits[1]:g}] puts {_pose_text(t)}, so no step size α helps; {ended}")
-        best = int(np.argmin(errors))
-        if nit == max_iter and err > 1.5 * errors[best]:      # far above its lowest: it bounces about
+        if nit == max_iter and overshoots:
             ended += (f"; its steps overshoot (‖e‖ was down to {errors[best]:.4g} at k = {best}), so a "
                       "smaller step size α gets nearer")
         return (f"target out of reach: ‖(x, y)‖ = {r:.4g} > {arm.reach:g}, the arm's reach; the closest "
