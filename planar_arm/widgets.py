@@ -249,8 +249,9 @@ class Controls:
         return s
 
     def alpha_slider(self, key, description, value, lo=1e-4, hi=2.0):
-        """A step size on a log scale over [lo, hi], by default [1e-4, 2]."""
-        return self.slider(key, description, positive(value, key), lo, hi, None, False, ".3g", log=True)
+        """A step size on a log scale over [lo, hi], by default [1e-4, 2], read as the sheet writes it
+        (0.01, 2: d3's ".3" is ".3g" without trailing zeros)."""
+        return self.slider(key, description, positive(value, key), lo, hi, None, False, ".3", log=True)
 
     def dropdown(self, options, value, description):
         return widgets.Dropdown(options=options, value=value, description=description, **self.look())

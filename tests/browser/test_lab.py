@@ -6,6 +6,7 @@ notebook by notebook, in this order), then closed and its kernel shut down.
 """
 from __future__ import annotations
 
+import re
 import time
 
 import pytest
@@ -290,10 +291,13 @@ SPOKEN_JS = """(sliders) => sliders.map((s) => [
 
 def test_sliders_tell_a_screen_reader_what_their_readout_shows(nb):
     """A screen reader says a slider's aria-valuetext: it must be the readout a student sees
-    (step α 0.1), not noUiSlider's own number (a log slider's exponent, −1.0), also after a key."""
+    (step α 0.1), not noUiSlider's own number (a log slider's exponent, −1.0), also after a key.
+    A step size reads as the sheet writes it: 0.1 and 2, not 0.100 and 2.00."""
     sliders = slider_outputs(nb.page, nb.path).locator(".planar-arm .widget-slider")
     spoken = sliders.evaluate_all(SPOKEN_JS)
     assert spoken and all(said == shown for _, said, shown in spoken), spoken
+    padded = [(label, shown) for label, _, shown in spoken if "α" in label and re.search(r"\.\d*0$", shown)]
+    assert not padded, f"step sizes shown with trailing zeros: {padded}"
     handle = nb.page.locator(".planar-arm .widget-slider:has-text('step α') .noUi-handle").first
     if handle.count():
         before = handle.get_attribute("aria-valuetext")

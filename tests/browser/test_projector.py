@@ -40,8 +40,8 @@ SHOWS = {"fk_explorer": {"figure"}, "jacobian_explorer": {"figure", "status"},
          "basin_explorer": {"figure", "status"}}
 IK_SHOWS = {"figure", "status", "player"}
 VIEWPORTS = [(1280, 720), (1920, 1080)]
-# Values with the widest readouts ("−179.9", "0.00100"): at 20 px a readout clipped them ("0.0010(").
-ARGUMENTS = {"fk_explorer": ", q0_deg=(-179.9, 0, 8)", "basin_explorer": ', method="gradient", alpha=0.001'}
+# Values with the widest readouts ("−179.9", "0.00123"): at 20 px a readout clipped them ("0.0010(").
+ARGUMENTS = {"fk_explorer": ", q0_deg=(-179.9, 0, 8)", "basin_explorer": ', method="gradient", alpha=0.00123'}
 # A 1280×720 projector at 150 % browser zoom: the race's controls fill the screen above its figure.
 ZOOMED = (853, 480)
 ZOOMED_EXPLORERS = ("ik_explorer", "race")     # controls above the figure, and beside it
