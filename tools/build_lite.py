@@ -13,7 +13,8 @@ The wheels, and where they come from:
 * numpy, matplotlib, pillow, ... (Pyodide's WebAssembly builds, which no registry serves):
   from ``--pyodide-dir`` (``PYODIDE_DIR``; default ``../shared/pyodide-0.27.7`` when that
   folder exists), else fetched from Pyodide's 0.27.7 release; either way each file's
-  SHA-256 must equal the one in the runtime's ``pyodide-lock.json``.
+  SHA-256 must equal the one in the runtime's ``pyodide-lock.json``. Matplotlib's font list
+  is then rewritten for the matplotlib it ships with (:func:`own_font_list`).
 * sympy, mpmath, ipywidgets, ipympl, comm: PyPI wheels pinned by hash in
   requirements-lite-kernel.txt.
 * planar_arm: built from this checkout as a pure-Python (py3-none-any) wheel.
@@ -47,6 +48,8 @@ import tarfile
 import tempfile
 import time
 import urllib.request
+import zipfile
+from base64 import urlsafe_b64encode
 from importlib.metadata import version
 from pathlib import Path
 
@@ -193,9 +196,41 @@ def stage_pyodide(static: Path, pyodide_dir: Path | None, cache: Path) -> dict:
             entry.update(file_name=files[name].name, sha256=sha256(files[name]))
         else:
             pyodide_file(entry["file_name"], entry["sha256"], pyodide_dir, cache, static)
+            if name == "matplotlib":
+                own_font_list(static / entry["file_name"])
+                entry["sha256"] = sha256(static / entry["file_name"])
     lock["packages"] = {name: packages[name] for name in sorted(keep)}
     (static / "pyodide-lock.json").write_text(json.dumps(lock, indent=1), encoding="utf-8")
     return lock
+
+
+def own_font_list(wheel: Path) -> None:
+    """Matplotlib's font list in Pyodide's matplotlib wheel, rewritten (in place) as the one its own
+    version reads.
+
+    Pyodide 0.27.7 ships matplotlib 3.8.4 with a ``fontlist.json`` that a newer matplotlib wrote
+    (its version 390, not 3.8.4's 330) on a Mac (488 of its 526 TrueType fonts at macOS paths). 3.8.4 refuses
+    it, so every kernel built its own and printed "Matplotlib is building the font cache" on stderr
+    in each notebook's first cell. The list kept: the version that the wheel's ``font_manager.py``
+    reads, and only the fonts that ship in the wheel (``fonts/...``), whose entries are what 3.8.4
+    itself makes of them. The wheel's RECORD gets the file's new hash.
+    """
+    with zipfile.ZipFile(wheel) as z:
+        items = [(info, z.read(info)) for info in z.infolist()]
+    files = {info.filename: data for info, data in items}
+    fonts = json.loads(files["matplotlib/fontlist.json"])
+    version = int(re.search(rb"^    __version__ = (\d+)$", files["matplotlib/font_manager.py"], re.M)[1])
+    fonts.update(_version=version, ttflist=[f for f in fonts["ttflist"] if not f["fname"].startswith("/")])
+    data = json.dumps(fonts, indent=2).encode()
+    digest = urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+    (record,) = [name for name in files if name.endswith(".dist-info/RECORD")]
+    lines = [f"matplotlib/fontlist.json,sha256={digest},{len(data)}"
+             if line.startswith("matplotlib/fontlist.json,") else line
+             for line in files[record].decode().splitlines()]
+    files.update({"matplotlib/fontlist.json": data, record: ("\n".join(lines) + "\n").encode()})
+    with zipfile.ZipFile(wheel, "w") as z:
+        for info, _ in items:
+            z.writestr(info, files[info.filename])
 
 
 def lite_json() -> dict:

@@ -58,7 +58,6 @@ async () => {
 }
 """
 
-FONT_CACHE_NOTE = "Matplotlib is building the font cache; this may take a moment."
 CELLS_JS = """
 () => {
   const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
@@ -234,10 +233,9 @@ def test_cells_run_without_errors(nb):
     assert nb.run_error is None, f"run-all failed: {nb.run_error}"
     errors = [f"cell {c['index']} ({c['head']!r}): {e}" for c in nb.cells for e in c["errors"]]
     assert not errors, "error outputs:\n" + "\n".join(errors)
-    # nor warnings (stderr), but for matplotlib's note while it builds its font cache: each new lite
-    # kernel does (Pyodide 0.27.7 ships a font list for a newer matplotlib; see the README)
-    warned = [f"cell {c['index']} ({c['head']!r}): {text}" for c in nb.cells
-              if (text := c["stderr"].replace(FONT_CACHE_NOTE, "").strip())]
+    # nor warnings (stderr): not even matplotlib's "building the font cache" in the lite site, whose
+    # matplotlib came with a font list it could not read (tools/build_lite.py: own_font_list)
+    warned = [f"cell {c['index']} ({c['head']!r}): {text}" for c in nb.cells if (text := c["stderr"].strip())]
     assert not warned, "output on stderr:\n" + "\n".join(warned)
     # Lab shows a failing JavaScript output in the cell, not in the console
     assert not nb.page.evaluate(OUTPUTS_SAY_JS, "Javascript Error"), \
