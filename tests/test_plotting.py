@@ -61,6 +61,19 @@ def test_paths_are_split_at_the_seam_of_the_angle():
     assert_allclose(x[~np.isnan(x)], [0, 0.5, 0.5, 1])
 
 
+def test_a_run_that_starts_on_the_seam_starts_on_the_edge_its_path_goes_on_from():
+    """α2 = −180° (Home on its slider) is the seam: its start was drawn at +180°, its path at −180°."""
+    q0 = deg(90, -180, 8)
+    runs = [ik.newton(ARM, T, q0), ik.gradient_descent(ARM, T, q0)]
+    plot = plotting.plot_family(T, runs).show(0)
+    for r, (path, _), (start, _), (marker, _) in zip(runs, plot.paths, plot.starts, plot.markers):
+        x, y = path.get_data()
+        assert y[0] == -180 and y[1] > -180 and not np.isnan(y[:2]).any(), y[:3]   # no crossing at the start
+        assert_allclose(start.get_xydata(), [[8, -180]])
+        assert_allclose(marker.get_xydata(), [[8, -180]])
+    assert_allclose(plotting.lab.seam_path([0, 1], [-170, 180])[1], [-170, -180])   # and arriving on it
+
+
 @pytest.mark.parametrize("by", convergence.BASIN_VIEWS)
 def test_basin_plot_shows_each_view_and_updates_in_place(by):
     a = convergence.basin_map(ARM, T, n=16)

@@ -18,7 +18,6 @@ from .. import closed_form, ik
 from .._validate import choice, count, positive
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
                            convergence_order, family_degrees, runs_with_history)
-from ..transforms import wrap_angle
 from .artists import run_title
 from .theme import (BLACK, BLUE, BRANCH_COLOURS, GREEN, GREY, LIGHT, ORANGE, PURPLE, SKY, VERMILLION,
                     YELLOW, legend, new_figure, run_colours, style, style_axes, style_colorbar)
@@ -54,8 +53,24 @@ def title(fig, text, projector=None, **kwargs):
     return fig.suptitle(text, fontsize=1.15 * style(projector).font, **kwargs)
 
 
+def on_cylinder(y_deg):
+    """Angles in degrees (..., along axis 0) as a path on the angle's cylinder shows them: wrapped to
+    (−180°, 180°], but a point on the seam at −180° where its neighbour (the point before it; for the
+    first, the one after) is negative. A run that starts at α2 = −180° starts at the bottom edge, where
+    its path goes on.
+
+    Examples
+    --------
+    >>> on_cylinder([-180, -170]), on_cylinder([-180, 170]), on_cylinder([-170, 180])
+    (array([-180., -170.]), array([180., 170.]), array([-170., -180.]))
+    """
+    y = 180.0 - (180.0 - np.asarray(y_deg, float)) % 360.0
+    before = np.concatenate([y[1:2], y[:-1]])
+    return np.where((y == 180.0) & (before < 0), -180.0, y)
+
+
 def seam_path(x, y_deg, marks=False):
-    """A path (x, angle) drawn on the angle's cylinder: y wrapped to (−180°, 180°], split at the seam.
+    """A path (x, angle) drawn on the angle's cylinder (:func:`on_cylinder`), split at the seam.
 
     Each step goes the short way round (at most 180°), the view of the joint space as a torus.
     NaN entries break the path. With `marks`, also the indices of the given points in it (where
@@ -68,17 +83,16 @@ def seam_path(x, y_deg, marks=False):
     array([ 170.,  180.,   nan, -180., -170.])
     """
     points, given, prev = [], [], None
-    for xi, yi in zip(np.asarray(x, float), np.asarray(y_deg, float)):
-        if not (np.isfinite(xi) and np.isfinite(yi)):
+    for xi, yw in zip(np.asarray(x, float), on_cylinder(y_deg)):
+        if not (np.isfinite(xi) and np.isfinite(yw)):
             if prev is not None:
                 points.append((np.nan, np.nan))
             prev = None
             continue
-        yw = 180.0 - (180.0 - yi) % 360.0
         if prev is not None:
             px, py = prev
             d = 180.0 - (180.0 - (yw - py)) % 360.0          # the short way, in (−180, 180]
-            if not -180.0 < py + d <= 180.0:
+            if not -180.0 <= py + d <= 180.0:
                 edge = 180.0 if d > 0 else -180.0
                 xc = px + (edge - py) / d * (xi - px)
                 points += [(xc, edge), (np.nan, np.nan), (xc, edge - 360.0 * np.sign(d))]
@@ -203,7 +217,7 @@ class FamilyPlot:
         if results is not None:
             self.results = results
             for j, r in enumerate(results):
-                qd = np.degrees(wrap_angle(r.qs[:, :2]))
+                qd = on_cylinder(np.degrees(r.qs[:, :2]))
                 for i, col in enumerate((1, 0)):
                     xs, ys, given = seam_path(r.qs[:, 2], qd[:, col], marks=True)
                     # Dots at the iterates, not at the seam's crossings.
@@ -232,7 +246,7 @@ class FamilyPlot:
         self.k = count(k, "k")
         for r, markers in zip(self.results, self.markers):
             j = int(np.clip(self.k, 0, r.nit))
-            qd = np.degrees(wrap_angle(r.qs[j, :2]))
+            qd = on_cylinder(np.degrees(r.qs[:, :2]))[j]
             for marker, col in zip(markers, (1, 0)):
                 marker.set_data([r.qs[j, 2]], [qd[col]])
         ended = [f"{run_title(r, short=True)} ended at {r.nit}" for r in self.results if r.nit < self.k]
