@@ -563,8 +563,11 @@ def plot_order(results, fig=None, lo=1e-10, hi=1e-1, projector=None):
     lines = []
     for j, (r, colour) in enumerate(zip(results, run_colours(results))):
         e = np.maximum(r.errors, floor)
-        lines.append(ax.plot(e[:-1], e[1:], marker="os^Dv"[j % 5], ms=0.5 * s.marker, lw=0.3 * s.line,
-                             color=colour, label=order_label(r, lo, hi))[0])
+        # hollow markers of their own shape, lines of their own dashes: runs of similar rates lie on top
+        # of each other (Newton at α = 0.5, rate 0.5, and gradient descent at 0.634), and both still show
+        lines.append(ax.plot(e[:-1], e[1:], marker="os^Dv"[j % 5], ms=0.6 * s.marker, lw=0.3 * s.line,
+                             ls=("-", "--", "-.", ":")[j % 4], mfc="none", mew=0.3 * s.line, color=colour,
+                             label=order_label(r, lo, hi))[0])
     # A square box: equal decades on both axes, so that slopes look like slopes.
     ax.set(xscale="log", yscale="log", xlim=(floor, 1e2), ylim=(floor, 1e2), box_aspect=1,
            xlabel=r"$\Vert e_k \Vert$ (length units)", ylabel=r"$\Vert e_{k+1} \Vert$ (length units)")
