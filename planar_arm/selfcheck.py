@@ -618,6 +618,8 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
         Mistake("sign", -pose_J, "every sign is flipped."),
         Mistake("rows_swapped", pose_J[[1, 0, 2]], "the x and y rows are swapped: the rows are ∂x/∂q, ∂y/∂q, "
                 "∂θ/∂q, in that order."),
+        Mistake("rows_order", pose_J[[2, 0, 1]], "the θ row comes first here: the rows are ∂x/∂q, ∂y/∂q, "
+                "∂θ/∂q, in the order of the pose (x, y, θ)."),
         Mistake("position_only", J,
                 "that is the position Jacobian (2×3); the pose adds the row ∂θ/∂q = (1, 1, 0)."),
     ]
@@ -776,6 +778,18 @@ def _step_problem(method, dq, alpha, sheet_alpha, mistakes):
                    min_decimals=decimals, angle=ARM.revolute_mask.copy(), accepted=accepted, note=note)
 
 
+def _l2_step_sign(q0, alpha, dq, how):
+    """The slip 'Δl2 with the wrong sign' in q(1) = q0 + α·Δq; `how` says what Δl2 is made of, e.g.
+    ``"(third row of J⁺)·e = [0, 1]·[5, -8]"``."""
+    l2, clipped = q0[2] + alpha * dq[2], ARM.clip(q0 + alpha * dq)[2]      # q(1)'s l2, and within its limits
+    return Mistake("step_sign", ARM.to_degrees(q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)),
+                   f"the l2 step has the wrong sign: Δl2 = {how} = {_fmt(dq[2])}, so l2 "
+                   f"{'shrinks' if dq[2] < 0 else 'grows'} to {_fmt(q0[2])} {'−' if dq[2] < 0 else '+'} "
+                   f"{_fmt(abs(alpha * dq[2]))} = {_fmt(l2)}"
+                   + (f", which the limits clip to {_fmt(clipped)}." if clipped != l2 else "."),
+                   "Δl2 has the wrong sign")
+
+
 def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     r"""Check Newton's first iterate q(1) = q0 + α·J⁺(q0)[t − K(q0)] from the sheet's start.
 
@@ -792,17 +806,11 @@ def check_newton_step(answer_q1_deg, alpha=sheet.ALPHA_NEWTON):
     alpha, q0, q0_deg, J, e = _first_step(alpha)
     P = pinv.right(J)
     dq, printed = P @ e, sheet.PRINTED["newton_q1"]
-    l2, clipped = q0[2] + alpha * dq[2], ARM.clip(q0 + alpha * dq)[2]      # q(1)'s l2, and within its limits
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * dq, "the step in radians was added to angles in "
                 "degrees: convert Δα with ·180/π first (Δq = J⁺e has its angles in radians).",
                 "a radian step added to degrees"),
-        Mistake("step_sign", ARM.to_degrees(q0 + alpha * dq * np.where(ARM.revolute_mask, 1, -1)),
-                f"the l2 step has the wrong sign: Δl2 = (third row of J⁺)·e = {_fmt(_clean(P[2], 1.0))}·"
-                f"{_fmt(e)} = {_fmt(dq[2])}, so l2 {'shrinks' if dq[2] < 0 else 'grows'} to {_fmt(q0[2])} "
-                f"{'−' if dq[2] < 0 else '+'} {_fmt(abs(alpha * dq[2]))} = {_fmt(l2)}"
-                + (f", which the limits clip to {_fmt(clipped)}." if clipped != l2 else "."),
-                "Δl2 has the wrong sign"),
+        _l2_step_sign(q0, alpha, dq, f"(third row of J⁺)·e = {_fmt(_clean(P[2], 1.0))}·{_fmt(e)}"),
         Mistake("error_sign", ARM.to_degrees(q0 - alpha * dq), "the step goes the wrong way: the error is "
                 "e = t − K(q), target minus where the tip is; K(q) − t steps away from the target.",
                 "wrong sign of e", whole=True),
@@ -839,6 +847,7 @@ def check_gradient_step(answer_q1_deg, alpha=sheet.ALPHA_GRADIENT):
     mistakes = [
         Mistake("radians_into_degrees", q0_deg + alpha * g, "the step in radians was added to angles in "
                 f"degrees: convert Δα with ·180/π first ({step}).", "a radian step added to degrees"),
+        _l2_step_sign(q0, alpha, g, f"(third column of J)·e = {_fmt(_clean(J[:, 2], 1.0))}·{_fmt(e)}"),
         Mistake("uphill", ARM.to_degrees(q0 - alpha * g), "that step goes uphill, along +∇E: descent "
                 "subtracts the gradient, q(1) = q0 − α∇E = q0 + αJᵀ(t − K).", "uphill: the sign of ∇E",
                 whole=True),

@@ -414,6 +414,10 @@ def test_more_slips_recognised():
     assert check_newton_step([1.5476, -0.0103, 7.2]).slips == ("radians",)
     assert check_gradient_step([0.6708, -0.4, 7.92]).slips == ("radians",)
     assert check_pose_jacobian([[0, 0, 1], [-18, -8, 0], [1, 1, 0]]).slips == ("rows_swapped",)
+    assert check_pose_jacobian([[1, 1, 0], [-18, -8, 0], [0, 0, 1]]).slips == ("rows_order",)       # θ first
+    r = check_gradient_step([38.43, 337.08, 8.08])                                    # Δl2 = +0.08
+    assert r.slips == ("step_sign",)
+    assert_names(r, "Δl2 = (third column of J)·e = [0, 1]·[5, -8] = -8, so l2 shrinks to 8 − 0.08 = 7.92.")
     assert check_newton_step([-1.329, -0.591, -0.8]).slips == ("step_only",)              # α·Δq, not q(1)
     assert check_newton_step([-13.29, -5.907, -8]).slips == ("step_only",)                # Δq
     assert "sheet" not in check_newton_step(sheet.PRINTED["newton_q1"].value, alpha=1.0).slips
@@ -461,7 +465,7 @@ def test_a_zero_entry_is_read_as_zero_not_as_a_coarse_rounding_or_a_slip():
     # one entry wrong; the slip's other entries differ from the answer's right ones, which rules it out
     (check_pose_jacobian, [[-18, 0, 0], [0, 0, 1], [1, 1, 0]], "transposed"),
     (check_newton_step, [88.671, 0.591, 7.2], "wrong sign of e"),
-    (check_gradient_step, [38.43, 337.08, 8.08], "uphill"),
+    (check_gradient_step, [38.43, 22.92, 7.92], "uphill"),
 ])
 def test_an_entry_is_not_labelled_with_a_whole_answer_slip_that_the_right_entries_rule_out(check, answer, label):
     r = check(answer)
