@@ -446,7 +446,7 @@ def _iterate(arm, t, q, method, alpha, tol, max_iter, inverse, damping, limits):
             dq = newton_step(J, e_aim, inverse, damping)
             if np.isnan(dq).any():
                 return "singular", history
-            if clip:
+            if clip and arm.limit_side(q).any():    # only a joint on a limit can be blocked
                 dq = respect_limits(arm, aim, q, J, e_aim, dq, alpha)
         else:
             dq = gradient_step(J, e)
