@@ -294,9 +294,12 @@ def test_sliders_tell_a_screen_reader_what_their_readout_shows(nb):
     sliders = slider_outputs(nb.page, nb.path).locator(".planar-arm .widget-slider")
     spoken = sliders.evaluate_all(SPOKEN_JS)
     assert spoken and all(said == shown for _, said, shown in spoken), spoken
-    padded = [(label, shown) for label, _, shown in spoken if "α" in label and re.search(r"\.\d*0$", shown)]
+    steps = [(label, shown) for label, _, shown in spoken if "α" in label and "°" not in label]   # not α1 (°)
+    padded = [(label, shown) for label, shown in steps if re.search(r"\.\d*0$", shown)]
     assert not padded, f"step sizes shown with trailing zeros: {padded}"
     handle = nb.page.locator(".planar-arm .widget-slider:has-text('step α') .noUi-handle").first
+    assert steps or not handle.count(), spoken
+    nb.log(f"step sizes: {steps}")
     if handle.count():
         before = handle.get_attribute("aria-valuetext")
         handle.focus()
