@@ -53,6 +53,7 @@ def test_the_font_list_is_the_one_the_wheels_matplotlib_makes_of_its_fonts(wheel
     assert fonts["_version"] == font_manager.FontManager.__version__
     # what matplotlib itself makes of the same fonts (json_dump writes its own fonts' paths as fonts/...)
     font_manager.json_dump(font_manager.FontManager(), tmp_path / "own.json")
-    own = [f for f in json.loads((tmp_path / "own.json").read_text())["ttflist"] if f["fname"].startswith("fonts/")]
+    own = json.loads((tmp_path / "own.json").read_text())["ttflist"]
+    own = [f for f in own if f["fname"].startswith("fonts/")]
     key = lambda f: f["fname"]                                          # noqa: E731
     assert sorted(fonts["ttflist"], key=key) == sorted(own, key=key)

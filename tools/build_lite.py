@@ -209,18 +209,18 @@ def own_font_list(wheel: Path) -> None:
     version reads.
 
     Pyodide 0.27.7 ships matplotlib 3.8.4 with a ``fontlist.json`` that a newer matplotlib wrote
-    (its version 390, not 3.8.4's 330) on a Mac (488 of its 526 TrueType fonts at macOS paths). 3.8.4 refuses
-    it, so every kernel built its own and printed "Matplotlib is building the font cache" on stderr
-    in each notebook's first cell. The list kept: the version that the wheel's ``font_manager.py``
-    reads, and only the fonts that ship in the wheel (``fonts/...``), whose entries are what 3.8.4
-    itself makes of them. The wheel's RECORD gets the file's new hash.
+    (its version 390, not 3.8.4's 330) on a Mac (488 of its 526 TrueType fonts at macOS paths).
+    3.8.4 refuses it, so every kernel built its own and printed "Matplotlib is building the font
+    cache" on stderr in each notebook's first cell. The list kept: the version that the wheel's
+    ``font_manager.py`` reads, and only the fonts that ship in the wheel (``fonts/...``), whose
+    entries are what 3.8.4 itself makes of them. The wheel's RECORD gets the file's new hash.
     """
     with zipfile.ZipFile(wheel) as z:
         items = [(info, z.read(info)) for info in z.infolist()]
     files = {info.filename: data for info, data in items}
     fonts = json.loads(files["matplotlib/fontlist.json"])
-    version = int(re.search(rb"^    __version__ = (\d+)$", files["matplotlib/font_manager.py"], re.M)[1])
-    fonts.update(_version=version, ttflist=[f for f in fonts["ttflist"] if not f["fname"].startswith("/")])
+    reads = int(re.search(rb"^    __version__ = (\d+)$", files["matplotlib/font_manager.py"], re.M)[1])
+    fonts.update(_version=reads, ttflist=[f for f in fonts["ttflist"] if not f["fname"].startswith("/")])
     data = json.dumps(fonts, indent=2).encode()
     digest = urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
     (record,) = [name for name in files if name.endswith(".dist-info/RECORD")]

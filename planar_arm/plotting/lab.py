@@ -54,7 +54,7 @@ def title(fig, text, projector=None, **kwargs):
 
 
 def on_cylinder(y_deg):
-    """Angles in degrees (..., along axis 0) as a path on the angle's cylinder shows them: wrapped to
+    """Angles in degrees along a path (axis 0) as the angle's cylinder shows them: wrapped to
     (−180°, 180°], but a point on the seam at −180° where its neighbour (the point before it; for the
     first, the one after) is negative. A run that starts at α2 = −180° starts at the bottom edge, where
     its path goes on.
