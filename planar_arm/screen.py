@@ -1,4 +1,5 @@
-r"""A figure that takes the room it has on screen: as wide as its column, as tall as the screen.
+r"""A figure that takes the room it has on screen: in projector mode as wide as its column and as
+tall as the screen; on a laptop its own size, narrower where its column is narrower.
 
 ipympl 0.10 takes a canvas's size from the kernel only (the figure's inches × dpi); the
 page resizes it only while the reader drags its corner. HiDPI it handles itself: the page
@@ -61,7 +62,7 @@ SMALLEST = 0.45
 _PIXEL = "data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7"
 
 
-def fit_to_room(view, smallest=SMALLEST):
+def fit_to_room(view, smallest=SMALLEST, grow=True):
     """Widgets that keep `view`'s figure as large as the room on screen allows, at its aspect ratio.
 
     Parameters
@@ -72,6 +73,10 @@ def fit_to_room(view, smallest=SMALLEST):
         The narrowest figure, as a fraction of its first width, however little room there is
         (:data:`SMALLEST`). The largest is :data:`LARGEST`; a room that is not two finite numbers
         changes nothing.
+    grow : bool
+        True (projector mode): the figure fills the room, as wide as its column and as tall as
+        the screen. False (a laptop): it keeps its first size where its column is wide enough and
+        narrows where it is not, whatever the screen's height (the page scrolls).
 
     Returns
     -------
@@ -83,7 +88,7 @@ def fit_to_room(view, smallest=SMALLEST):
     if not 0 < smallest <= 1:
         raise ValueError(f"smallest must be a fraction in (0, 1] of the figure's width, got {smallest:g}")
     w, h = view.figure.get_size_inches()
-    aspect, narrowest = w / h, smallest * w * view.figure.dpi
+    aspect, narrowest, first = w / h, smallest * w * view.figure.dpi, w * view.figure.dpi
     room = widgets.Text(layout=widgets.Layout(display="none"))
     room.add_class("planar-arm-room")
 
@@ -94,7 +99,8 @@ def fit_to_room(view, smallest=SMALLEST):
             return
         if not (math.isfinite(width) and math.isfinite(height)):
             return
-        width = max(narrowest, min(width, LARGEST[0], min(height, LARGEST[1]) * aspect))
+        widest = min(LARGEST[0], min(height, LARGEST[1]) * aspect) if grow else first
+        width = max(narrowest, min(width, widest))
         view.resize(width, width / aspect)
         room.placeholder = f"{smallest_text(view.figure):.1f}"
 

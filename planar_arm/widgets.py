@@ -522,6 +522,7 @@ class Explorer(widgets.VBox):
     def assemble(self, fig, controls, below=(), static=(), beside=True):
         """Show `fig`: laid out once, its `static` parts cached, in a :class:`FigureView`, with the
         controls beside (or above) it, then the status line, the player's row (if any) and `below`.
+        The figure keeps its size, or narrows where the window leaves it less room.
 
         In projector mode the layout fits one screen instead (:meth:`projector_layout`).
         """
@@ -532,9 +533,10 @@ class Explorer(widgets.VBox):
             self.children = self.projector_layout(controls, play, below)
         else:
             col = self.control_column(controls, beside)
-            top = [widgets.HBox([col, self.view.widget], layout=widgets.Layout(
-                flex_flow="row wrap", align_items="flex-start"))] if beside else [col, self.view.widget]
-            self.children = top + [self.status, *play, *below]
+            figure = self.figure_column([self.view.widget], beside)
+            top = [widgets.HBox([col, figure], layout=widgets.Layout(
+                flex_flow="row wrap", align_items="flex-start"))] if beside else [col, figure]
+            self.children = top + [self.status, *play, *below, *screen.fit_to_room(self.view, grow=False)]
         self.children += (screen.page_script(KEYS_JS),)
         self.view.refresh()
 
@@ -543,6 +545,16 @@ class Explorer(widgets.VBox):
         width = f"calc({self.style.widget_width} + 10px)" if beside else "0"
         return widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
             flex="0 0 auto", margin="0 10px 0 0", min_width=width, width=width if fixed else None))
+
+    def figure_column(self, children, beside):
+        """`children`, the figure first, in a column as wide as the controls leave when `beside` them
+        (but not narrower than the narrowest figure, :data:`planar_arm.screen.SMALLEST`); the figure
+        follows its width (:func:`planar_arm.screen.fit_to_room`)."""
+        narrowest = f"{screen.SMALLEST * self.figure.get_size_inches()[0] * self.figure.dpi:.0f}px"
+        column = widgets.VBox(children, layout=widgets.Layout(
+            flex="1 1 0" if beside else "0 0 auto", min_width=narrowest if beside else "0"))
+        column.add_class("planar-arm-figure")
+        return column
 
     def projector_layout(self, controls, play, below):
         """The children of an explorer that fits one screen of a lecture hall.
@@ -557,10 +569,7 @@ class Explorer(widgets.VBox):
         self.add_class("planar-arm-projector")
         w, h = self.figure.get_size_inches()
         beside = w < 2.5 * h
-        narrowest = f"{screen.SMALLEST * w * self.figure.dpi:.0f}px"
-        column = widgets.VBox([self.view.widget, self.status, *play], layout=widgets.Layout(
-            flex="1 1 0" if beside else "0 0 auto", min_width=narrowest if beside else "0"))
-        column.add_class("planar-arm-figure")
+        column = self.figure_column([self.view.widget, self.status, *play], beside)
         top = widgets.Box([self.control_column(controls, beside, fixed=beside), column],
                           layout=widgets.Layout(flex_flow="row wrap" if beside else "column",
                                                 align_items="flex-start" if beside else "stretch"))

@@ -116,8 +116,24 @@ def test_projector_layout_has_the_figure_column_and_the_room_script():
     assert w.table not in column.children and w.table in w.children
     scripts = [c.value for c in w.children if "onload" in str(getattr(c, "value", ""))]
     assert any("ResizeObserver" in s and "start(this);" in s for s in scripts)     # wrapped by page_script
-    plain = widgets.ik_explorer()
-    assert not any("planar-arm-room" in c._dom_classes for c in plain.children)
+
+
+@pytest.mark.parametrize("name", ["ik_explorer", "race"])
+def test_a_plain_figure_keeps_its_size_and_narrows_only_where_its_column_is_narrower(name):
+    """JupyterLite at 1366 × 900 with its file browser open leaves an explorer 934 px: the IK
+    explorer's 700 px figure narrows to the 606 px beside its controls instead of wrapping under them."""
+    w = getattr(widgets, name)()
+    column = w.children[0].children[1] if name == "ik_explorer" else w.children[1]   # beside / under
+    assert "planar-arm-figure" in column._dom_classes and column.children == (w.view.widget,)
+    (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
+    text = screen.smallest_text(w.figure)
+    room_of(w).value = "606 300"                          # narrower: narrower, the screen's height aside
+    assert png_size(w) == (606, round(606 * h0 / w0))
+    assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)   # text kept (or 90 %)
+    room_of(w).value = "2000 2000"                        # wider: its first size, not larger
+    assert png_size(w) == (round(w0 * dpi), round(h0 * dpi))
+    room_of(w).value = "100 50"
+    assert png_size(w)[0] == round(screen.SMALLEST * w0 * dpi)
 
 
 # The rooms the page measured for each projector explorer ("width height" in CSS pixels,

@@ -458,7 +458,8 @@ def test_figures_and_artists_persist_across_events(factory, events):
         w.sliders[key].value = value
     assert w.figure is fig and w.figure.canvas is canvas and w.view.widget is view
     assert [list(ax.get_children()) for ax in fig.axes] == children
-    assert view in w.children[0].children or view in w.children
+    column = next(c for c in (*w.children, *w.children[0].children) if "planar-arm-figure" in c._dom_classes)
+    assert column.children == (view,)                     # still the one shown
 
 
 def test_headless_view_is_a_png_image_refreshed_on_events(ik_w):
