@@ -820,7 +820,7 @@ def _message(arm, status, errors, tol, qs, max_iter, t, method):
                 f"tol {tol:g}" + (f" ({stuck} sits on its limit)" if stuck else "") + advice)
     if status == "out_of_reach":
         r, stuck = np.hypot(t[0], t[1]), _at_limits(arm, q)
-        how = (f"the whole cap, {iterations_text(nit)}" if nit == max_iter
+        how = (f"the whole cap of {iterations_text(nit)}" if nit == max_iter
                else f"{iterations_text(nit)}, when its steps stopped moving the arm")
         ended = (f"the run ended at ‖e‖ = {err:.4g} after {how}"
                  + (f", with {stuck} on its limit" if stuck else ""))

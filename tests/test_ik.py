@@ -358,7 +358,7 @@ def test_an_out_of_reach_message_keeps_how_the_run_ended():
     """Out of reach is the reason; the cap, or a joint on its limit, is how it ended: both are said."""
     q0 = deg(90, 0, 8)
     slow = ik.newton(PS05_ARM, [25, 5], q0, alpha=0.000275, max_iter=50)
-    assert slow.status == "out_of_reach" and slow.message.endswith("after the whole cap, 50 iterations")
+    assert slow.status == "out_of_reach" and slow.message.endswith("after the whole cap of 50 iterations")
     stretched = ik.newton(PS05_ARM, [25, 5], q0)
     assert stretched.status == "out_of_reach" and stretched.nit < 50
     assert stretched.message.endswith(f"after {stretched.nit} iterations, when its steps stopped moving the arm, "
@@ -366,7 +366,7 @@ def test_an_out_of_reach_message_keeps_how_the_run_ended():
     # gradient descent at the sheet's α bounces about out there: 14.83 at k = 47, 41.47 at the cap
     bouncing = ik.gradient_descent(PS05_ARM, [-22, -22], q0, alpha=0.01)
     assert bouncing.status == "out_of_reach" and bouncing.message.endswith(
-        "the run ended at ‖e‖ = 41.47 after the whole cap, 500 iterations, with l2 = 5 on its limit; its steps "
+        "the run ended at ‖e‖ = 41.47 after the whole cap of 500 iterations, with l2 = 5 on its limit; its steps "
         "overshoot (‖e‖ was down to 14.83 at k = 47), so a smaller step size α gets nearer")
     nearer = ik.gradient_descent(PS05_ARM, [-22, -22], q0, alpha=0.002)
     assert nearer.status == "out_of_reach" and nearer.error == pytest.approx(np.hypot(22, 22) - 20, abs=1e-3)
