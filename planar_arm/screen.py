@@ -91,6 +91,7 @@ def fit_to_room(view, smallest=SMALLEST, grow=True):
     aspect, narrowest, first = w / h, smallest * w * view.figure.dpi, w * view.figure.dpi
     room = widgets.Text(layout=widgets.Layout(display="none"))
     room.add_class("planar-arm-room")
+    shown = [round(first)]          # the figure's width on screen, CSS pixels
 
     def resize(change):
         try:
@@ -101,7 +102,9 @@ def fit_to_room(view, smallest=SMALLEST, grow=True):
             return
         widest = min(LARGEST[0], min(height, LARGEST[1]) * aspect) if grow else first
         width = max(narrowest, min(width, widest))
-        view.resize(width, width / aspect)
+        if round(width) != shown[0]:    # (a laptop's wide window: the first size, already drawn)
+            view.resize(width, width / aspect)
+            shown[0] = round(width)
         room.placeholder = f"{smallest_text(view.figure):.1f}"
 
     room.observe(resize, "value")

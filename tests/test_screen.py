@@ -126,7 +126,9 @@ def test_a_plain_figure_keeps_its_size_and_narrows_only_where_its_column_is_narr
     column = w.children[0].children[1] if name == "ik_explorer" else w.children[1]   # beside / under
     assert "planar-arm-figure" in column._dom_classes and column.children == (w.view.widget,)
     (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
-    text = screen.smallest_text(w.figure)
+    text, png = screen.smallest_text(w.figure), w.view.widget.value
+    room_of(w).value = "2000 2000"                        # a wide window: the first drawing stays
+    assert w.view.widget.value is png
     room_of(w).value = "606 300"                          # narrower: narrower, the screen's height aside
     assert png_size(w) == (606, round(606 * h0 / w0))
     assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)   # text kept (or 90 %)
