@@ -25,7 +25,7 @@ from matplotlib.text import Text
 from . import plotting
 from ._validate import scalar
 
-__all__ = ["ROOM_JS", "LARGEST", "SMALLEST", "fit_to_room", "smallest_text", "page_script"]
+__all__ = ["ROOM_JS", "LARGEST", "SMALLEST", "SMALLEST_PLAIN", "fit_to_room", "smallest_text", "page_script"]
 
 #: Keeps ``.planar-arm-room input`` set to the room for the figure (a :func:`page_script` body).
 ROOM_JS = """
@@ -58,6 +58,11 @@ LARGEST = (3840, 2160)
 #: The narrowest figure, as a fraction of its first width (below about 0.4 the race's three panels
 #: no longer fit their tick labels).
 SMALLEST = 0.45
+
+#: On a laptop (not in projector mode) the narrowest figure, as a fraction of its first width. The
+#: basin map's text keeps 90 % of its size there; narrower, it would be drawn at fewer pixels per
+#: inch, text and all, so a figure with less room beside its controls goes under them instead.
+SMALLEST_PLAIN = 0.7
 
 _PIXEL = "data:image/gif;base64,R0lGODlhAQABAIAAAAAAAP///yH5BAEAAAAALAAAAAABAAEAAAIBRAA7"
 

@@ -533,10 +533,11 @@ class Explorer(widgets.VBox):
             self.children = self.projector_layout(controls, play, below)
         else:
             col = self.control_column(controls, beside)
-            figure = self.figure_column([self.view.widget], beside)
+            figure = self.figure_column([self.view.widget], beside, screen.SMALLEST_PLAIN)
             top = [widgets.HBox([col, figure], layout=widgets.Layout(
                 flex_flow="row wrap", align_items="flex-start"))] if beside else [col, figure]
-            self.children = top + [self.status, *play, *below, *screen.fit_to_room(self.view, grow=False)]
+            fit = screen.fit_to_room(self.view, screen.SMALLEST_PLAIN, grow=False)
+            self.children = top + [self.status, *play, *below, *fit]
         self.children += (screen.page_script(KEYS_JS),)
         self.view.refresh()
 
@@ -546,11 +547,11 @@ class Explorer(widgets.VBox):
         return widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
             flex="0 0 auto", margin="0 10px 0 0", min_width=width, width=width if fixed else None))
 
-    def figure_column(self, children, beside):
-        """`children`, the figure first, in a column as wide as the controls leave when `beside` them
-        (but not narrower than the narrowest figure, :data:`planar_arm.screen.SMALLEST`); the figure
-        follows its width (:func:`planar_arm.screen.fit_to_room`)."""
-        narrowest = f"{screen.SMALLEST * self.figure.get_size_inches()[0] * self.figure.dpi:.0f}px"
+    def figure_column(self, children, beside, smallest=screen.SMALLEST):
+        """`children`, the figure first, in a column as wide as the controls leave when `beside` them,
+        but not narrower than the narrowest figure (`smallest` of its first width: in less room the
+        column goes under the controls); the figure follows its width (:func:`screen.fit_to_room`)."""
+        narrowest = f"{smallest * self.figure.get_size_inches()[0] * self.figure.dpi:.0f}px"
         column = widgets.VBox(children, layout=widgets.Layout(
             flex="1 1 0" if beside else "0 0 auto", min_width=narrowest if beside else "0"))
         column.add_class("planar-arm-figure")

@@ -118,24 +118,27 @@ def test_projector_layout_has_the_figure_column_and_the_room_script():
     assert any("ResizeObserver" in s and "start(this);" in s for s in scripts)     # wrapped by page_script
 
 
-@pytest.mark.parametrize("name", ["ik_explorer", "race"])
+@pytest.mark.parametrize("name", ["ik_explorer", "basin_explorer", "race"])
 def test_a_plain_figure_keeps_its_size_and_narrows_only_where_its_column_is_narrower(name):
     """JupyterLite at 1366 × 900 with its file browser open leaves an explorer 934 px: the IK
     explorer's 700 px figure narrows to the 606 px beside its controls instead of wrapping under them."""
-    w = getattr(widgets, name)()
-    column = w.children[0].children[1] if name == "ik_explorer" else w.children[1]   # beside / under
+    w = getattr(widgets, name)(**({"n": 20} if name == "basin_explorer" else {}))
+    beside = name != "race"
+    column = w.children[0].children[1] if beside else w.children[1]
     assert "planar-arm-figure" in column._dom_classes and column.children == (w.view.widget,)
     (w0, h0), dpi = w.figure.get_size_inches(), w.figure.dpi
     text, png = screen.smallest_text(w.figure), w.view.widget.value
     room_of(w).value = "2000 2000"                        # a wide window: the first drawing stays
     assert w.view.widget.value is png
-    room_of(w).value = "606 300"                          # narrower: narrower, the screen's height aside
-    assert png_size(w) == (606, round(606 * h0 / w0))
+    narrower = round(0.85 * w0 * dpi)                     # 606 px: the IK explorer's room there
+    room_of(w).value = f"{narrower} 100"                  # narrower: narrower, the screen's height aside
+    assert png_size(w) == (narrower, round(narrower * h0 / w0))
     assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)   # text kept (or 90 %)
-    room_of(w).value = "2000 2000"                        # wider: its first size, not larger
-    assert png_size(w) == (round(w0 * dpi), round(h0 * dpi))
-    room_of(w).value = "100 50"
-    assert png_size(w)[0] == round(screen.SMALLEST * w0 * dpi)
+    room_of(w).value = "100 50"                           # never so narrow that the text shrinks
+    assert png_size(w)[0] == round(screen.SMALLEST_PLAIN * w0 * dpi)
+    assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)
+    # beside the controls, the column is never narrower than that: with less room it goes under them
+    assert column.layout.min_width == (f"{screen.SMALLEST_PLAIN * w0 * dpi:.0f}px" if beside else "0")
 
 
 # The rooms the page measured for each projector explorer ("width height" in CSS pixels,
