@@ -490,6 +490,16 @@ def _degrees_as_radians(q_deg, value):
     return Mistake("degrees_as_radians", value, hint, "degrees used as radians")
 
 
+def _at_start(q_deg, value_at, what, through=""):
+    """The slip 'the sheet's value at q0, for another q': `value_at(q)` at the sheet's start, with a hint
+    that `what` depends on q (`through`: how); no slip where `q_deg` is that start."""
+    if np.allclose(q_deg, sheet.Q0_DEG):
+        return []
+    hint = (f"that is {what} at the sheet's start q0 = {_q_text(sheet.Q0_DEG)}: it depends on q{through}, so "
+            f"work it out anew at q = {_q_text(q_deg)}.")
+    return [Mistake("at_start", value_at(ARM.from_degrees(sheet.Q0_DEG)), hint)]
+
+
 def _per_degree(J):
     """J with its angle columns per degree instead of per radian."""
     return J * np.where(ARM.revolute_mask, 1 / _DEG, 1.0)
@@ -538,6 +548,7 @@ def check_position(answer, q_deg=sheet.Q0_DEG):
         Mistake("homogeneous", np.append(K, 1.0),
                 "that is the homogeneous vector (x, y, 1): K(q) is its first two entries."),
         Mistake("pose", ARM.pose(q), "that is the pose (x, y, θ): the position K(q) is only (x, y)."),
+        *_at_start(q_deg, ARM.position, "K(q)"),
     ]
     return _judge(answer, Problem(
         f"K(q) at q = {_q_text(q_deg)}", K, ["x_e", "y_e"], "K(q) = (x_e, y_e), two numbers", mistakes,
@@ -579,6 +590,7 @@ def check_jacobian(answer, q_deg=sheet.Q0_DEG):
                 "the position Jacobian is its first two rows."),
         Mistake("homogeneous", np.vstack([J, np.zeros(3)]), "the third row comes from the homogeneous 1 (its "
                 "derivative is 0): drop it, J has the rows x and y only."),
+        *_at_start(q_deg, ARM.jacobian, "J(q)"),
     ]
     return _judge(answer, Problem(
         f"J(q) at q = {_q_text(q_deg)}", J, _derivatives("xy"),
@@ -622,6 +634,7 @@ def check_pose_jacobian(answer, q_deg=sheet.Q0_DEG):
                 "∂θ/∂q, in the order of the pose (x, y, θ)."),
         Mistake("position_only", J,
                 "that is the position Jacobian (2×3); the pose adds the row ∂θ/∂q = (1, 1, 0)."),
+        *_at_start(q_deg, partial(ARM.jacobian, pose=True), "the pose Jacobian"),
     ]
     formulas = _J_FORMULAS + [["∂(α1 + α2)/∂α1", "∂(α1 + α2)/∂α2", "∂(α1 + α2)/∂l2"]]
     return _judge(answer, Problem(
@@ -686,6 +699,7 @@ def check_pinv(answer, q_deg=sheet.Q0_DEG):
                 "J⁺ = Jᵀ(JJᵀ)⁻¹."),
         Mistake("projector", P @ J,
                 "that is J⁺J, the projector onto the row space of J (3×3); J⁺ itself is 3×2."),
+        *_at_start(q_deg, lambda q0: pinv.right(ARM.jacobian(q0)), "J⁺(q)"),
     ]
     if np.allclose(q_deg, sheet.Q0_DEG) and sheet.as_printed():     # printed digits: at the sheet's q0 only
         mistakes = _printed_pinvs() + mistakes
@@ -726,6 +740,7 @@ def check_gradient(answer, q_deg=sheet.Q0_DEG, target=sheet.TARGET):
                 "that is K(q) − t (2 entries); ∇E has one entry per joint: ∇E = −Jᵀ(t − K)."),
         Mistake("value", ik.error_function(ARM, t, q),
                 "that is E(q) itself, a number; its gradient has one entry per joint."),
+        *_at_start(q_deg, partial(ik.gradient, ARM, t), "∇E", " through J(q) and e = t − K(q)"),
     ]
     return _judge(answer, Problem(
         f"∇E(q) at q = {_q_text(q_deg)}, t = ({t[0]:g}, {t[1]:g})", g, [f"∂E/∂{j}" for j in _JOINTS],

@@ -427,6 +427,22 @@ def test_more_slips_recognised():
     assert "(the sign is flipped)." in one_sign and "; sign)" not in one_sign
 
 
+@pytest.mark.parametrize("check, at_q0, q_deg", [
+    (check_position, [0, 18], (30, 45, 7)),
+    (check_jacobian, [[-18, -8, 0], [0, 0, 1]], (30, 45, 7)),
+    (check_pose_jacobian, [[-18, -8, 0], [0, 0, 1], [1, 1, 0]], (30, 90, 7)),
+    (check_pinv, [[-0.0464, 0], [-0.0206, 0], [0, 1]], (30, 45, 7)),
+    (check_gradient, [90, 40, 8], (30, 45, 7)),
+])
+def test_the_sheets_value_at_q0_given_for_another_q_is_named(check, at_q0, q_deg):
+    """The notebooks ask for K, J and J⁺ at (30°, 45°, 7) too: the sheet's q0 answer copied there."""
+    r = check(at_q0, q_deg=q_deg)
+    assert r.slips == ("at_start",)
+    assert "at the sheet's start q0 = (90°, 0°, 8): it depends on q" in r.message
+    assert f"work it out anew at q = ({q_deg[0]}°, {q_deg[1]}°, {q_deg[2]})." in r.message
+    assert check(at_q0).ok and "sheet's start" not in check(at_q0).message     # at q0 itself: right
+
+
 def test_a_number_too_large_for_a_float_is_reported_not_raised():
     r = check_position([10**400, 18])
     assert not r.ok and r.slips == ("unreadable",) and "too large for a float" in r.message
