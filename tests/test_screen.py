@@ -130,7 +130,7 @@ def test_a_plain_figure_keeps_its_size_and_narrows_only_where_its_column_is_narr
     text, png = screen.smallest_text(w.figure), w.view.widget.value
     room_of(w).value = "2000 2000"                        # a wide window: the first drawing stays
     assert w.view.widget.value is png
-    narrower = round(0.85 * w0 * dpi)                     # 606 px: the IK explorer's room there
+    narrower = round(0.85 * w0 * dpi)                     # 595 px for the IK explorer (it had 606 there)
     room_of(w).value = f"{narrower} 100"                  # narrower: narrower, the screen's height aside
     assert png_size(w) == (narrower, round(narrower * h0 / w0))
     assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)   # text kept (or 90 %)
