@@ -137,6 +137,7 @@ def test_a_plain_figure_keeps_its_size_and_narrows_only_where_its_column_is_narr
     room_of(w).value = "100 50"                           # never so narrow that the text shrinks
     assert png_size(w)[0] == round(screen.SMALLEST_PLAIN * w0 * dpi)
     assert screen.smallest_text(w.figure) == pytest.approx(text, rel=0.1)
+    assert not overlapping_texts(w.figure)                # the race's arm panels: −20, 0, 20 there
     # beside the controls, the column is never narrower than that: with less room it goes under them
     assert column.layout.min_width == (f"{screen.SMALLEST_PLAIN * w0 * dpi:.0f}px" if beside else "0")
 

@@ -43,9 +43,10 @@ def arm_axes(ax, arm, title=None, projector=None):
     if title:
         ax.set_title(title)
     style_axes(ax, projector)
-    if s.compact:   # big numbers in a small panel (the race's three at 1280 × 720) ran together
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_major_locator(nice_ticks(3))
+    # As many ticks as the panel has room for ("auto": −20, 0, 20 in the race's panels at 70 % of their
+    # width, where every 10 ran together); compact: big numbers, at most four ticks.
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(nice_ticks(3 if s.compact else "auto"))
 
 
 def segments(pairs):

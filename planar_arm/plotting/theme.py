@@ -407,7 +407,8 @@ def style_axes(ax, projector=None):
 
 
 def nice_ticks(most=6, integer=False):
-    """A locator of at most `most` + 1 ticks, 1, 2 or 5 × 10^k apart (whole numbers if `integer`)."""
+    """A locator of at most `most` + 1 ticks, 1, 2 or 5 × 10^k apart (whole numbers if `integer`);
+    `most` = "auto": as many as the axis's length has room for at its tick labels' size."""
     return ticker.MaxNLocator(most, steps=[1, 2, 5, 10], integer=integer)
 
 
