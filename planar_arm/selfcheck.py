@@ -497,7 +497,7 @@ def _at_start(q_deg, value_at, what, through=""):
         return []
     hint = (f"that is {what} at the sheet's start q0 = {_q_text(sheet.Q0_DEG)}: it depends on q{through}, so "
             f"work it out anew at q = {_q_text(q_deg)}.")
-    return [Mistake("at_start", value_at(ARM.from_degrees(sheet.Q0_DEG)), hint)]
+    return [Mistake("at_start", value_at(sheet.q0()), hint)]
 
 
 def _per_degree(J):

@@ -533,10 +533,9 @@ class Explorer(widgets.VBox):
             self.children = self.projector_layout(controls, play, below)
         else:
             col = self.control_column(controls, beside)
-            figure = self.figure_column([self.view.widget], beside, screen.SMALLEST_PLAIN)
+            figure, fit = self.figure_column([self.view.widget], beside)
             top = [widgets.HBox([col, figure], layout=widgets.Layout(
                 flex_flow="row wrap", align_items="flex-start"))] if beside else [col, figure]
-            fit = screen.fit_to_room(self.view, screen.SMALLEST_PLAIN, grow=False)
             self.children = top + [self.status, *play, *below, *fit]
         self.children += (screen.page_script(KEYS_JS),)
         self.view.refresh()
@@ -547,15 +546,18 @@ class Explorer(widgets.VBox):
         return widgets.VBox(controls, layout=widgets.Layout(  # explicit width: Voilà can collapse it
             flex="0 0 auto", margin="0 10px 0 0", min_width=width, width=width if fixed else None))
 
-    def figure_column(self, children, beside, smallest=screen.SMALLEST):
+    def figure_column(self, children, beside):
         """`children`, the figure first, in a column as wide as the controls leave when `beside` them,
-        but not narrower than the narrowest figure (`smallest` of its first width: in less room the
-        column goes under the controls); the figure follows its width (:func:`screen.fit_to_room`)."""
+        but not narrower than the narrowest figure (in less room the column goes under the controls);
+        and the hidden widgets that make the figure follow its width (:func:`screen.fit_to_room`: in
+        projector mode it fills the room, down to :data:`screen.SMALLEST` of its first width; on a
+        laptop it only narrows, down to :data:`screen.SMALLEST_PLAIN`)."""
+        smallest = screen.SMALLEST if self.projector else screen.SMALLEST_PLAIN
         narrowest = f"{smallest * self.figure.get_size_inches()[0] * self.figure.dpi:.0f}px"
         column = widgets.VBox(children, layout=widgets.Layout(
             flex="1 1 0" if beside else "0 0 auto", min_width=narrowest if beside else "0"))
         column.add_class("planar-arm-figure")
-        return column
+        return column, screen.fit_to_room(self.view, smallest, grow=self.projector)
 
     def projector_layout(self, controls, play, below):
         """The children of an explorer that fits one screen of a lecture hall.
@@ -570,12 +572,12 @@ class Explorer(widgets.VBox):
         self.add_class("planar-arm-projector")
         w, h = self.figure.get_size_inches()
         beside = w < 2.5 * h
-        column = self.figure_column([self.view.widget, self.status, *play], beside)
+        column, fit = self.figure_column([self.view.widget, self.status, *play], beside)
         top = widgets.Box([self.control_column(controls, beside, fixed=beside), column],
                           layout=widgets.Layout(flex_flow="row wrap" if beside else "column",
                                                 align_items="flex-start" if beside else "stretch"))
         return [widgets.HTML(PROJECTOR_CSS, layout=widgets.Layout(display="none")), top,
-                *below, *screen.fit_to_room(self.view)]
+                *below, *fit]
 
     def _repr_mimebundle_(self, **kwargs):
         """Live, the widget; with PLANAR_ARM_STATIC=1 (the static course site) an explorer of IK
