@@ -291,6 +291,10 @@ class Controls:
 #: and the "name = " before it.
 NUMBER = re.compile(r"(?:\S+ = |= )?\S*\d\S*")
 
+#: A "-" that starts a number, shown as the minus sign (−) of the tables and the tick labels; not
+#: the hyphen of a word, an exponent's ("1e-06") or a range's ("5-10").
+NEGATIVE = re.compile(r"(?<![\w.)])-(?=\.?\d)")
+
 
 def unbreakable_numbers(text):
     """`text` as HTML, each run of non-space characters holding a digit kept on one line, with
@@ -333,9 +337,10 @@ class StatusLine(widgets.HTML):
                       + "".join(self.line(t, k) for t, k in lines) + "</div>")
 
     def line(self, text, kind):
-        """One line's HTML: `text` with the icon and the colour of `kind`."""
+        """One line's HTML: `text` with the icon and the colour of `kind`, its negative numbers with a
+        minus sign (−)."""
         color, icon = self.KINDS[choice(kind, "kind", list(self.KINDS))]
-        return f'<div style="color:{color}">{icon} {unbreakable_numbers(text)}</div>'
+        return f'<div style="color:{color}">{icon} {unbreakable_numbers(NEGATIVE.sub("−", text))}</div>'
 
 
 class FigureView:

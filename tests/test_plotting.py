@@ -97,6 +97,16 @@ def test_basin_plot_shows_each_view_and_updates_in_place(by):
         plotting.plot_basins(a, by="colour")
 
 
+
+def test_a_negative_target_in_a_title_has_the_tick_labels_minus_sign():
+    t = (-12.5, 10)
+    basins = plotting.plot_basins(convergence.basin_map(ARM, t, n=8))
+    assert basins.fig.get_suptitle().endswith("target (−12.5, 10)")
+    family = plotting.plot_family(t)
+    assert family.title.get_text() == "Solutions of K(q) = (−12.5, 10) in joint space"
+    family.update(target=(5, -10))
+    assert family.title.get_text() == "Solutions of K(q) = (5, −10) in joint space"
+
 def test_sweep_plot_has_log_axes_and_the_bounds(gradient_sweep):
     fig, axes = plotting.plot_sweep(gradient_sweep)
     assert axes[0].get_xscale() == "log"
@@ -260,7 +270,7 @@ def test_family_plot_marks_iterate_k_and_follows_a_new_target_and_step_size():
     t = [-6.0, 9.0]
     rn1, rg1 = ik.newton(ARM, t, Q0, alpha=1.0), ik.gradient_descent(ARM, t, Q0)
     plot.update([rn1, rg1], target=t)
-    assert plot.title.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    assert plot.title.get_text() == "Solutions of K(q) = (−6, 9) in joint space"
     assert plot.legend.texts[2].get_text() == "Newton, α = 1"
     assert_allclose(plot.markers[0][0].get_xydata()[0][0], rn1.q[2])   # still at k = 100: the end
     # A mismatched target changes nothing.

@@ -443,6 +443,17 @@ def test_status_line_numbers_do_not_break_across_lines():
     assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == "✗ 5 < 6 & ‖e‖ = 2.4e-07 <b>"
 
 
+
+def test_a_status_line_writes_a_negative_number_with_a_minus_sign():
+    """As the tables and the tick labels do: '−12.7', not '-12.7'; a word's hyphen stays."""
+    line = widgets.StatusLine(plotting.PLAIN)
+    line.say("t = (-12.7, 22), α = -.5, Δ -3°; tol 1e-06, l2 in 5-10, a left-inverse, x-1, (x)-2")
+    assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == (
+        " t = (−12.7, 22), α = −.5, Δ −3°; tol 1e-06, l2 in 5-10, a left-inverse, x-1, (x)-2")
+    w = widgets.ik_explorer(target=(-5, 12, 0), pose=True)          # out of reach: the message names t
+    assert "the tip at (-5, 12)" in w.results[0].message             # the result keeps its own text
+    assert "the tip at (−5, 12) with heading θ = 0°" in status_text(w)
+
 # ---- persistence, drawing, display --------------------------------------------------
 @pytest.mark.parametrize("factory, events", [
     (widgets.fk_explorer, [("a1", 10), ("l2", 6)]),
@@ -620,7 +631,7 @@ def test_family_explorer_resolves_on_every_control_in_place(family_w):
     w.sliders["x"].value, w.sliders["y"].value = t
     assert_allclose(w.results[0].target, t)
     assert_family_of(w, t)
-    assert w.family_plot.title.get_text() == "Solutions of K(q) = (-6, 9) in joint space"
+    assert w.family_plot.title.get_text() == "Solutions of K(q) = (−6, 9) in joint space"
     w.sliders["alpha_newton"].value = 1.0
     w.sliders["alpha_gradient"].value = 0.005
     w.sliders["a1"].value, w.sliders["l2"].value = 60.0, 9.0

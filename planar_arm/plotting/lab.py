@@ -104,8 +104,13 @@ def seam_path(x, y_deg, marks=False):
 
 
 # ---- the solution family ---------------------------------------------------------------
+def point_text(t):
+    """The target in a title, with the minus sign of the tick labels: '(−12.7, 22)', not '(-12.7, 22)'."""
+    return f"({t[0]:g}, {t[1]:g})".replace("-", "−")
+
+
 def family_title(t, compact=False):
-    solutions = f"K(q) = ({t[0]:g}, {t[1]:g})"
+    solutions = f"K(q) = {point_text(t)}"
     return solutions if compact else f"Solutions of {solutions} in joint space"
 
 
@@ -364,7 +369,7 @@ class BasinPlot:
                              ncols=1 if beside else min(len(handles), 4))
         where = "," if s.compact else ": where each start (α1, α2) ends,"
         t = maps[0].target
-        title(fig, f"Basins of attraction{where} target ({t[0]:g}, {t[1]:g})", projector)
+        title(fig, f"Basins of attraction{where} target {point_text(t)}", projector)
         self.update(maps)
 
     def legend_handles(self, maps, every_label, projector):
