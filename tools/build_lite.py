@@ -130,16 +130,10 @@ def kernel_wheels(cache: Path) -> dict[str, Path]:
 
 
 def planar_arm_wheel(dest: Path) -> Path:
-    """planar_arm from this checkout as a py3-none-any wheel, built from a copy of its sources:
-    setuptools' build/ and egg-info stay out of the checkout, where an install may be running
-    (CI builds the site beside `make test-oldest`'s)."""
+    """planar_arm from this checkout as a py3-none-any wheel."""
     with tempfile.TemporaryDirectory() as tmp:
-        src = Path(tmp) / "src"
-        shutil.copytree(REPO / "planar_arm", src / "planar_arm", ignore=shutil.ignore_patterns("__pycache__"))
-        for name in ("pyproject.toml", "README.md", "LICENSE"):
-            shutil.copy2(REPO / name, src / name)
         subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
-                        "-w", tmp, str(src)], check=True)
+                        "-w", tmp, str(REPO)], check=True)
         (wheel,) = Path(tmp).glob("planar_arm-*-py3-none-any.whl")
         return Path(shutil.copy2(wheel, dest / wheel.name))
 
