@@ -18,8 +18,8 @@ STAMP   = $(VENV)/.installed
 TESTED  = $(VENV)/.installed-test
 LITE    = $(LITE_VENV)/.installed
 
-.PHONY: lab test test-unit test-oldest notebooks bench clean test-browser test-browser-lite \
-        test-browser-lab html lite site present chromium lock
+.PHONY: lab test test-unit test-oldest notebooks bench clean test-browser html lite site \
+        present chromium lock
 
 $(STAMP): requirements.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -80,28 +80,19 @@ chromium:
 # The lite site's tests (tests/browser/test_lite.py, which first runs `make lite`) are a pytest
 # of their own beside the others, niced so that JupyterLab's Play rates stay the Lab's own; their
 # screenshots go to artifacts/browser/lite/ and their output follows the others'.
-# `make test-browser-lite` and `make test-browser-lab` (JupyterLab, Voilà, the static site) run
-# one part alone: .ci/run starts the lite part as soon as a core is free.
 BROWSER_PYTEST = $(BIN)/python -m pytest --browser -q -rfEs
-LITE_PYTEST = PLANAR_ARM_BROWSER=1 PLANAR_ARM_ARTIFACTS="$(CURDIR)/artifacts/browser/lite" \
-    PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
-    nice -n 10 $(BROWSER_PYTEST) -p no:cacheprovider tests/browser/test_lite.py
-LAB_PYTEST = PLANAR_ARM_BROWSER=1 $(BROWSER_PYTEST) tests/browser --ignore=tests/browser/test_lite.py
 test-browser: $(TESTED) chromium
 	@lite_log=$$(mktemp); \
-	$(LITE_PYTEST) >"$$lite_log" 2>&1 & lite=$$!; \
+	PLANAR_ARM_BROWSER=1 PLANAR_ARM_ARTIFACTS="$(CURDIR)/artifacts/browser/lite" \
+	    PLANAR_ARM_LITE_BUILD="$(MAKE) --no-print-directory lite" \
+	    nice -n 10 $(BROWSER_PYTEST) -p no:cacheprovider tests/browser/test_lite.py \
+	    >"$$lite_log" 2>&1 & lite=$$!; \
 	trap 'kill $$lite 2>/dev/null' INT TERM; \
-	$(LAB_PYTEST); others=$$?; \
+	PLANAR_ARM_BROWSER=1 $(BROWSER_PYTEST) tests/browser --ignore=tests/browser/test_lite.py; others=$$?; \
 	wait $$lite; lite_status=$$?; \
 	echo "--- the lite site's tests (ran beside the others): exit status $$lite_status"; \
 	cat "$$lite_log"; rm -f "$$lite_log"; \
 	[ $$others -eq 0 ] && [ $$lite_status -eq 0 ]
-
-test-browser-lite: $(TESTED) chromium
-	$(LITE_PYTEST)
-
-test-browser-lab: $(TESTED) chromium
-	$(LAB_PYTEST)
 
 # The course as a static site in build/html/: every notebook executed, the iterate
 # animations embedded so they play offline.
