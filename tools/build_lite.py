@@ -64,6 +64,15 @@ RELEASE_URL = f"https://cdn.jsdelivr.net/pyodide/v{PYODIDE_VERSION}/full/"
 DEFAULT_PYODIDE_DIR = REPO.parent / "shared" / f"pyodide-{PYODIDE_VERSION}"
 KERNEL_WHEELS = REPO / "requirements-lite-kernel.txt"
 OVERRIDES = REPO / "settings" / "overrides.json"
+# The site's kernel as it describes itself (jupyterlite-pyodide-kernel 0.6.1: its kernelspec and its
+# kernel_info reply). JupyterLab writes both into a notebook's metadata when the kernel starts; in a
+# notebook stored with them, that changes nothing, so one opened and closed unchanged asks no
+# "Save changes?". (The stored notebooks carry JupyterLab's ipykernel, "python3".)
+KERNEL_METADATA = {
+    "kernelspec": {"name": "python", "display_name": "Python (Pyodide)", "language": "python"},
+    "language_info": {"codemirror_mode": {"name": "python", "version": 3}, "file_extension": ".py",
+                      "mimetype": "text/x-python", "name": "python", "nbconvert_exporter": "python",
+                      "pygments_lexer": "ipython3", "version": "3.8"}}
 
 # What the kernel itself loads (micropip; IPython with jedi for completion; ssl), beside
 # the packages that the added lock entries below depend on.
@@ -244,11 +253,15 @@ def lite_json() -> dict:
 
 
 def contents(notebooks_dir: Path, dest: Path) -> Path:
-    """The notebooks as stored, and their README: what the student's file browser shows."""
+    """The notebooks as stored, with the site's kernel in their metadata (KERNEL_METADATA), and
+    their README: what the student's file browser shows."""
     dest.mkdir(parents=True)
-    for path in [*sorted(notebooks_dir.glob("*.ipynb")), notebooks_dir / "README.md"]:
-        if path.exists():
-            shutil.copy2(path, dest / path.name)
+    for path in sorted(notebooks_dir.glob("*.ipynb")):
+        nb = json.loads(path.read_text(encoding="utf-8"))
+        nb["metadata"].update(KERNEL_METADATA)
+        (dest / path.name).write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    if (notebooks_dir / "README.md").exists():
+        shutil.copy2(notebooks_dir / "README.md", dest / "README.md")
     return dest
 
 

@@ -130,14 +130,33 @@ class LiteNotebook(OpenNotebook):
     app = "lite"
 
 
+# Once the kernel has told the notebook about itself (JupyterLab then writes it into the
+# metadata): whether the notebook counts as changed.
+CHANGED_JS = """
+async () => {
+  const w = window.jupyterapp.shell.currentWidget;
+  await w.sessionContext.session.kernel.info;
+  await new Promise((done) => setTimeout(done, 200));
+  return w.context.model.dirty;
+}
+"""
+
+
 @pytest.fixture(scope="module", params=NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def nb(request, lite_page, artifacts):
     path = request.param
     page, console, _ = lite_page
     first_entry = len(console.entries)
+    changed = []
+
+    def mark(what):
+        if what == "kernel":
+            changed.append(page.evaluate(CHANGED_JS))
+
     cells, views, run_error = open_and_run(page, path, "lite", artifacts, kernel_timeout_s=120,
-                                            run_all_timeout_ms=RUN_ALL_TIMEOUT_MS)
+                                            run_all_timeout_ms=RUN_ALL_TIMEOUT_MS, mark=mark)
     opened = LiteNotebook(path, page, console, first_entry, cells, views, run_error, artifacts)
+    opened.changed_by_opening = changed[0]
     opened.shot("ran")
     yield opened
     page.evaluate(CLOSE_JS)
@@ -151,6 +170,12 @@ def test_lite_checked_outputs_as_stored(nb):
     differ = [f"checked cell {k}:\n--- stored\n{a}\n--- lite\n{b}"
               for k, (a, b) in enumerate(zip(stored, ran)) if a != b]
     assert not differ, "checked outputs differ from the stored ones:\n" + "\n".join(differ)
+
+
+def test_lite_opening_a_notebook_changes_nothing(nb):
+    """The site stores its notebooks with its kernel's metadata, so a student who opens one to read
+    it and closes it is not asked "Save changes?"."""
+    assert nb.changed_by_opening is False, "opening the notebook (before Run All) marked it as changed"
 
 
 def test_lite_play_advances(nb):
