@@ -26,6 +26,9 @@ numpy, matplotlib, sympy and the widgets, and no notebook needs an install cell;
 and ipympl it loads at its start, for a notebook whose first cell is ``%matplotlib widget`` alone. PyPI
 fallback is off: nothing is fetched from another host.
 
+The notebooks are the stored ones with the site's kernel in their metadata (KERNEL_METADATA),
+so that opening one leaves it unchanged.
+
 settings/overrides.json sets the site's JupyterLab (4.4) settings: the command-mode
 ArrowLeft/ArrowRight bindings (move between headings) off, so that a focused slider takes
 the arrow keys; windowing "none", so that every cell is in the page ("full" hides the

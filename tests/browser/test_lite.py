@@ -2,9 +2,10 @@
 
 Serves the built site from 127.0.0.1 with a plain static file server and aborts every request
 to another host (and fails if there was one): the site must run with no network. For each
-notebook: open it, Run All, wait until idle; then no error output, no warning, no unexpected
-console errors, every widget view rendered, the checked cells' text equal to the stored outputs,
-a slider moves the figure (by mouse, and by the keyboard's arrow keys), Play advances.
+notebook: open it (which must leave it unchanged: no "Save changes?" on closing it unrun),
+Run All, wait until idle; then no error output, no warning, no unexpected console errors,
+every widget view rendered, the checked cells' text equal to the stored outputs, a slider
+moves the figure (by mouse, and by the keyboard's arrow keys), Play advances.
 Each notebook's kernel-ready and Run All times go to timings.txt and the run's summary,
 beside JupyterLab's.
 
