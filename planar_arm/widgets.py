@@ -1092,7 +1092,7 @@ def family_report(results):
             a1, a2, l2 = r.arm.to_degrees(r.q)
             b = int(convergence.branch_of(r.q, r.target))
             text += (f" — lands on the branch {convergence.BRANCHES[b]} at (α1, α2, l2) = "
-                     f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})".replace("-", "−"))
+                     f"({a1:.1f}°, {a2:.1f}°, {l2:.3f})")
         lines.append(run_line(r, text))
     t, l1 = results[0].target, results[0].arm.elements[1].length
     if not np.any(t):       # the base: K(q) = 0 takes l2 = l1 and α2 = ±180°, with any α1

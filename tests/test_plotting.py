@@ -97,7 +97,6 @@ def test_basin_plot_shows_each_view_and_updates_in_place(by):
         plotting.plot_basins(a, by="colour")
 
 
-
 def test_a_negative_target_in_a_title_has_the_tick_labels_minus_sign():
     t = (-12.5, 10)
     basins = plotting.plot_basins(convergence.basin_map(ARM, t, n=8))
@@ -106,6 +105,7 @@ def test_a_negative_target_in_a_title_has_the_tick_labels_minus_sign():
     assert family.title.get_text() == "Solutions of K(q) = (−12.5, 10) in joint space"
     family.update(target=(5, -10))
     assert family.title.get_text() == "Solutions of K(q) = (5, −10) in joint space"
+
 
 def test_sweep_plot_has_log_axes_and_the_bounds(gradient_sweep):
     fig, axes = plotting.plot_sweep(gradient_sweep)

@@ -443,7 +443,6 @@ def test_status_line_numbers_do_not_break_across_lines():
     assert html.unescape(re.sub(r"<[^>]+>", "", line.value)) == "✗ 5 < 6 & ‖e‖ = 2.4e-07 <b>"
 
 
-
 def test_a_status_line_writes_a_negative_number_with_a_minus_sign():
     """As the tables and the tick labels do: '−12.7', not '-12.7'; a word's hyphen stays."""
     line = widgets.StatusLine(plotting.PLAIN)
@@ -453,6 +452,9 @@ def test_a_status_line_writes_a_negative_number_with_a_minus_sign():
     w = widgets.ik_explorer(target=(-5, 12, 0), pose=True)          # out of reach: the message names t
     assert "the tip at (-5, 12)" in w.results[0].message             # the result keeps its own text
     assert "the tip at (−5, 12) with heading θ = 0°" in status_text(w)
+    w = widgets.family_explorer(target=(-6, -9))                    # where each run lands, in degrees
+    assert "lands on the branch α2 < 0 at (α1, α2, l2) = (−" in status_text(w)
+
 
 # ---- persistence, drawing, display --------------------------------------------------
 @pytest.mark.parametrize("factory, events", [
