@@ -76,8 +76,8 @@ _ENTRIES = [
        "decimals (the SVD route on the same page gets −0.04640 and −0.02061, off only in the "
        "fifth decimal, from V rounded to three)"),
     _p("S_q0", "the singular values σ1, σ2 of J(q0) (the diagonal of W)", [19.698, 1], 3),
-    _p("U_q0", "U of the SVD of J(q0)", [[1, 0], [0, 1]], 0),
-    _p("Vt_q0", "Vᵀ of the SVD of J(q0)", [[-0.914, -0.406, 0], [0, 0, 1], [0, 0, 0]], 3,
+    _p("U_q0", "U of the SVD of J(q0), compared up to sign", [[1, 0], [0, 1]], 0),
+    _p("Vt_q0", "Vᵀ of the SVD of J(q0), compared up to sign", [[-0.914, -0.406, 0], [0, 0, 1], [0, 0, 0]], 3,
        "Vᵀ must be orthogonal, so its third row cannot be zero: it is the unit null-space "
        "direction ±(−0.406, 0.914, 0). J⁺ = V W⁺ Uᵀ is unchanged because that row meets the "
        "zero third row of W⁺"),

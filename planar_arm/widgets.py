@@ -708,7 +708,7 @@ class Runs:
         t = checked_target(target, w.pose_target)
         if np.max(np.abs(t[:2])) > r:
             raise ValueError(f"target = ({t[0]:.15g}, {t[1]:.15g}) is outside the target sliders' range "
-                             f"[−{r:g}, {r:g}] (1.1 × this arm's reach {w.arm.reach:g}): give one within it")
+                             f"[{-r:g}, {r:g}] (1.1 × this arm's reach {w.arm.reach:g}): give one within it")
         w.target_sliders = [c.slider(key, key, value, -r, r, 0.1, False) for key, value in zip("xy", t)]
         if w.pose_target:
             w.target_sliders.append(c.slider("theta", "θ (°)", t[2], -180, 180, 1, False))

@@ -80,6 +80,8 @@ def test_basin_plot_shows_each_view_and_updates_in_place(by):
     b = convergence.basin_map(ARM, T, n=16, method="gradient")
     plot = plotting.plot_basins([a, b], by=by)
     assert len(plot.images) == 2
+    assert [s.get_xydata().tolist() for s in plot.starts] == [[[90, 0]]] * 2      # the sheet's (α1, α2)
+    assert plot.legend.texts[-1].get_text() == "the sheet's start"
     image = plot.images[1]
     shown = np.ma.filled(image.get_array(), -99)
     if by == "branch":
@@ -286,7 +288,8 @@ def test_basin_plot_nit_scale_follows_the_maps_and_the_legend_can_name_every_lab
     plot.update(slow)
     assert plot.images[0].norm.vmax == slow.nit.max() > fast.nit.max()
     names = [t.get_text() for t in plotting.plot_basins(fast, legend="all").fig.legends[0].texts]
-    assert names[:-1] == list(convergence.LABELS)
+    assert names[:-2] == list(convergence.LABELS)
+    assert names[-2:] == ["exact solutions", "the sheet's start"]
     present = [t.get_text() for t in plotting.plot_basins(fast).fig.legends[0].texts]
     assert len(present) < len(names)
     with pytest.raises(ValueError, match="legend must be one of"):

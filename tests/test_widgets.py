@@ -378,7 +378,7 @@ def test_ik_explorer_pose_and_the_singular_start():
 
 @pytest.mark.parametrize("kwargs, name", [
     ({"method": "newtn"}, "method"), ({"alpha": 0}, "alpha"), ({"alpha": 5.0}, "alpha"),
-    ({"max_iter": 0}, "max_iter"), ({"target": (1, 2, 3)}, "target"), ({"target": (40, 0)}, r"target = \(40, 0\) is outside the target sliders' range \[−22, 22\]"),
+    ({"max_iter": 0}, "max_iter"), ({"target": (1, 2, 3)}, "target"), ({"target": (40, 0)}, r"target = \(40, 0\) is outside the target sliders' range \[-22, 22\]"),
     ({"q0_deg": (90, 0, 4)}, "l2"), ({"inverse": "inv"}, "inverse"), ({"inverse": "lu"}, "inverse"),
     ({"target": (22.0000001, 0)}, r"target = \(22.0000001, 0\) is outside"),     # not "(22, 0)" in [−22, 22]
 ])
@@ -737,8 +737,10 @@ def test_basin_explorer_redraws_the_same_images(basin_w):
     stars = np.array(w.basin_plot.solutions[0].get_data()).T
     fam = convergence.family_degrees(sheet.TARGET, [6.0])
     assert_allclose(stars, np.column_stack([fam.a1[:, 0], fam.a2[:, 0]]))
-    assert "α = 0.5, start l2 = 6" in w.basin_plot.axes[0].get_title()
-    assert w.basin_plot.legend.get_texts()[-1].get_text() == "exact solutions"
+    assert "α = 0.5\nstart l2 = 6" in w.basin_plot.axes[0].get_title()     # two lines: a narrow panel
+    assert [t.get_text() for t in w.basin_plot.legend.get_texts()[-2:]] == [
+        "exact solutions", "the sheet's start"]
+    assert w.basin_plot.starts[0].get_xydata().tolist() == [[90, 0]]        # whatever l2 the starts have
     w.method.value = "gradient"                                # takes the sheet's step size
     assert (w.map.method, w.map.alpha) == ("gradient", 0.01)
     assert w.sliders["alpha"].value == pytest.approx(0.01)
@@ -767,6 +769,22 @@ def test_the_lab_explorers_keep_their_legends_off_the_axes_in_every_view(project
         assert legends_over_axes(basins.figure) == [], by
     assert legends_over_axes(widgets.family_explorer(projector=projector).figure) == []
     assert legends_over_axes(widgets.race(projector=projector).figure) == []
+
+
+def test_the_basin_explorers_title_stays_over_its_panel_at_the_width_jupyterlab_gives_it():
+    # In JupyterLab at 1366 px the map is 541 × 380 px beside its controls: on one line its title,
+    # "gradient descent, α = 0.01, start l2 = 7", ran under the colour bar of the iteration view.
+    w = widgets.basin_explorer(n=24)
+    w.view.resize(541, 380)
+    w.method.value, w.sliders["l2"].value = "gradient", 7.0
+    for by in convergence.BASIN_VIEWS:
+        w.colour_by.value = by
+        fig, ax = w.figure, w.basin_plot.axes[0]
+        with plotting.StaticBackground.paused_in(fig):
+            fig.draw_without_rendering()
+            renderer = fig.canvas.get_renderer()
+            title, panel = ax.title.get_window_extent(renderer), ax.get_window_extent(renderer)
+            assert panel.x0 - 1 <= title.x0 < title.x1 <= panel.x1 + 1, (by, title, panel)
 
 
 @pytest.mark.parametrize("by", ["nit", "failure", "branch"])

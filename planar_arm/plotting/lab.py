@@ -14,7 +14,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap, LogNorm
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .. import closed_form, ik
+from .. import closed_form, ik, sheet
 from .._validate import choice, count, positive
 from ..convergence import (BASIN_VIEWS, BRANCHES, LABELS, BasinMap, StepSweep, as_position,
                            convergence_order, family_degrees, runs_with_history)
@@ -338,6 +338,8 @@ class BasinPlot:
         One per map; ``images[i].set_data`` takes an (n, n) array.
     solutions : list of Line2D
         The exact solutions at the maps' l2 (stars).
+    starts : list of Line2D
+        The sheet's start (α1, α2) = (90°, 0°) (squares).
     by : str
     legend : Legend
     """
@@ -351,13 +353,16 @@ class BasinPlot:
         h = 360.0 / maps[0].a1.size
         extent = (-180 - h / 2, 180 - h / 2, -180 - h / 2, 180 - h / 2)    # each cell centred on its start
         cmap, norm = basin_colours(by, maps)
-        self.images, self.solutions = [], []
+        self.images, self.solutions, self.starts = [], [], []
         for ax, m in zip(self.axes, maps):
             self.images.append(ax.imshow(basin_values(m, by), origin="lower", extent=extent, cmap=cmap,
                                          norm=norm, interpolation="nearest", aspect="auto"))
             self.solutions.append(ax.plot([], [], ls="none", marker="*", ms=1.65 * s.marker,
                                           color="white", mec="black", mew=0.4 * s.line,
                                           label="exact solutions")[0])     # (at the l2 in the title)
+            self.starts.append(ax.plot(*sheet.Q0_DEG[:2], ls="none", marker="s", ms=0.9 * s.marker,
+                                       mfc="white", mec="black", mew=0.4 * s.line,
+                                       label="the sheet's start")[0])          # (α1, α2) = (90°, 0°)
             # A square box, as the ranges are equal (compact: the shape the room allows).
             ax.set(xlabel="start α1 (degrees)", xticks=np.arange(-180, 181, 90),
                    yticks=np.arange(-180, 181, 90), xlim=extent[:2], ylim=extent[2:],
@@ -366,7 +371,7 @@ class BasinPlot:
         handles = self.legend_handles(maps, every_label, projector)
         beside = len(maps) == 1      # a square panel leaves room at the side: the legend goes there
         self.legend = legend(fig, handles, "left center" if beside else "lower center", projector,
-                             ncols=1 if beside else min(len(handles), 4))
+                             ncols=1 if beside else min(len(handles), 5))
         where = "," if s.compact else ": where each start (α1, α2) ends,"
         t = maps[0].target
         title(fig, f"Basins of attraction{where} target {point_text(t)}", projector)
@@ -374,11 +379,11 @@ class BasinPlot:
 
     def legend_handles(self, maps, every_label, projector):
         """The legend's entries; with the iteration view, also its colour bar."""
-        star = self.solutions[0]
+        marks = [self.solutions[0], self.starts[0]]
         if self.by == "nit":
             style_colorbar(self.fig.colorbar(self.images[0], ax=self.axes, shrink=0.85, pad=0.02),
                            "iterations to converge", projector)
-            return [Patch(facecolor=VERMILLION, edgecolor="0.3", label="did not converge"), star]
+            return [Patch(facecolor=VERMILLION, edgecolor="0.3", label="did not converge"), *marks]
         present = set(np.unique(np.concatenate([m.label.ravel() for m in maps])))
         shown = [i for i in range(len(LABELS)) if i in present or i < 2 or every_label]
         handles = []
@@ -386,7 +391,7 @@ class BasinPlot:
             handles = [Patch(facecolor=LIGHT, edgecolor="0.3", label="converged")]
             shown = [i for i in shown if i >= 2]
         return handles + [Patch(facecolor=LABEL_COLOURS[i], edgecolor="0.3", label=LABELS[i])
-                          for i in shown] + [star]
+                          for i in shown] + marks
 
     def update(self, maps):
         """Show new maps (same count and grid size as at creation) in place; returns self.
@@ -400,7 +405,8 @@ class BasinPlot:
             im.set_data(basin_values(m, self.by))
             fam = family_degrees(m.target, [m.l2])
             sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
-            where = "\n" if self.compact else ", "       # (two lines: the big text fits a panel)
+            # Two lines where a panel is narrow for one: the big text's, or one panel beside its legend.
+            where = "\n" if self.compact or len(maps) == 1 else ", "
             ax.title.set_text(f"{run_title(m.result)}{where}start l2 = {m.l2:.3g}")
         if self.by == "nit":     # the colour scale follows the new maps: one norm, the panels' and the bar's
             self.images[0].norm.vmax = nit_top(maps)
