@@ -773,7 +773,8 @@ def test_the_lab_explorers_keep_their_legends_off_the_axes_in_every_view(project
 
 def test_the_basin_explorers_title_stays_over_its_panel_at_the_width_jupyterlab_gives_it():
     # In JupyterLab at 1366 px the map is 541 × 380 px beside its controls: on one line its title,
-    # "gradient descent, α = 0.01, start l2 = 7", ran under the colour bar of the iteration view.
+    # "gradient descent, α = 0.01, start l2 = 7", ran off the figure's right edge (laid out for
+    # Newton's shorter one), and under the iteration view's colour bar.
     w = widgets.basin_explorer(n=24)
     w.view.resize(541, 380)
     w.method.value, w.sliders["l2"].value = "gradient", 7.0

@@ -416,6 +416,8 @@ class BasinPlot:
 def plot_basins(maps, by="branch", fig=None, legend="present", projector=None):
     r"""Colour each start of basin maps by the branch it reached, its iteration count, or its failure.
 
+    Stars mark the exact solutions at each map's l2, a square the sheet's start (90°, 0°).
+
     Parameters
     ----------
     maps : BasinMap or sequence of BasinMap
