@@ -505,6 +505,22 @@ def test_static_background_gives_the_same_picture_as_a_plain_draw():
     assert differ.mean() < 0.005
 
 
+@pytest.mark.parametrize("dpi", [None, 50, 150])
+def test_a_savefig_of_a_live_explorer_draws_its_cached_parts(dpi, tmp_path):
+    # matplotlib's savefig first lays the figure out with drawing switched off, on the renderer it
+    # then draws with: the cache took that blank picture, and at another dpi (a fresh renderer) the
+    # file held no axes, no ticks, no arm.
+    fig = widgets.ik_explorer().figure
+    on_screen = pixels(fig)                                    # drawn first: the cache is full
+    fig.savefig(tmp_path / "saved.png", dpi=dpi)
+    with plotting.StaticBackground.paused_in(fig):
+        fig.savefig(tmp_path / "whole.png", dpi=dpi)
+    saved, whole = (np.asarray(Image.open(tmp_path / f"{n}.png")).astype(int) for n in ("saved", "whole"))
+    assert saved.shape == whole.shape
+    assert np.any(saved != whole, axis=-1).mean() < 0.005
+    assert np.array_equal(pixels(fig), on_screen)              # and on screen, the same picture again
+
+
 def test_projector_mode_enlarges_figures_fonts_and_controls():
     plain = widgets.ik_explorer()
     plotting.set_projector(True)

@@ -257,9 +257,10 @@ class StaticBackground(martist.Artist):
     `extra` are hidden from the normal draw and drawn by this artist, which sits below
     everything else. On an Agg canvas (Agg, ipympl) it keeps the pixels and reuses them
     while the renderer, the figure's size, resolution and every axes' limits and position
-    stay the same; any change (zoom, pan, a HiDPI screen, new limits, a ``savefig``)
-    redraws them. A full ``fig.canvas.draw()`` then costs only the changing artists, which
-    is what keeps a slider event within a frame; the picture is the same as without it.
+    stay the same; any change (zoom, pan, a HiDPI screen, new limits) redraws them, and a
+    ``savefig`` draws them whole, at any dpi, without touching the cache. A full
+    ``fig.canvas.draw()`` then costs only the changing artists, which is what keeps a slider
+    event within a frame; the picture is the same as without it.
 
     Parameters
     ----------
@@ -305,15 +306,18 @@ class StaticBackground(martist.Artist):
     def draw(self, renderer):
         if not self.get_visible():
             return
+        # A savefig draws the parts whole and leaves the cache alone: it first lays the figure
+        # out with drawing switched off, on the very renderer it then draws with.
+        cached = not self.figure.canvas.is_saving() and hasattr(renderer, "copy_from_bbox")
         key = self.state(renderer)
-        if key == self.key and hasattr(renderer, "restore_region"):
+        if cached and key == self.key:
             renderer.restore_region(self.pixels)
             return
         for a in self.parts:
             a.set_visible(True)
             a.draw(renderer)
             a.set_visible(False)
-        if hasattr(renderer, "copy_from_bbox"):
+        if cached:
             self.key, self.pixels = key, renderer.copy_from_bbox(self.figure.bbox)
 
     def _show_parts(self, on):
@@ -329,8 +333,8 @@ class StaticBackground(martist.Artist):
 
     @contextlib.contextmanager
     def paused(self):
-        """Within the block the cached parts draw as ordinary artists (a ``savefig`` at another
-        size, a layout that must see them) and this artist draws nothing."""
+        """Within the block the cached parts draw as ordinary artists (a layout that must see
+        them, such as an export's at another size) and this artist draws nothing."""
         self._show_parts(True)
         try:
             yield self
