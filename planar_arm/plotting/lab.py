@@ -342,11 +342,13 @@ class BasinPlot:
         The sheet's start (α1, α2) = (90°, 0°) (squares).
     by : str
     legend : Legend
+    title_break : str
+        Between a panel's run and its l2 in its title: a new line, or ", ".
     """
 
     def __init__(self, fig, maps, by, every_label, projector=None):
         s = style(projector)
-        self.fig, self.by, self.compact = fig, by, s.compact
+        self.fig, self.by = fig, by
         fig.get_layout_engine().set(wspace=0.06)       # keep "180" and "−180" of neighbours apart
         self.axes = [style_axes(ax, projector)
                      for ax in np.atleast_1d(fig.subplots(1, len(maps), sharex=True, sharey=True))]
@@ -372,6 +374,9 @@ class BasinPlot:
         beside = len(maps) == 1      # a square panel leaves room at the side: the legend goes there
         self.legend = legend(fig, handles, "left center" if beside else "lower center", projector,
                              ncols=1 if beside else min(len(handles), 5))
+        # Each panel's title on two lines where a panel is narrow for one: the big text's, or one
+        # panel beside its legend.
+        self.title_break = "\n" if s.compact or beside else ", "
         where = "," if s.compact else ": where each start (α1, α2) ends,"
         t = maps[0].target
         title(fig, f"Basins of attraction{where} target {point_text(t)}", projector)
@@ -405,9 +410,7 @@ class BasinPlot:
             im.set_data(basin_values(m, self.by))
             fam = family_degrees(m.target, [m.l2])
             sol.set_data(fam.a1[:, 0], fam.a2[:, 0])
-            # Two lines where a panel is narrow for one: the big text's, or one panel beside its legend.
-            where = "\n" if self.compact or len(maps) == 1 else ", "
-            ax.title.set_text(f"{run_title(m.result)}{where}start l2 = {m.l2:.3g}")
+            ax.title.set_text(f"{run_title(m.result)}{self.title_break}start l2 = {m.l2:.3g}")
         if self.by == "nit":     # the colour scale follows the new maps: one norm, the panels' and the bar's
             self.images[0].norm.vmax = nit_top(maps)
         return self
